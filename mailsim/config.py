@@ -1,0 +1,359 @@
+"""One typed config tree for everything an episode can be tuned by.
+
+Every key has a dotted name (``camera.rgb_noise``), a type with its allowed range, a unit and a one-line
+description. The same keys are set from three places, later ones winning: the defaults below (the seed
+report's constants), a map's ``defaults:`` block, and ``--set KEY=VALUE`` / ``--vary KEY=V1,V2`` on the
+command line. Values are checked where they are given, so a bad one is reported with its origin::
+
+    galbraith.yaml:52: defaults.camera.rgb_noise: expected a number >= 0; got -1
+    --set camera.rgb_nois=3: unknown key 'camera.rgb_nois'. Did you mean 'camera.rgb_noise'?
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+from mailsim.errors import ConfigError, did_you_mean
+
+__all__ = [
+    "CameraConfig",
+    "Config",
+    "ControllerConfig",
+    "LocalizerConfig",
+    "MotionConfig",
+    "RobotConfig",
+    "Setting",
+    "SimConfig",
+    "StartConfig",
+    "apply_settings",
+    "config_keys",
+    "get_value",
+    "parse_setting",
+    "to_dict",
+]
+
+
+# --- value kinds ---------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Number:
+    """A real number in a range; ``optional`` admits ``null`` (meaning "no limit")."""
+
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False
+    optional: bool = False
+
+    @property
+    def expect(self) -> str:
+        parts = []
+        if self.lo is not None:
+            parts.append(f"{'>' if self.lo_open else '>='} {_fmt(self.lo)}")
+        if self.hi is not None:
+            parts.append(f"<= {_fmt(self.hi)}")
+        text = "a number" + (" " + " and ".join(parts) if parts else "")
+        return text + (" or null" if self.optional else "")
+
+    def parse(self, raw: Any) -> float | None:
+        if raw is None and self.optional:
+            return None
+        if isinstance(raw, bool) or not isinstance(raw, int | float) or not math.isfinite(raw):
+            raise ValueError
+        value = float(raw)
+        if self.lo is not None and (value < self.lo or (self.lo_open and value == self.lo)):
+            raise ValueError
+        if self.hi is not None and value > self.hi:
+            raise ValueError
+        return value
+
+
+@dataclass(frozen=True)
+class Position:
+    """A place along the loop in office units (``3.5`` is midway between office 3 and 4) or ``random``."""
+
+    expect = "a position >= 0 in office units or 'random'"
+
+    def parse(self, raw: Any) -> float | str:
+        if raw == "random":
+            return "random"
+        value = Number(lo=0.0).parse(raw)
+        assert value is not None
+        return value
+
+
+@dataclass(frozen=True)
+class Moves:
+    """Probabilities of ending one office back, at the same office and one office on; they sum to 1."""
+
+    expect = "three probabilities (previous, same, next) that sum to 1, e.g. 0,0.05,0.95"
+
+    def parse(self, raw: Any) -> tuple[float, float, float]:
+        if isinstance(raw, str):
+            raw = [yaml.safe_load(part) for part in raw.split(",")]
+        if not isinstance(raw, list | tuple) or len(raw) != 3:
+            raise ValueError
+        probs = tuple(Number(lo=0.0, hi=1.0).parse(p) for p in raw)
+        if abs(sum(p for p in probs if p is not None) - 1.0) > 1e-9:
+            raise ValueError
+        return probs  # type: ignore[return-value]
+
+
+Kind = Number | Position | Moves
+
+
+def _fmt(x: float) -> str:
+    return f"{x:g}"
+
+
+def _key(default: Any, kind: Kind, doc: str, unit: str = "") -> Any:
+    return field(default=default, metadata={"kind": kind, "doc": doc, "unit": unit})
+
+
+# --- the tree -------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """The clock."""
+
+    dt: float = _key(
+        0.02, Number(lo=0.0, hi=0.1, lo_open=True), "simulation and control step; the seed ran at rospy.Rate(50)", "s"
+    )
+    max_time: float = _key(
+        900.0, Number(lo=0.0, lo_open=True), "an episode that has not finished by then times out", "s"
+    )
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """The TurtleBot3 Waffle Pi's limits (ROBOTIS e-Manual specifications)."""
+
+    max_speed: float = _key(0.26, Number(lo=0.0, lo_open=True), "linear speed limit", "m/s")
+    max_turn: float = _key(1.82, Number(lo=0.0, lo_open=True), "angular speed limit", "rad/s")
+    max_accel: float | None = _key(
+        None,
+        Number(lo=0.0, lo_open=True, optional=True),
+        "linear acceleration limit; null = none, as the seed's velocity steps",
+        "m/s^2",
+    )
+    max_turn_accel: float | None = _key(
+        None, Number(lo=0.0, lo_open=True, optional=True), "angular acceleration limit; null = none", "rad/s^2"
+    )
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """The synthetic downward camera: where it looks and how noisy its two topics are."""
+
+    ahead: float = _key(
+        0.15, Number(lo=0.0), "distance from the wheel axle to the centre of the camera's footprint", "m"
+    )
+    width: float = _key(
+        0.24, Number(lo=0.0, lo_open=True), "footprint width across the robot; spans image columns 0-640", "m"
+    )
+    length: float = _key(0.10, Number(lo=0.0, lo_open=True), "footprint length along the robot", "m")
+    rgb_noise: float = _key(
+        2.0, Number(lo=0.0), "sigma of the Gaussian noise on each channel of the mean RGB", "RGB units"
+    )
+    line_noise: float = _key(1.0, Number(lo=0.0), "sigma of the Gaussian noise on the line position", "px")
+    line_dropout: float = _key(0.0, Number(lo=0.0, hi=1.0), "probability that a frame reports no line (0)")
+
+
+@dataclass(frozen=True)
+class MotionConfig:
+    """Actuation noise: the wheels do not do exactly what they are told."""
+
+    speed_noise: float = _key(0.02, Number(lo=0.0), "relative sigma of the linear speed, drawn every step")
+    turn_noise: float = _key(0.02, Number(lo=0.0), "relative sigma of the angular speed, drawn every step")
+
+
+@dataclass(frozen=True)
+class StartConfig:
+    """Where the robot starts."""
+
+    at: float | str = _key(
+        0.5, Position(), "position along the loop in office units (3.5 = midway between office 3 and 4), or 'random'"
+    )
+    offset: float = _key(0.0, Number(), "lateral offset from the line, positive to the robot's left", "m")
+    heading: float = _key(
+        0.0, Number(lo=-math.pi, hi=math.pi), "heading error from the line's direction, CCW positive", "rad"
+    )
+
+
+@dataclass(frozen=True)
+class LocalizerConfig:
+    """The discrete Bayes filter's models (seed report, measurement_model and statePredict)."""
+
+    p_correct: float = _key(
+        0.88,
+        Number(lo=0.0, hi=1.0, lo_open=True),
+        "probability that a measured colour is right; the rest is shared by the other colours",
+    )
+    forward: tuple[float, float, float] = _key(
+        (0.0, 0.05, 0.95), Moves(), "after moving forward one office: P(previous), P(same), P(next)"
+    )
+    stay: tuple[float, float, float] = _key((0.05, 0.90, 0.05), Moves(), "after staying: P(previous), P(same), P(next)")
+    back: tuple[float, float, float] = _key(
+        (0.85, 0.10, 0.05), Moves(), "after moving back one office: P(previous), P(same), P(next)"
+    )
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """The seed controller's constants (seed report, Appendix A)."""
+
+    speed: float = _key(0.10, Number(lo=0.0, lo_open=True), "forward speed while following and crossing offices", "m/s")
+    kp: float = _key(0.0055, Number(), "PID proportional gain on 320 - line_idx", "rad/s/px")
+    ki: float = _key(0.001, Number(), "PID integral gain", "rad/s/px")
+    kd: float = _key(0.017, Number(), "PID derivative gain on the per-step change of the error", "rad/s/px")
+    integral_weight: float = _key(0.15, Number(lo=0.0), "weight of each step's error in the integral (the seed's h)")
+    office_threshold: float = _key(
+        210.0, Number(lo=0.0, hi=255.0), "an office is seen when any RGB channel is at or below this", "RGB units"
+    )
+    straight_time: float = _key(
+        9.0, Number(lo=0.0), "drive straight, without PID, this long after detecting an office", "s"
+    )
+    detect_interval: float = _key(13.0, Number(lo=0.0), "no new office detection until this long after the last", "s")
+    roll_time: float = _key(3.0, Number(lo=0.0), "keep driving into the office this long before stopping", "s")
+    measure_time: float = _key(3.0, Number(lo=0.0), "stand still this long, then measure the colour", "s")
+    turn_rate: float = _key(math.pi / 12, Number(lo=0.0, lo_open=True), "angular speed of the delivery turn", "rad/s")
+    turn_time: float = _key(6.0, Number(lo=0.0), "duration of the turn inwards and of the turn back", "s")
+    deliver_pause: float = _key(0.0, Number(lo=0.0), "pause facing the door between the two turns", "s")
+    confidence: float = _key(
+        0.92, Number(lo=0.0, hi=1.0), "deliver at a pending target when the belief in it is at least this"
+    )
+
+
+@dataclass(frozen=True)
+class Config:
+    """The whole tree; ``Config()`` is the seed report's system with mailsim's default noise."""
+
+    sim: SimConfig = field(default_factory=SimConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    motion: MotionConfig = field(default_factory=MotionConfig)
+    start: StartConfig = field(default_factory=StartConfig)
+    localizer: LocalizerConfig = field(default_factory=LocalizerConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+
+
+# --- reading and writing keys ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class KeyInfo:
+    """What one dotted key is: its section, field name, kind, unit and description."""
+
+    key: str
+    section: str
+    name: str
+    kind: Kind
+    doc: str
+    unit: str
+    default: Any
+
+
+def config_keys() -> dict[str, KeyInfo]:
+    """Every dotted key of :class:`Config`, in tree order."""
+    keys: dict[str, KeyInfo] = {}
+    for section in dataclasses.fields(Config):
+        cls = section.default_factory
+        for f in dataclasses.fields(cls):  # type: ignore[arg-type]
+            key = f"{section.name}.{f.name}"
+            meta = f.metadata
+            keys[key] = KeyInfo(key, section.name, f.name, meta["kind"], meta["doc"], meta["unit"], f.default)
+    return keys
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One ``key = value`` to apply.
+
+    ``where`` says where it was written (``"--set"``, ``"galbraith.yaml:52"``) and ``label`` how the key
+    was spelled there (``"defaults.camera.rgb_noise"``); both only shape error messages.
+    """
+
+    key: str
+    value: Any
+    where: str
+    label: str = ""
+
+    @property
+    def origin(self) -> str:
+        return f"{self.where}: {self.label or self.key}"
+
+
+def parse_setting(text: str, where: str = "--set") -> Setting:
+    """``"camera.rgb_noise=5"`` -> ``Setting("camera.rgb_noise", 5, "--set")``; the value is read as YAML."""
+    key, sep, raw = text.partition("=")
+    if not sep or not key.strip():
+        raise ConfigError(f"{where} {text}: expected KEY=VALUE, e.g. camera.rgb_noise=5")
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else None
+    except yaml.YAMLError:
+        value = raw
+    return Setting(key.strip(), value, where)
+
+
+def lookup(key: str, origin: str) -> KeyInfo:
+    """The :class:`KeyInfo` of ``key``, or a :class:`ConfigError` with a "did you mean" hint."""
+    keys = config_keys()
+    if key in keys:
+        return keys[key]
+    hint = did_you_mean(key, keys)
+    if not hint:
+        section = key.split(".")[0]
+        same = [k for k in keys if k.startswith(section + ".")]
+        sections = sorted({k.split(".")[0] for k in keys})
+        hint = f" Keys of {section!r}: {', '.join(same)}." if same else f" Sections: {', '.join(sections)}."
+    raise ConfigError(f"{origin}: unknown key {key!r}.{hint}")
+
+
+def check_value(info: KeyInfo, value: Any, origin: str) -> Any:
+    """``value`` converted to the key's type, or a :class:`ConfigError` saying what was expected."""
+    try:
+        return info.kind.parse(value)
+    except (ValueError, TypeError):
+        raise ConfigError(f"{origin}: expected {info.kind.expect}; got {value!r}") from None
+
+
+def apply_settings(config: Config, settings: Iterable[Setting]) -> Config:
+    """A copy of ``config`` with ``settings`` applied in order; every key and value is checked."""
+    sections = {s.name: getattr(config, s.name) for s in dataclasses.fields(config)}
+    for setting in settings:
+        info = lookup(setting.key, setting.origin)
+        value = check_value(info, setting.value, setting.origin)
+        sections[info.section] = dataclasses.replace(sections[info.section], **{info.name: value})
+    return Config(**sections)
+
+
+def flatten(tree: Mapping[str, Any], prefix: str = "") -> Iterator[tuple[str, Any]]:
+    """``{"camera": {"rgb_noise": 5}}`` -> ``("camera.rgb_noise", 5)``; non-mapping leaves end a key."""
+    for name, value in tree.items():
+        key = f"{prefix}{name}"
+        if isinstance(value, Mapping):
+            yield from flatten(value, key + ".")
+        else:
+            yield key, value
+
+
+def get_value(config: Config, key: str) -> Any:
+    """The value of dotted ``key`` in ``config``."""
+    info = lookup(key, key)
+    return getattr(getattr(config, info.section), info.name)
+
+
+def to_dict(config: Config) -> dict[str, dict[str, Any]]:
+    """The tree as nested plain dicts (tuples become lists), for JSON."""
+    out: dict[str, dict[str, Any]] = {}
+    for section in dataclasses.fields(config):
+        values = dataclasses.asdict(getattr(config, section.name))
+        out[section.name] = {k: list(v) if isinstance(v, tuple) else v for k, v in values.items()}
+    return out

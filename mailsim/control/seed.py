@@ -1,0 +1,168 @@
+"""The seed report's controller, as a non-blocking state machine on simulated time.
+
+The seed's ROS node blocked inside its callbacks (``rospy.sleep``); here every wait is a state that
+ends when enough simulated time has passed, so one :meth:`SeedController.act` call is one control step.
+The sequence at an office is the seed's, timed by the ``controller.*`` config keys::
+
+    following --(any channel <= 210 and 13 s since the last office)--> crossing: drive on 3 s
+      --> measuring: stand still 3 s, measure, predict + update the belief, ask the planner
+      --> delivering (if the planner says so): turn inwards pi/12 rad/s for 6 s, pause, turn back
+      --> following again; the PID stays off until 9 s after the detection (+ the delivery time)
+
+Its three parts can be replaced on their own, by subclassing and overriding :meth:`make_follower`,
+:meth:`make_localizer` or :meth:`make_planner`, or by passing factories to the constructor.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from mailsim.camera import CameraReading
+from mailsim.control.base import Action, ControllerContext, Delivery
+from mailsim.control.follow import LineFollower, PIDFollower
+from mailsim.control.perception import is_office, nearest_colour
+from mailsim.localize import BayesLocalizer, Localizer, most_likely
+from mailsim.plan import LoopPlanner, Planner
+
+__all__ = ["SeedController"]
+
+_EPS = 1e-9  # durations are compared with this slack: 300 steps of 0.02 s are 6 s, not 5.999...
+
+# Phases of the state machine; the names are what the recorder sees.
+FOLLOWING, CROSSING, ROLLING, MEASURING, TURNING_IN, PAUSING, TURNING_BACK, DONE = range(8)
+_STATE_NAMES = ("following", "crossing", "crossing", "measuring", "delivering", "delivering", "delivering", "done")
+
+PartFactory = Callable[[ControllerContext], object]
+
+
+class SeedController:
+    """Line following, office detection, colour measurement, Bayes localization and delivery."""
+
+    def __init__(
+        self,
+        follower: Callable[[ControllerContext], LineFollower] | None = None,
+        localizer: Callable[[ControllerContext], Localizer] | None = None,
+        planner: Callable[[ControllerContext], Planner] | None = None,
+    ) -> None:
+        self._factories = (follower, localizer, planner)
+
+    # --- replaceable parts ---
+
+    def make_follower(self, ctx: ControllerContext) -> LineFollower:
+        """The line follower: the seed's PID by default."""
+        return PIDFollower(ctx.config.controller)
+
+    def make_localizer(self, ctx: ControllerContext) -> Localizer:
+        """The localizer: the seed's discrete Bayes filter by default."""
+        return BayesLocalizer(ctx.config.localizer, ctx.office_colours, len(ctx.colour_names))
+
+    def make_planner(self, ctx: ControllerContext) -> Planner:
+        """The planner: the seed's loop rule at ``controller.confidence`` by default."""
+        return LoopPlanner(ctx.config.controller.confidence)
+
+    # --- the Controller protocol ---
+
+    def reset(self, ctx: ControllerContext) -> None:
+        follower, localizer, planner = self._factories
+        self.ctx = ctx
+        self.cfg = ctx.config.controller
+        self.follower = follower(ctx) if follower else self.make_follower(ctx)
+        self.localizer = localizer(ctx) if localizer else self.make_localizer(ctx)
+        self.planner = planner(ctx) if planner else self.make_planner(ctx)
+        self.follower.reset()
+        self.localizer.reset()
+        self.pending = set(ctx.targets)
+        self.belief: np.ndarray | None = None
+        self.last_detection = -math.inf  # the seed's coolDown: detection is possible at once
+        self.phase = FOLLOWING
+        self.phase_start = 0.0
+        self.w = 0.0
+        self._state_name = ""
+        self._enter(FOLLOWING, 0.0)
+
+    def act(self, reading: CameraReading, t: float) -> Action:
+        cfg = self.cfg
+        phase = self.phase
+        if phase <= CROSSING:
+            return self._follow(reading, t)
+        elapsed = t - self.phase_start + _EPS
+        if phase == ROLLING:
+            if elapsed < cfg.roll_time:
+                return Action(cfg.speed, 0.0)
+            self._enter(MEASURING, t)
+            phase, elapsed = MEASURING, _EPS
+        if phase == MEASURING:
+            if elapsed < cfg.measure_time:
+                return Action(0.0, 0.0)
+            return self._measure(reading, t)
+        turn = self.ctx.inward * cfg.turn_rate
+        if phase == TURNING_IN:
+            if elapsed < cfg.turn_time:
+                return Action(0.0, turn)
+            self._enter(PAUSING, t)
+            phase, elapsed = PAUSING, _EPS
+        if phase == PAUSING:
+            if elapsed < cfg.deliver_pause:
+                return Action(0.0, 0.0)
+            self._enter(TURNING_BACK, t)
+            phase, elapsed = TURNING_BACK, _EPS
+        if phase == TURNING_BACK:
+            if elapsed < cfg.turn_time:
+                return Action(0.0, -turn)
+            if not self.pending:
+                self._enter(DONE, t)
+                return Action(0.0, 0.0, done=True)
+            self._enter(CROSSING, t)
+            return self._follow(reading, t)
+        return Action(0.0, 0.0, done=True)
+
+    # --- states ---
+
+    def _enter(self, phase: int, t: float) -> None:
+        self.phase, self.phase_start = phase, t
+        name = _STATE_NAMES[phase]
+        if name != self._state_name:
+            self._state_name = name
+            self.ctx.recorder.state(t, name)
+
+    def _follow(self, reading: CameraReading, t: float) -> Action:
+        """The seed's follow_the_line: PID on the line, straight through offices."""
+        cfg = self.cfg
+        steer = self.follower.update(reading.line_idx)
+        since = t - self.last_detection + _EPS
+        if is_office(reading.rgb, cfg.office_threshold):
+            self.w = 0.0
+            if since >= cfg.detect_interval:
+                self.last_detection = t
+                self.ctx.recorder.detected(t)
+                self._enter(ROLLING, t)
+                return Action(cfg.speed, 0.0)
+            phase = CROSSING
+        elif since >= cfg.straight_time:
+            self.w = steer
+            phase = FOLLOWING
+        else:  # just past an office: keep driving straight, as the seed's twist still says
+            phase = CROSSING
+        if phase != self.phase:
+            self._enter(phase, t)
+        return Action(cfg.speed, self.w)
+
+    def _measure(self, reading: CameraReading, t: float) -> Action:
+        """Classify the colour, update the belief and ask the planner whether to deliver here."""
+        ctx, cfg = self.ctx, self.cfg
+        colour = nearest_colour(reading.rgb, ctx.colour_codes)
+        self.belief = belief = self.localizer.step("forward", colour)
+        ctx.recorder.measured(t, ctx.colour_names[colour], reading.rgb, belief)
+        target = self.planner.decide(belief, self.pending)
+        if target is None:
+            self._enter(CROSSING, t)
+            return self._follow(reading, t)
+        self.pending.discard(target)
+        # The seed adds the manoeuvre to its cool-down, so the 9 s and 13 s windows start after it.
+        self.last_detection += 2 * cfg.turn_time + cfg.deliver_pause
+        self._enter(TURNING_IN, t)
+        office, confidence = most_likely(belief)
+        return Action(0.0, ctx.inward * cfg.turn_rate, Delivery(target, office, confidence))

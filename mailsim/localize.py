@@ -1,0 +1,91 @@
+"""The discrete Bayes filter over offices (seed report, ``statePredict`` / ``stateUpdate``).
+
+The belief is one probability per office, in map order. :func:`predict` moves it by the motion model,
+:func:`update` weighs it by the measurement model and normalises. Both are pure functions over numpy
+arrays; :class:`BayesLocalizer` keeps a belief between calls for a controller.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Literal, Protocol
+
+import numpy as np
+
+from mailsim.config import LocalizerConfig
+
+__all__ = ["MOVES", "BayesLocalizer", "Localizer", "Move", "likelihood", "most_likely", "predict", "update"]
+
+Move = Literal["forward", "stay", "back"]
+MOVES: dict[str, Move] = {"+": "forward", "=": "stay", "-": "back"}
+"""Prefixes of ``mailsim localize`` observations and the move each stands for."""
+
+
+def predict(belief: np.ndarray, probs: Sequence[float]) -> np.ndarray:
+    """The belief after a move whose outcome is (previous, same, next) with ``probs``.
+
+    Office ``i``'s mass goes to ``i-1``, ``i`` and ``i+1`` (cyclically) in those proportions.
+    """
+    p_prev, p_same, p_next = probs
+    return p_next * np.roll(belief, 1) + p_same * belief + p_prev * np.roll(belief, -1)
+
+
+def likelihood(office_colours: np.ndarray, colour: int, p_correct: float, n_colours: int) -> np.ndarray:
+    """P(measuring ``colour`` | at office i) for every office: ``p_correct`` if the office is that
+    colour, else the rest shared equally by the other ``n_colours - 1`` colours (0.88 / 0.04 in the seed)."""
+    wrong = (1.0 - p_correct) / (n_colours - 1)
+    weights: np.ndarray = np.where(office_colours == colour, p_correct, wrong)
+    return weights
+
+
+def update(belief: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """The normalised product of ``belief`` and ``weights``.
+
+    When the measurement rules out every office the filter has nothing left to believe, and starts
+    over from a uniform belief rather than dividing by zero.
+    """
+    post = belief * weights
+    total = post.sum()
+    if total <= 0.0:
+        return np.full(len(belief), 1.0 / len(belief))
+    return post / total
+
+
+def most_likely(belief: Sequence[float] | np.ndarray) -> tuple[int, float]:
+    """(office, probability) of the belief's maximum; ties go to the highest index, as in the seed."""
+    values = np.asarray(belief)
+    office = len(values) - 1 - int(np.argmax(values[::-1]))
+    return office, float(values[office])
+
+
+class Localizer(Protocol):
+    """Keeps a belief over offices from the moves made and the colours measured."""
+
+    def reset(self) -> None:
+        """Forget everything: start from the prior."""
+
+    def step(self, move: Move, colour: int) -> np.ndarray:
+        """Account for ``move`` and the measured ``colour`` (a palette index); return the belief."""
+        ...
+
+
+class BayesLocalizer:
+    """The seed's localizer: a belief over offices, predicted and updated at every office seen."""
+
+    def __init__(self, cfg: LocalizerConfig, office_colours: Sequence[int], n_colours: int) -> None:
+        self.cfg = cfg
+        self.office_colours = np.asarray(office_colours)
+        self.n_colours = n_colours
+        self.belief = np.full(len(office_colours), 1.0 / len(office_colours))
+
+    def reset(self) -> None:
+        """Back to the uniform belief: the robot could be anywhere."""
+        n = len(self.office_colours)
+        self.belief = np.full(n, 1.0 / n)
+
+    def step(self, move: Move, colour: int) -> np.ndarray:
+        """Predict by ``move``, then update by the measured ``colour`` (a palette index)."""
+        probs = getattr(self.cfg, move)
+        weights = likelihood(self.office_colours, colour, self.cfg.p_correct, self.n_colours)
+        self.belief = update(predict(self.belief, probs), weights)
+        return self.belief

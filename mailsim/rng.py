@@ -1,0 +1,92 @@
+"""Named random streams: one ``SeedSequence`` per episode, one child stream per noise source.
+
+Each source draws only from its own stream, and the streams are spawned by name in a fixed order, so
+switching one source off (or adding a new one at the end of :data:`STREAMS`) leaves every other
+source's draws unchanged. Nothing here touches numpy's global RNG.
+"""
+
+from __future__ import annotations
+
+import secrets
+
+import numpy as np
+
+__all__ = ["STREAMS", "Gaussian", "Uniform", "fresh_seed", "seed_sequence", "streams"]
+
+STREAMS = (
+    "start",
+    "motion_speed",
+    "motion_turn",
+    "camera_rgb",
+    "camera_line",
+    "camera_dropout",
+    "camera_gain",
+    "motion_bias",
+    "controller",
+)
+"""Stream names in spawn order. Append only: reordering would change every seeded result."""
+
+SeedLike = int | np.random.SeedSequence
+
+
+def seed_sequence(seed: SeedLike) -> np.random.SeedSequence:
+    """``seed`` as a SeedSequence (an int is its entropy)."""
+    if isinstance(seed, np.random.SeedSequence):
+        return seed
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer; got {seed!r}")
+    return np.random.SeedSequence(seed)
+
+
+def streams(seed: SeedLike) -> dict[str, np.random.Generator]:
+    """One Generator per name of :data:`STREAMS`, derived from ``seed`` without mutating it."""
+    ss = seed_sequence(seed)
+    return {
+        name: np.random.Generator(
+            np.random.PCG64(np.random.SeedSequence(ss.entropy, spawn_key=(*ss.spawn_key, i), pool_size=ss.pool_size))
+        )
+        for i, name in enumerate(STREAMS)
+    }
+
+
+def fresh_seed() -> int:
+    """A new seed from the OS, small enough to read and type back (32 bits)."""
+    return secrets.randbits(32)
+
+
+class Gaussian:
+    """Standard normal draws from ``rng``, fetched in blocks so one draw costs a list index."""
+
+    __slots__ = ("_block", "_buf", "_i", "_rng")
+
+    def __init__(self, rng: np.random.Generator, block: int = 1024) -> None:
+        self._rng, self._block = rng, block
+        self._buf: list[float] = []
+        self._i = 0
+
+    def __call__(self) -> float:
+        if self._i == len(self._buf):
+            self._buf = self._rng.standard_normal(self._block).tolist()
+            self._i = 0
+        value = self._buf[self._i]
+        self._i += 1
+        return value
+
+
+class Uniform:
+    """Uniform [0, 1) draws from ``rng``, fetched in blocks."""
+
+    __slots__ = ("_block", "_buf", "_i", "_rng")
+
+    def __init__(self, rng: np.random.Generator, block: int = 1024) -> None:
+        self._rng, self._block = rng, block
+        self._buf: list[float] = []
+        self._i = 0
+
+    def __call__(self) -> float:
+        if self._i == len(self._buf):
+            self._buf = self._rng.random(self._block).tolist()
+            self._i = 0
+        value = self._buf[self._i]
+        self._i += 1
+        return value

@@ -1,0 +1,131 @@
+"""The TurtleBot3 Waffle Pi as a pymunk body driven like a unicycle.
+
+The body is kinematic: each step it is given the velocity that carries it along the exact unicycle arc
+for the commanded (v, w) over one step, so the discretisation adds no error however long the step.
+Commands are clipped to the robot's speed (and optional acceleration) limits and may be perturbed by
+actuation noise before they reach the wheels.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import NamedTuple, Protocol
+
+import pymunk
+
+from mailsim.config import MotionConfig, RobotConfig
+
+__all__ = ["AXLE_TO_CENTRE", "FOOTPRINT", "Command", "Pose", "Robot", "Velocity", "unicycle_step"]
+
+FOOTPRINT = (0.281, 0.306)
+"""Waffle Pi length and width, metres (ROBOTIS e-Manual: 281 x 306 x 141 mm)."""
+
+AXLE_TO_CENTRE = -0.064
+"""The footprint's centre lies this far ahead of the wheel axle, metres (turtlebot3 URDF: -0.064)."""
+
+
+class Pose(NamedTuple):
+    """Where the wheel axle's midpoint is, and which way the robot faces."""
+
+    x: float
+    """metres"""
+    y: float
+    """metres"""
+    theta: float
+    """heading, radians, CCW from +x"""
+
+
+class Velocity(Protocol):
+    """Anything with ``v`` and ``w``: a :class:`Command`, or a controller's action."""
+
+    @property
+    def v(self) -> float: ...
+
+    @property
+    def w(self) -> float: ...
+
+
+class Command(NamedTuple):
+    """A velocity command, as on the seed's ``cmd_vel`` topic."""
+
+    v: float
+    """linear speed, m/s, positive forward"""
+    w: float
+    """angular speed, rad/s, positive turns left"""
+
+
+def unicycle_step(pose: Pose, v: float, w: float, dt: float) -> Pose:
+    """The exact pose after driving (v, w) for ``dt`` seconds from ``pose``.
+
+    >>> unicycle_step(Pose(0.0, 0.0, 0.0), 1.0, 0.0, 2.0)
+    Pose(x=2.0, y=0.0, theta=0.0)
+    """
+    x, y, th = pose
+    if abs(w) < 1e-12:
+        return Pose(x + v * dt * math.cos(th), y + v * dt * math.sin(th), th)
+    th1 = th + w * dt
+    r = v / w
+    return Pose(x + r * (math.sin(th1) - math.sin(th)), y - r * (math.cos(th1) - math.cos(th)), th1)
+
+
+class Robot:
+    """A pymunk kinematic body with the Waffle Pi's footprint, limits and actuation noise."""
+
+    def __init__(self, limits: RobotConfig, motion: MotionConfig) -> None:
+        self.limits, self.motion = limits, motion
+        self.space = pymunk.Space()
+        self.body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        length, width = FOOTPRINT
+        box = pymunk.Poly(
+            self.body,
+            [(AXLE_TO_CENTRE + dx * length / 2, dy * width / 2) for dx, dy in ((1, 1), (-1, 1), (-1, -1), (1, -1))],
+        )
+        self.space.add(self.body, box)
+        self.v = self.w = 0.0
+
+    def reset(self, pose: Pose) -> None:
+        """Place the robot at ``pose``, at rest."""
+        self.body.position = (pose.x, pose.y)
+        self.body.angle = pose.theta
+        self.body.velocity = (0.0, 0.0)
+        self.body.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(self.body)
+        self.v = self.w = 0.0
+
+    @property
+    def pose(self) -> Pose:
+        x, y = self.body.position
+        return Pose(x, y, self.body.angle)
+
+    def limit(self, command: Velocity, dt: float) -> tuple[float, float]:
+        """``command`` clipped to the speed limits and, where set, the acceleration limits."""
+        lim = self.limits
+        v = min(max(command.v, -lim.max_speed), lim.max_speed)
+        w = min(max(command.w, -lim.max_turn), lim.max_turn)
+        if lim.max_accel is not None:
+            dv = lim.max_accel * dt
+            v = min(max(v, self.v - dv), self.v + dv)
+        if lim.max_turn_accel is not None:
+            dw = lim.max_turn_accel * dt
+            w = min(max(w, self.w - dw), self.w + dw)
+        return v, w
+
+    def step(
+        self, command: Velocity, dt: float, speed_noise: Callable[[], float], turn_noise: Callable[[], float]
+    ) -> None:
+        """Drive ``command`` for ``dt`` seconds; the callables draw standard normals for the noise."""
+        v, w = self.limit(command, dt)
+        self.v, self.w = v, w
+        if self.motion.speed_noise and v:
+            v *= 1.0 + self.motion.speed_noise * speed_noise()
+        if self.motion.turn_noise and w:
+            w *= 1.0 + self.motion.turn_noise * turn_noise()
+        body = self.body
+        th = body.angle
+        half = 0.5 * w * dt
+        # Velocity along the chord of the arc, so pymunk's position update lands exactly on the arc.
+        chord = v * (math.sin(half) / half if abs(half) > 1e-9 else 1.0)
+        body.velocity = (chord * math.cos(th + half), chord * math.sin(th + half))
+        body.angular_velocity = w
+        self.space.step(dt)

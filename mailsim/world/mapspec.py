@@ -1,0 +1,355 @@
+"""The map format: a YAML file describing the floor, the line loop and the offices along it.
+
+A map is validated completely when it is loaded; every error names the file, the line, the key path,
+the value and what was expected. See ``maps/galbraith.yaml`` for a commented example and
+``docs/maps.md`` for the reference.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from mailsim.config import Config, Setting, apply_settings, flatten
+from mailsim.errors import did_you_mean
+from mailsim.world.geometry import Loop, build_loop
+from mailsim.world.source import Document, KeyPath, format_path, load_yaml
+
+__all__ = ["RGB", "MapSpec", "Office", "load_map", "map_from_document"]
+
+RGB = tuple[int, int, int]
+
+_TOP_KEYS = (
+    "name",
+    "description",
+    "resolution",
+    "floor",
+    "palette",
+    "line",
+    "office_size",
+    "doors",
+    "offices",
+    "defaults",
+)
+_REQUIRED_TOP = ("palette", "line", "offices")
+_LINE_KEYS = ("colour", "width", "corner_radius", "path")
+_OFFICE_KEYS = ("colour", "at", "length", "width")
+_SIZE_KEYS = ("length", "width")
+_NAME = re.compile(r"^[a-z][a-z0-9_-]*$")
+
+
+@dataclass(frozen=True)
+class Office:
+    """One office patch across the line, in travel order; ``s`` is the arc length of its centre."""
+
+    id: int
+    colour: str
+    s: float
+    length: float
+    width: float
+
+    @property
+    def span(self) -> tuple[float, float]:
+        """Arc lengths of its entry and exit edges (the exit may exceed the loop's length)."""
+        return self.s - self.length / 2, self.s + self.length / 2
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    """A validated map."""
+
+    name: str
+    description: str
+    source: str
+    resolution: float
+    floor: RGB
+    palette: Mapping[str, RGB]
+    line_colour: RGB
+    line_width: float
+    corner_radius: float
+    path: tuple[tuple[float, float], ...]
+    doors: str
+    offices: tuple[Office, ...]
+    defaults: tuple[Setting, ...]
+    loop: Loop
+
+    @property
+    def colour_names(self) -> tuple[str, ...]:
+        """Palette names in palette order; a colour's index is its class in the localizer."""
+        return tuple(self.palette)
+
+    @property
+    def office_colours(self) -> tuple[int, ...]:
+        """Palette index of each office's colour, in office order (the seed's ``color_maps``)."""
+        names = self.colour_names
+        return tuple(names.index(o.colour) for o in self.offices)
+
+    @property
+    def inward(self) -> float:
+        """+1 when the doors are to the robot's left as it travels, -1 when to its right."""
+        return 1.0 if (self.doors == "inside") == self.loop.ccw else -1.0
+
+    def office_at(self, s: float, lateral: float) -> int | None:
+        """The id of the office whose patch holds the point at arc length ``s``, offset ``lateral``."""
+        for office in self.offices:
+            a, b = office.span
+            if abs(lateral) <= office.width / 2 and (a <= s <= b or a <= s + self.loop.length <= b):
+                return office.id
+        return None
+
+    def position_s(self, at: float) -> float:
+        """Arc length of position ``at`` in office units: office k's centre is ``k``; wraps."""
+        n = len(self.offices)
+        k = math.floor(at) % n
+        frac = at - math.floor(at)
+        s0 = self.offices[k].s
+        s1 = self.offices[(k + 1) % n].s
+        if s1 <= s0:
+            s1 += self.loop.length
+        return (s0 + frac * (s1 - s0)) % self.loop.length
+
+
+def load_map(path: str | Path) -> MapSpec:
+    """Read and validate the map at ``path``."""
+    return map_from_document(load_yaml(path))
+
+
+def map_from_document(doc: Document) -> MapSpec:
+    """Validate a parsed YAML document as a map."""
+    return _Validator(doc).run()
+
+
+class _Validator:
+    def __init__(self, doc: Document) -> None:
+        self.doc = doc
+
+    def fail(self, path: KeyPath, message: str) -> Exception:
+        return self.doc.error(path, message)
+
+    # --- generic checks ---
+
+    def mapping(
+        self, value: Any, path: KeyPath, allowed: tuple[str, ...], required: tuple[str, ...] = ()
+    ) -> dict[str, Any]:
+        if not isinstance(value, dict):
+            raise self.fail(path, f"expected a mapping with keys {', '.join(allowed)}; got {_show(value)}")
+        for key in value:
+            if key not in allowed:
+                hint = did_you_mean(key, allowed) or f" Expected one of: {', '.join(allowed)}."
+                raise self.fail((*path, key), f"unknown key {key!r}.{hint}")
+        for key in required:
+            if key not in value:
+                raise self.fail(path, f"missing key {key!r}")
+        return value
+
+    def number(
+        self, value: Any, path: KeyPath, *, positive: bool = False, nonneg: bool = False, hi: float | None = None
+    ) -> float:
+        expect = (
+            "a number"
+            + (" > 0" if positive else " >= 0" if nonneg else "")
+            + (f" and <= {hi:g}" if hi is not None else "")
+        )
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+            raise self.fail(path, f"expected {expect}; got {_show(value)}")
+        if (positive and value <= 0) or (nonneg and value < 0) or (hi is not None and value > hi):
+            raise self.fail(path, f"expected {expect}; got {value!r}")
+        return float(value)
+
+    def rgb(self, value: Any, path: KeyPath) -> RGB:
+        ok = (
+            isinstance(value, list)
+            and len(value) == 3
+            and all(isinstance(c, int) and not isinstance(c, bool) and 0 <= c <= 255 for c in value)
+        )
+        if not ok:
+            raise self.fail(path, f"expected an RGB triple of integers 0-255, e.g. [255, 174, 0]; got {_show(value)}")
+        return (value[0], value[1], value[2])
+
+    def point(self, value: Any, path: KeyPath) -> tuple[float, float]:
+        ok = (
+            isinstance(value, list)
+            and len(value) == 2
+            and all(isinstance(c, int | float) and not isinstance(c, bool) and math.isfinite(c) for c in value)
+        )
+        if not ok:
+            raise self.fail(path, f"expected a point [x, y] in metres; got {_show(value)}")
+        return (float(value[0]), float(value[1]))
+
+    def text(self, value: Any, path: KeyPath) -> str:
+        if not isinstance(value, str):
+            raise self.fail(path, f"expected a string; got {_show(value)}")
+        return value
+
+    # --- the map ---
+
+    def run(self) -> MapSpec:
+        top = self.mapping(self.doc.data, (), _TOP_KEYS, _REQUIRED_TOP)
+        name = self.text(top.get("name", Path(self.doc.name).stem), ("name",))
+        description = self.text(top.get("description", ""), ("description",))
+        resolution = self.number(top.get("resolution", 0.005), ("resolution",), positive=True, hi=0.05)
+        floor = self.rgb(top.get("floor", [255, 255, 255]), ("floor",))
+        palette = self.palette(top["palette"])
+        line = self.mapping(top["line"], ("line",), _LINE_KEYS, ("width", "path"))
+        line_colour = self.rgb(line.get("colour", [0, 0, 0]), ("line", "colour"))
+        width = self.number(line["width"], ("line", "width"), positive=True)
+        radius = self.number(line.get("corner_radius", 0.0), ("line", "corner_radius"), nonneg=True)
+        vertices = self.path(line["path"])
+        try:
+            loop = build_loop(vertices, radius)
+        except ValueError as exc:
+            raise self.fail(
+                ("line", "corner_radius") if "corner_radius" in str(exc) else ("line", "path"), str(exc)
+            ) from None
+        size = self.mapping(top.get("office_size", {}), ("office_size",), _SIZE_KEYS)
+        default_length = self.number(size.get("length", 0.5), ("office_size", "length"), positive=True)
+        default_width = self.number(size.get("width", 0.4), ("office_size", "width"), positive=True)
+        doors = top.get("doors", "inside")
+        if doors not in ("inside", "outside"):
+            raise self.fail(("doors",), f"expected 'inside' or 'outside'; got {_show(doors)}")
+        offices = self.offices(top["offices"], palette, loop, width, default_length, default_width)
+        defaults = self.defaults(top.get("defaults", {}))
+        return MapSpec(
+            name=name,
+            description=description,
+            source=self.doc.name,
+            resolution=resolution,
+            floor=floor,
+            palette=palette,
+            line_colour=line_colour,
+            line_width=width,
+            corner_radius=radius,
+            path=tuple(vertices),
+            doors=doors,
+            offices=offices,
+            defaults=defaults,
+            loop=loop,
+        )
+
+    def palette(self, value: Any) -> dict[str, RGB]:
+        path: KeyPath = ("palette",)
+        if not isinstance(value, dict) or len(value) < 2:
+            raise self.fail(path, f"expected a mapping of at least two colour names to RGB triples; got {_show(value)}")
+        out: dict[str, RGB] = {}
+        for name, rgb in value.items():
+            if not _NAME.match(name):
+                raise self.fail((*path, name), f"colour name {name!r} must be lower-case letters, digits, '_' or '-'")
+            out[name] = self.rgb(rgb, (*path, name))
+        seen: dict[RGB, str] = {}
+        for name, rgb in out.items():
+            if rgb in seen:
+                raise self.fail((*path, name), f"same RGB as {seen[rgb]!r}; colours must be distinguishable")
+            seen[rgb] = name
+        return out
+
+    def path(self, value: Any) -> list[tuple[float, float]]:
+        path: KeyPath = ("line", "path")
+        if not isinstance(value, list) or len(value) < 4:
+            raise self.fail(
+                path,
+                f"expected a closed list of at least 4 points [x, y] (the first repeated last); got {_show(value)}",
+            )
+        points = [self.point(p, (*path, i)) for i, p in enumerate(value)]
+        if math.dist(points[0], points[-1]) > 1e-9:
+            raise self.fail(
+                (*path, len(points) - 1),
+                f"the path is open: it ends at {value[-1]} but starts at {value[0]}; "
+                "expected a closed loop (repeat the first point at the end)",
+            )
+        points = points[:-1]
+        for i in range(len(points)):
+            if math.dist(points[i], points[(i + 1) % len(points)]) < 1e-9:
+                raise self.fail((*path, i + 1), f"repeats the point before it {list(points[i])}")
+        if len(points) < 3:
+            raise self.fail(path, "expected at least 3 distinct corners")
+        crossing = _self_crossing(points)
+        if crossing is not None:
+            i, j = crossing
+            raise self.fail(
+                (*path, j), f"the edge from point {j} crosses the edge from point {i}; the loop must not cross itself"
+            )
+        return points
+
+    def offices(
+        self, value: Any, palette: Mapping[str, RGB], loop: Loop, line_width: float, length: float, width: float
+    ) -> tuple[Office, ...]:
+        path: KeyPath = ("offices",)
+        if not isinstance(value, list) or not value:
+            raise self.fail(path, f"expected a list of offices in travel order; got {_show(value)}")
+        offices: list[Office] = []
+        for i, item in enumerate(value):
+            ipath: KeyPath = (*path, i)
+            entry = self.mapping(item, ipath, _OFFICE_KEYS, ("colour", "at"))
+            colour = entry["colour"]
+            if colour not in palette:
+                hint = did_you_mean(str(colour), palette) or f" Palette colours: {', '.join(palette)}."
+                raise self.fail((*ipath, "colour"), f"unknown colour {colour!r}.{hint}")
+            x, y = self.point(entry["at"], (*ipath, "at"))
+            s, _, dist = loop.project(x, y)
+            if dist > line_width:
+                raise self.fail(
+                    (*ipath, "at"), f"[{x:g}, {y:g}] is {dist:.3g} m from the line; expected a point on the line"
+                )
+            office_length = self.number(entry.get("length", length), (*ipath, "length"), positive=True)
+            office_width = self.number(entry.get("width", width), (*ipath, "width"), positive=True)
+            offices.append(Office(i, colour, s, office_length, office_width))
+        self.check_order(offices, loop)
+        return tuple(offices)
+
+    def check_order(self, offices: list[Office], loop: Loop) -> None:
+        """Offices must follow each other along the travel direction without overlapping."""
+        n = len(offices)
+        travelled = 0.0
+        for i in range(n):
+            a, b = offices[i], offices[(i + 1) % n]
+            gap = (b.s - a.s) % loop.length if n > 1 else loop.length
+            travelled += gap
+            clear = gap - a.length / 2 - b.length / 2
+            if clear <= 0 and n > 1:
+                raise self.fail(("offices", b.id), f"overlaps office {a.id}; offices must not touch along the line")
+        if n > 1 and abs(travelled - loop.length) > 1e-6:
+            raise self.fail(("offices",), "offices are not listed in travel order (the order of line.path)")
+
+    def defaults(self, value: Any) -> tuple[Setting, ...]:
+        path: KeyPath = ("defaults",)
+        if not isinstance(value, dict):
+            raise self.fail(path, f"expected a mapping of config sections; got {_show(value)}")
+        settings = []
+        for key, raw in flatten(value):
+            key_path: KeyPath = (*path, *key.split("."))
+            settings.append(Setting(key, raw, self.doc.where(key_path), format_path(key_path)))
+        apply_settings(Config(), settings)  # every key and value is checked now, with its line
+        return tuple(settings)
+
+
+def _show(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _self_crossing(points: list[tuple[float, float]]) -> tuple[int, int] | None:
+    """Indices (i, j) of two non-adjacent edges that intersect, or None."""
+    n = len(points)
+    edges = [(points[i], points[(i + 1) % n]) for i in range(n)]
+    for i in range(n):
+        for j in range(i + 1, n):
+            if j == i + 1 or (i == 0 and j == n - 1):
+                continue
+            if _segments_cross(*edges[i], *edges[j]):
+                return i, j
+    return None
+
+
+def _segments_cross(
+    p1: tuple[float, float], p2: tuple[float, float], q1: tuple[float, float], q2: tuple[float, float]
+) -> bool:
+    def orient(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> float:
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+    d1, d2 = orient(q1, q2, p1), orient(q1, q2, p2)
+    d3, d4 = orient(p1, p2, q1), orient(p1, p2, q2)
+    return (d1 * d2 < 0) and (d3 * d4 < 0)
