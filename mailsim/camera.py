@@ -62,7 +62,7 @@ class Camera:
         self._z = np.empty_like(self._grid)
         n = ROWS * COLS
         self._weights = np.stack([np.full(n, 1.0 / n), col.ravel() / n]).astype(np.float32)
-        self._table = floor.table()
+        self._table = floor.table
         self._width_px = floor.shape[1]
         self._inv_res = 1.0 / res
         self._n = n

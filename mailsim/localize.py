@@ -44,8 +44,8 @@ def update(belief: np.ndarray, weights: np.ndarray) -> np.ndarray:
     When the measurement rules out every office the filter has nothing left to believe, and starts
     over from a uniform belief rather than dividing by zero.
     """
-    post = belief * weights
-    total = post.sum()
+    post: np.ndarray = belief * weights
+    total = float(post.sum())
     if total <= 0.0:
         return np.full(len(belief), 1.0 / len(belief))
     return post / total

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from PIL import Image, ImageDraw
@@ -61,8 +62,12 @@ class Floor:
         """World (x, y) of pixel coordinates (col, row)."""
         return self.x0 + col * self.resolution, self.y1 - row * self.resolution
 
+    @cached_property
     def table(self) -> np.ndarray:
-        """(H*W, 4) float32 rows ``[r, g, b, line]``: one gather reads everything the camera needs."""
+        """(H*W, 4) float32 rows ``[r, g, b, line]``: one gather reads everything the camera needs.
+
+        Built on first use and kept, so every episode on this floor shares it.
+        """
         h, w = self.shape
         out = np.empty((h * w, 4), dtype=np.float32)
         out[:, :3] = self.rgb.reshape(-1, 3)

@@ -1,0 +1,5 @@
+import sys
+
+from mailsim.cli import main
+
+sys.exit(main())

@@ -1,0 +1,120 @@
+"""The ``mailsim`` command line: thin Typer commands over the library.
+
+:func:`main` is the console script. It turns mailsim's own errors and click's usage errors into one
+line on stderr and exit status 2; anything else is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from typing import Annotated
+
+import typer
+
+from mailsim import __version__
+from mailsim.cli import config_cmd, localize, maps, run
+from mailsim.errors import MailsimError
+
+__all__ = ["app", "main"]
+
+app = typer.Typer(
+    name="mailsim",
+    help="The ROB301 mail-delivery robot, simulated: line following, Bayes localization, delivery.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        print(f"mailsim {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
+    """mailsim: the seed report's mail robot without ROS."""
+
+
+for module in (run, localize, maps, config_cmd):
+    module.register(app)
+
+
+def _cli_errors() -> tuple[type[Exception], ...]:
+    """Typer's usage-error base: its own since Typer vendored click, click's before."""
+    errors: list[type[Exception]] = []
+    if hasattr(typer, "TyperException"):
+        errors.append(typer.TyperException)
+    try:
+        import click
+    except ImportError:
+        pass
+    else:
+        errors.append(click.ClickException)
+    return tuple(errors)
+
+
+_CLI_ERRORS = _cli_errors()
+
+MULTI_VALUE_OPTIONS = frozenset({"--deliver"})
+"""Options that take several values after one flag (``--deliver 7 9 0``), which click cannot parse."""
+
+
+def expand_multi(args: Sequence[str]) -> list[str]:
+    """``--deliver 7 9 0`` -> ``--deliver 7 --deliver 9 --deliver 0``, up to the next option or ``--``."""
+    out: list[str] = []
+    i = 0
+    while i < len(args):
+        arg = args[i]
+        out.append(arg)
+        i += 1
+        if arg == "--":
+            out.extend(args[i:])
+            break
+        if arg in MULTI_VALUE_OPTIONS:
+            first = True
+            while i < len(args) and not args[i].startswith("-"):
+                if not first:
+                    out.append(arg)
+                out.append(args[i])
+                first = False
+                i += 1
+    return out
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
+    args = expand_multi(sys.argv[1:] if argv is None else argv)
+    command = typer.main.get_command(app)
+    try:
+        status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
+    except MailsimError as exc:
+        print(f"mailsim: error: {exc}", file=sys.stderr)
+        return 2
+    except typer.Abort:
+        print("mailsim: interrupted", file=sys.stderr)
+        return 130
+    except _CLI_ERRORS as exc:  # usage errors: a missing option, a bad value, an unknown command
+        ctx = getattr(exc, "ctx", None)
+        where = ctx.command_path if ctx is not None else "mailsim"
+        hint = f" See '{where} --help'." if ctx is not None else ""
+        message = (exc.format_message() if hasattr(exc, "format_message") else str(exc)).strip()
+        if message:  # (an empty one follows the help text shown for a bare group command)
+            end = "" if message.endswith((".", "?", "!")) else "."
+            print(f"{where}: error: {message}{end}{hint}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("mailsim: interrupted", file=sys.stderr)
+        return 130
+    return status if isinstance(status, int) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

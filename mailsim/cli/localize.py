@@ -1,0 +1,73 @@
+"""``mailsim localize``: the Bayes filter alone, on a sequence of observed colours."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from mailsim.cli.common import JsonOption, MapOption, SetOption, print_json
+from mailsim.config import Config, apply_settings, parse_setting
+from mailsim.errors import UsageError, did_you_mean
+from mailsim.localize import MOVES, BayesLocalizer, Move, most_likely
+from mailsim.world.mapspec import MapSpec, load_map
+
+
+def parse_observation(text: str, spec: MapSpec) -> tuple[Move, int]:
+    """``"orange"`` / ``"+orange"`` (moved forward), ``"=orange"`` (stayed), ``"-orange"`` (moved back)."""
+    move: Move = "forward"
+    name = text
+    if text[:1] in MOVES:
+        move, name = MOVES[text[0]], text[1:]
+    names = spec.colour_names
+    if name not in names:
+        hint = did_you_mean(name, names) or f" Colours of {spec.name}: {', '.join(names)}."
+        raise UsageError(f"observation {text!r}: unknown colour {name!r} in {spec.source}.{hint}")
+    return move, names.index(name)
+
+
+def localize(
+    map_path: MapOption,
+    observations: Annotated[
+        list[str],
+        typer.Argument(
+            metavar="OBS...",
+            help="Observed colours in order, each optionally prefixed + (moved forward, the default), "
+            "= (stayed) or - (moved back); put -- before the first if it starts with -.",
+            show_default=False,
+        ),
+    ],
+    json_out: JsonOption = False,
+    sets: SetOption = None,
+) -> int:
+    """Run the discrete Bayes filter on OBS and print the belief after each observation."""
+    spec = load_map(map_path)
+    config = apply_settings(apply_settings(Config(), spec.defaults), [parse_setting(s) for s in sets or ()])
+    parsed = [parse_observation(text, spec) for text in observations]
+    localizer = BayesLocalizer(config.localizer, spec.office_colours, len(spec.colour_names))
+    steps = []
+    for text, (move, colour) in zip(observations, parsed, strict=True):
+        belief = localizer.step(move, colour)
+        office, confidence = most_likely(belief)
+        steps.append(
+            {
+                "obs": text.lstrip("+=-"),
+                "move": move,
+                "belief": [float(p) for p in belief],
+                "office": office,
+                "confidence": confidence,
+            }
+        )
+    if json_out:
+        print_json({"map": spec.name, "offices": len(spec.offices), "steps": steps})
+        return 0
+    n = len(spec.offices)
+    print(f"{'step':>4}  {'obs':<8} {'move':<8} {'office':>6}  {'p':>8}   belief over offices 0-{n - 1}")
+    for i, step in enumerate(steps, 1):
+        belief = " ".join(f"{p:4.2f}" for p in step["belief"])
+        print(f"{i:>4}  {step['obs']:<8} {step['move']:<8} {step['office']:>6}  {step['confidence']:8.6f}   {belief}")
+    return 0
+
+
+def register(app: typer.Typer) -> None:
+    app.command("localize")(localize)

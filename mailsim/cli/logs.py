@@ -1,0 +1,59 @@
+"""Log lines in the spirit of the seed's ``rospy.loginfo`` output, and the run summary."""
+
+from __future__ import annotations
+
+from mailsim.episode import EpisodeResult, Event
+
+
+def event_line(event: Event) -> str | None:
+    """The log line for ``event``, or None for events not worth a line."""
+    d = event.data
+    stamp = f"[{event.t:8.2f} s]"
+    if event.kind == "detected":
+        return f"{stamp} colour detected, stopping line following"
+    if event.kind == "measured":
+        r, g, b = d["rgb"]
+        return (
+            f"{stamp} measured {d['colour']:<7} ({r:5.1f}, {g:5.1f}, {b:5.1f})"
+            f"  most likely office {d['office']}, p = {d['confidence']:.3f}"
+        )
+    if event.kind == "delivered":
+        return f"{stamp} delivering mail for office {d['target']} (believed {d['believed']}, p = {d['confidence']:.3f})"
+    if event.kind == "end":
+        return f"{stamp} episode ended: {d['outcome']}"
+    return None
+
+
+def summary_lines(result: EpisodeResult) -> list[str]:
+    """A plain-text summary: one row per target, then the verdict."""
+    rows = [f"{'target':>6}  {'delivered at':>12}  {'believed':>8}  {'p':>5}  {'t (s)':>7}  result"]
+    by_target = {t: [d for d in result.deliveries if d.target == t] for t in result.targets}
+    for target in result.targets:
+        made = by_target[target]
+        if not made:
+            rows.append(f"{target:>6}  {'-':>12}  {'-':>8}  {'-':>5}  {'-':>7}  missed")
+        for d in made:
+            office = "none" if d.office is None else str(d.office)
+            verdict = "right office" if d.correct else "WRONG office"
+            rows.append(f"{target:>6}  {office:>12}  {d.believed:>8}  {d.confidence:5.3f}  {d.t:7.2f}  {verdict}")
+    for d in result.deliveries:
+        if d.target not in result.targets:
+            rows.append(
+                f"{d.target:>6}  {d.office!s:>12}  {d.believed:>8}  {d.confidence:5.3f}  {d.t:7.2f}  not a target"
+            )
+    rtf = result.sim_time_s / result.wall_time_s if result.wall_time_s > 0 else float("inf")
+    measured = result.measurements
+    right = sum(bool(e.data["correct"]) for e in measured)
+    verdict = {
+        "success": f"success: all {len(result.targets)} delivered at the right offices",
+        "wrong_delivery": "FAILED: mail delivered at the wrong office",
+        "missed": "FAILED: the controller finished with mail left",
+        "timeout": f"FAILED: time ran out (sim.max_time = {result.config.sim.max_time:g} s) with mail left",
+        "left_map": "FAILED: the robot drove off the map",
+    }[result.outcome]
+    rows.append("")
+    rows.append(
+        f"{verdict}; {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.2f} s ({rtf:,.0f}x real time), "
+        f"{result.steps} steps, {right}/{len(measured)} colours measured right"
+    )
+    return rows

@@ -1,0 +1,83 @@
+"""``mailsim run``: one episode of the mail-delivery robot, logged and scored."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+import yaml
+
+from mailsim.cli.common import JsonOption, MapOption, SetOption, err, layered_config, print_json
+from mailsim.cli.logs import event_line, summary_lines
+from mailsim.config import Setting
+from mailsim.control.registry import load_controller
+from mailsim.episode import check_targets, run_episode
+from mailsim.rng import fresh_seed
+from mailsim.sim import World
+
+
+def run(
+    map_path: MapOption,
+    deliver: Annotated[
+        list[int],
+        typer.Option(
+            "--deliver", metavar="ID...", help="Office ids to deliver to, e.g. --deliver 7 9 0.", show_default=False
+        ),
+    ],
+    seed: Annotated[
+        int | None, typer.Option("--seed", min=0, help="Seed of the episode's noise; drawn and printed when not given.")
+    ] = None,
+    start: Annotated[
+        str | None,
+        typer.Option(
+            "--start",
+            metavar="SPEC",
+            help="Start position in office units (3.5 = midway between office 3 and 4) or 'random'.",
+        ),
+    ] = None,
+    sets: SetOption = None,
+    json_out: JsonOption = False,
+    max_time: Annotated[
+        float | None, typer.Option("--max-time", metavar="S", help="Give up after this many simulated seconds.")
+    ] = None,
+    controller: Annotated[
+        str, typer.Option("--controller", metavar="NAME|module:Class", help="Controller to run.")
+    ] = "seed",
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No log lines on stderr.")] = False,
+) -> int:
+    """Run one episode: follow the line, localize, deliver; exit 0 if every delivery was right, else 1."""
+    factory = load_controller(controller)
+    world = World.load(map_path)
+    targets = check_targets(world, deliver)
+    extra = []
+    if start is not None:
+        extra.append(Setting("start.at", _yaml_scalar(start), "--start", "start.at"))
+    if max_time is not None:
+        extra.append(Setting("sim.max_time", max_time, "--max-time", "sim.max_time"))
+    config = layered_config(world, sets, extra)
+    if seed is None:
+        seed = fresh_seed()
+        err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")
+    result = run_episode(world, config, targets, seed, factory(), controller_name=controller)
+    if not quiet:
+        err(f"mailsim: {map_path} deliver {' '.join(map(str, targets))} from {result.start_at:g}, seed {seed}")
+        for event in result.events:
+            line = event_line(event)
+            if line:
+                err(line)
+    if json_out:
+        print_json(result.to_json())
+    else:
+        print("\n".join(summary_lines(result)))
+    return 0 if result.success else 1
+
+
+def _yaml_scalar(text: str) -> object:
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+
+
+def register(app: typer.Typer) -> None:
+    app.command("run")(run)
