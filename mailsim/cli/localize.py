@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -45,13 +45,13 @@ def localize(
     config = apply_settings(apply_settings(Config(), spec.defaults), [parse_setting(s) for s in sets or ()])
     parsed = [parse_observation(text, spec) for text in observations]
     localizer = BayesLocalizer(config.localizer, spec.office_colours, len(spec.colour_names))
-    steps = []
-    for text, (move, colour) in zip(observations, parsed, strict=True):
+    steps: list[dict[str, Any]] = []
+    for move, colour in parsed:
         belief = localizer.step(move, colour)
         office, confidence = most_likely(belief)
         steps.append(
             {
-                "obs": text.lstrip("+=-"),
+                "obs": spec.colour_names[colour],
                 "move": move,
                 "belief": [float(p) for p in belief],
                 "office": office,
@@ -64,8 +64,8 @@ def localize(
     n = len(spec.offices)
     print(f"{'step':>4}  {'obs':<8} {'move':<8} {'office':>6}  {'p':>8}   belief over offices 0-{n - 1}")
     for i, step in enumerate(steps, 1):
-        belief = " ".join(f"{p:4.2f}" for p in step["belief"])
-        print(f"{i:>4}  {step['obs']:<8} {step['move']:<8} {step['office']:>6}  {step['confidence']:8.6f}   {belief}")
+        bars = " ".join(f"{p:4.2f}" for p in step["belief"])
+        print(f"{i:>4}  {step['obs']:<8} {step['move']:<8} {step['office']:>6}  {step['confidence']:8.6f}   {bars}")
     return 0
 
 

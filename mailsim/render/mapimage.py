@@ -32,8 +32,8 @@ def draw_map(world: World, *, scale: float = 1.0, start_at: float | None = None)
     spec, floor = world.spec, world.floor
     image = Image.fromarray(floor.rgb, "RGB")
     if scale != 1.0:
-        h, w = floor.shape
-        image = image.resize((round(w * scale), round(h * scale)), Image.Resampling.LANCZOS)
+        rows, cols = floor.shape
+        image = image.resize((round(cols * scale), round(rows * scale)), Image.Resampling.LANCZOS)
     draw = ImageDraw.Draw(image)
     px_per_m = scale / floor.resolution
     label = font(max(12, round(0.12 * px_per_m)))
