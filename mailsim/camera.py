@@ -5,20 +5,26 @@ seed's instructor-provided nodes published: the mean RGB of the view (``camera_r
 position of the line in a 640-column image (``line_idx``: 1 at the robot's left edge of view, 640 at its
 right, 0 when no line is seen). The footprint is sampled on a fixed grid of points; one gather from the
 floor table and one small matrix product give both topics, so a reading costs a handful of numpy calls.
+
+Noise, in the order it is applied: each office patch's colour is offset at every visit
+(``patch_noise``), the whole view is scaled by the episode's lighting gain (``gain_noise``), each channel
+gets frame noise (``rgb_noise``) and is clipped to 0-255; the line position gets frame noise
+(``line_noise``) and is sometimes lost (``line_dropout``).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
 from mailsim.config import CameraConfig
+from mailsim.rng import Gaussian, Uniform
 from mailsim.world.raster import Floor
 
-__all__ = ["IMAGE_WIDTH", "Camera", "CameraReading"]
+__all__ = ["IMAGE_WIDTH", "Camera", "CameraNoise", "CameraReading"]
 
 IMAGE_WIDTH = 640
 """Columns of the seed's camera image; ``line_idx`` is in these units (the seed's error is 320 - idx)."""
@@ -39,11 +45,22 @@ class CameraReading(NamedTuple):
     """Column of the line's centre, 1-640 from the robot's left; 0 = no line seen."""
 
 
+@dataclass
+class CameraNoise:
+    """An episode's camera noise sources: the lighting gain and one stream per frame-noise kind."""
+
+    gain: float
+    rgb: Gaussian
+    line: Gaussian
+    dropout: Uniform
+    patch: Gaussian
+
+
 class Camera:
     """Samples the floor under a footprint ``cfg.ahead`` metres in front of the axle.
 
-    ``gaussian`` / ``uniform`` callables supply noise draws (see :mod:`mailsim.rng`); the noise-free
-    reading is :meth:`sample`.
+    :meth:`sample` is the noise-free view; :meth:`read` the noisy frame, once :meth:`reset` has given
+    the episode's noise.
     """
 
     def __init__(self, floor: Floor, cfg: CameraConfig) -> None:
@@ -68,46 +85,70 @@ class Camera:
         self._n = n
         self.reach = cfg.ahead + math.hypot(cfg.length / 2, cfg.width / 2)
         """Farthest floor point the camera looks at, from the axle, metres."""
+        self.noise: CameraNoise | None = None
+        self._visit = -1  # office whose patch is in view, or -1
+        self._offset = (0.0, 0.0, 0.0)  # that visit's colour offset
 
-    def sample(self, x: float, y: float, theta: float) -> tuple[float, float, float, float]:
-        """Noise-free (r, g, b, line column) at pose (x, y, theta); line column is -1 when unseen.
+    def reset(self, noise: CameraNoise) -> None:
+        """Start an episode with ``noise``."""
+        self.noise = noise
+        self._visit = -1
+        self._offset = (0.0, 0.0, 0.0)
 
-        The pose must keep the footprint on the floor raster (:class:`mailsim.sim.Simulation` checks).
-        """
+    def _gather(self, x: float, y: float, theta: float) -> list[list[float]]:
+        """[[r, g, b, line, office, office_id] means, [.., line column moment, ..]] at the pose."""
         z = self._z
         np.multiply(self._grid, complex(math.cos(theta), -math.sin(theta)), out=z)
         np.add(z, complex((x - self.floor.x0) * self._inv_res, (self.floor.y1 - y) * self._inv_res), out=z)
         flat = z.imag.astype(np.intp)
         flat *= self._width_px
         flat += z.real.astype(np.intp)
-        (r, g, b, cover), (_, _, _, moment) = (self._weights @ self._table.take(flat, axis=0)).tolist()
-        if cover * self._n < LINE_MIN:
-            return r, g, b, -1.0
-        return r, g, b, (moment / cover + 0.5) * (IMAGE_WIDTH / COLS)
+        means: list[list[float]] = (self._weights @ self._table.take(flat, axis=0)).tolist()
+        return means
 
-    def read(
-        self,
-        x: float,
-        y: float,
-        theta: float,
-        gaussian_rgb: Callable[[], float],
-        gaussian_line: Callable[[], float],
-        uniform_dropout: Callable[[], float],
-    ) -> CameraReading:
+    def _line_column(self, cover: float, moment: float) -> float:
+        """The line's image column from its coverage and column moment; -1 when too little is seen."""
+        if cover * self._n < LINE_MIN:
+            return -1.0
+        return (moment / cover + 0.5) * (IMAGE_WIDTH / COLS)
+
+    def sample(self, x: float, y: float, theta: float) -> tuple[float, float, float, float]:
+        """Noise-free (r, g, b, line column) at pose (x, y, theta); line column is -1 when unseen.
+
+        The pose must keep the footprint on the floor raster (:class:`mailsim.sim.Simulation` checks).
+        """
+        (r, g, b, cover, _, _), (_, _, _, moment, _, _) = self._gather(x, y, theta)
+        return r, g, b, self._line_column(cover, moment)
+
+    def read(self, x: float, y: float, theta: float) -> CameraReading:
         """One noisy frame at pose (x, y, theta)."""
-        cfg = self.cfg
-        r, g, b, col = self.sample(x, y, theta)
+        cfg, noise = self.cfg, self.noise
+        assert noise is not None, "Camera.reset() gives the episode's noise first"
+        (r, g, b, cover, office, office_id), (_, _, _, moment, _, _) = self._gather(x, y, theta)
+        if cfg.patch_noise:
+            if office > 0.0:
+                visit = round(office_id / office) - 1
+                if visit != self._visit:
+                    s = cfg.patch_noise
+                    self._visit, self._offset = visit, (s * noise.patch(), s * noise.patch(), s * noise.patch())
+                dr, dg, db = self._offset
+                r, g, b = r + office * dr, g + office * dg, b + office * db
+            else:
+                self._visit = -1
+        gain = noise.gain
         if cfg.rgb_noise:
             s = cfg.rgb_noise
-            r = min(max(r + s * gaussian_rgb(), 0.0), 255.0)
-            g = min(max(g + s * gaussian_rgb(), 0.0), 255.0)
-            b = min(max(b + s * gaussian_rgb(), 0.0), 255.0)
-        if col < 0:
-            idx = 0
+            r = gain * r + s * noise.rgb()
+            g = gain * g + s * noise.rgb()
+            b = gain * b + s * noise.rgb()
         else:
-            if cfg.line_noise:
-                col += cfg.line_noise * gaussian_line()
-            idx = min(max(round(col), 1), IMAGE_WIDTH)
-            if cfg.line_dropout and uniform_dropout() < cfg.line_dropout:
-                idx = 0
-        return CameraReading((r, g, b), idx)
+            r, g, b = gain * r, gain * g, gain * b
+        rgb = (min(max(r, 0.0), 255.0), min(max(g, 0.0), 255.0), min(max(b, 0.0), 255.0))
+        col = self._line_column(cover, moment)
+        if col < 0:
+            return CameraReading(rgb, 0)
+        if cfg.line_noise:
+            col += cfg.line_noise * noise.line()
+        if cfg.line_dropout and noise.dropout() < cfg.line_dropout:
+            return CameraReading(rgb, 0)
+        return CameraReading(rgb, min(max(round(col), 1), IMAGE_WIDTH))

@@ -164,6 +164,15 @@ class CameraConfig:
     )
     line_noise: float = _key(1.0, Number(lo=0.0), "sigma of the Gaussian noise on the line position", "px")
     line_dropout: float = _key(0.0, Number(lo=0.0, hi=1.0), "probability that a frame reports no line (0)")
+    gain_noise: float = _key(
+        0.0, Number(lo=0.0), "relative sigma of the lighting gain on the whole view, drawn once per episode"
+    )
+    patch_noise: float = _key(
+        0.0,
+        Number(lo=0.0),
+        "sigma of the colour offset of an office patch, drawn anew at every visit (light and shadow)",
+        "RGB units",
+    )
 
 
 @dataclass(frozen=True)
@@ -172,6 +181,10 @@ class MotionConfig:
 
     speed_noise: float = _key(0.02, Number(lo=0.0), "relative sigma of the linear speed, drawn every step")
     turn_noise: float = _key(0.02, Number(lo=0.0), "relative sigma of the angular speed, drawn every step")
+    speed_bias: float = _key(
+        0.0, Number(lo=0.0), "relative sigma of a constant speed error (wheel calibration), drawn once per episode"
+    )
+    turn_bias: float = _key(0.0, Number(lo=0.0), "relative sigma of a constant turn-rate error, drawn once per episode")
 
 
 @dataclass(frozen=True)
@@ -185,6 +198,8 @@ class StartConfig:
     heading: float = _key(
         0.0, Number(lo=-math.pi, hi=math.pi), "heading error from the line's direction, CCW positive", "rad"
     )
+    offset_noise: float = _key(0.0, Number(lo=0.0), "sigma of a random lateral offset added per episode", "m")
+    heading_noise: float = _key(0.0, Number(lo=0.0), "sigma of a random heading error added per episode", "rad")
 
 
 @dataclass(frozen=True)

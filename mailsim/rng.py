@@ -15,13 +15,15 @@ __all__ = ["STREAMS", "Gaussian", "Uniform", "fresh_seed", "seed_sequence", "str
 
 STREAMS = (
     "start",
+    "start_noise",
     "motion_speed",
     "motion_turn",
+    "motion_bias",
     "camera_rgb",
     "camera_line",
     "camera_dropout",
     "camera_gain",
-    "motion_bias",
+    "camera_patch",
     "controller",
 )
 """Stream names in spawn order. Append only: reordering would change every seeded result."""

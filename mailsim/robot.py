@@ -83,6 +83,18 @@ class Robot:
         )
         self.space.add(self.body, box)
         self.v = self.w = 0.0
+        self.reset_noise(1.0, 1.0, lambda: 0.0, lambda: 0.0)
+
+    def reset_noise(
+        self,
+        speed_scale: float,
+        turn_scale: float,
+        speed_noise: Callable[[], float],
+        turn_noise: Callable[[], float],
+    ) -> None:
+        """Set the episode's constant scale errors and the per-step standard normal draws."""
+        self.speed_scale, self.turn_scale = speed_scale, turn_scale
+        self._speed_noise, self._turn_noise = speed_noise, turn_noise
 
     def reset(self, pose: Pose) -> None:
         """Place the robot at ``pose``, at rest."""
@@ -111,16 +123,19 @@ class Robot:
             w = min(max(w, self.w - dw), self.w + dw)
         return v, w
 
-    def step(
-        self, command: Velocity, dt: float, speed_noise: Callable[[], float], turn_noise: Callable[[], float]
-    ) -> None:
-        """Drive ``command`` for ``dt`` seconds; the callables draw standard normals for the noise."""
+    def step(self, command: Velocity, dt: float) -> None:
+        """Drive ``command`` for ``dt`` seconds, through the limits and the actuation noise."""
         v, w = self.limit(command, dt)
         self.v, self.w = v, w
-        if self.motion.speed_noise and v:
-            v *= 1.0 + self.motion.speed_noise * speed_noise()
-        if self.motion.turn_noise and w:
-            w *= 1.0 + self.motion.turn_noise * turn_noise()
+        motion = self.motion
+        if v:
+            v *= self.speed_scale
+            if motion.speed_noise:
+                v *= 1.0 + motion.speed_noise * self._speed_noise()
+        if w:
+            w *= self.turn_scale
+            if motion.turn_noise:
+                w *= 1.0 + motion.turn_noise * self._turn_noise()
         body = self.body
         th = body.angle
         half = 0.5 * w * dt

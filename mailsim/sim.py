@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from mailsim.camera import Camera, CameraReading
+from mailsim.camera import Camera, CameraNoise, CameraReading
 from mailsim.config import Config, apply_settings
 from mailsim.errors import UsageError
 from mailsim.rng import Gaussian, SeedLike, Uniform, streams
@@ -19,7 +19,17 @@ from mailsim.robot import Pose, Robot, Velocity
 from mailsim.world.mapspec import MapSpec, load_map
 from mailsim.world.raster import Floor, rasterise
 
-__all__ = ["Simulation", "World"]
+__all__ = ["Simulation", "World", "check_start"]
+
+
+def check_start(at: float | str, n_offices: int, u: float = 0.0) -> float:
+    """The start position in office units: ``at`` itself, or ``u * n_offices`` for ``'random'``."""
+    if at == "random":
+        return u * n_offices
+    value = float(at)
+    if not 0 <= value < n_offices:
+        raise UsageError(f"start.at: expected a position in [0, {n_offices}) office units or 'random'; got {value:g}")
+    return value
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,6 +73,7 @@ class Simulation:
         self.steps = 0
         self.off_map = False
         self.start_at = 0.0
+        self._pose = Pose(0.0, 0.0, 0.0)
 
     @property
     def t(self) -> float:
@@ -71,56 +82,72 @@ class Simulation:
 
     @property
     def pose(self) -> Pose:
-        return self.robot.pose
+        """The robot's pose now."""
+        return self._pose
 
     def reset(self, seed: SeedLike) -> CameraReading:
         """Start a new episode from ``seed``; returns the first reading."""
         rngs = streams(seed)
-        self._speed = Gaussian(rngs["motion_speed"])
-        self._turn = Gaussian(rngs["motion_turn"])
-        self._rgb = Gaussian(rngs["camera_rgb"])
-        self._line = Gaussian(rngs["camera_line"])
-        self._dropout = Uniform(rngs["camera_dropout"])
+        cfg = self.config
+        self.camera.reset(
+            CameraNoise(
+                gain=1.0 + cfg.camera.gain_noise * float(rngs["camera_gain"].standard_normal()),
+                rgb=Gaussian(rngs["camera_rgb"]),
+                line=Gaussian(rngs["camera_line"]),
+                dropout=Uniform(rngs["camera_dropout"]),
+                patch=Gaussian(rngs["camera_patch"], block=64),
+            )
+        )
+        bias_v, bias_w = rngs["motion_bias"].standard_normal(2).tolist()
+        self.robot.reset_noise(
+            speed_scale=1.0 + cfg.motion.speed_bias * bias_v,
+            turn_scale=1.0 + cfg.motion.turn_bias * bias_w,
+            speed_noise=Gaussian(rngs["motion_speed"]),
+            turn_noise=Gaussian(rngs["motion_turn"]),
+        )
         self.controller_rng = rngs["controller"]
         self.steps = 0
         self.off_map = False
-        self.start_at, pose = self._start_pose(rngs["start"].random())
+        offset_n, heading_n = rngs["start_noise"].standard_normal(2).tolist()
+        self.start_at, pose = self._start_pose(
+            float(rngs["start"].random()),
+            cfg.start.offset + cfg.start.offset_noise * offset_n,
+            cfg.start.heading + cfg.start.heading_noise * heading_n,
+        )
         self.robot.reset(pose)
+        self._pose = pose
         return self._read(pose)
 
-    def _start_pose(self, u: float) -> tuple[float, Pose]:
-        start, spec = self.config.start, self.world.spec
-        n = len(spec.offices)
-        if start.at == "random":
-            at = u * n
-        else:
-            at = float(start.at)
-            if not 0 <= at < n:
-                raise UsageError(f"start.at: expected a position in [0, {n}) office units or 'random'; got {at:g}")
+    def _start_pose(self, u: float, offset: float, heading: float) -> tuple[float, Pose]:
+        spec = self.world.spec
+        at = check_start(self.config.start.at, len(spec.offices), u)
         x, y, h = spec.loop.at(spec.position_s(at))
-        return at, Pose(x - start.offset * math.sin(h), y + start.offset * math.cos(h), h + start.heading)
+        return at, Pose(x - offset * math.sin(h), y + offset * math.cos(h), h + heading)
 
     def step(self, command: Velocity) -> CameraReading:
         """Drive ``command`` for one step and return the camera's next reading."""
-        self.robot.step(command, self.dt, self._speed, self._turn)
+        self.robot.step(command, self.dt)
         self.steps += 1
-        return self._read(self.robot.pose)
+        self._pose = pose = self.robot.pose
+        return self._read(pose)
 
     def _read(self, pose: Pose) -> CameraReading:
         x, y, th = pose
         x0, x1, y0, y1 = self._box
         if not (x0 < x < x1 and y0 < y < y1):
+            # Past the edge of the drawn floor: bare floor, no line; the episode ends here.
             self.off_map = True
-            return CameraReading(tuple(map(float, self.world.spec.floor)), 0)  # type: ignore[arg-type]
-        return self.camera.read(x, y, th, self._rgb, self._line, self._dropout)
+            r, g, b = self.world.spec.floor
+            return CameraReading((float(r), float(g), float(b)), 0)
+        return self.camera.read(x, y, th)
 
     def true_office(self) -> int | None:
         """Ground truth: the office under the robot's wheel axle, or None."""
-        x, y, _ = self.robot.pose
+        x, y, _ = self._pose
         return self.world.office_under(x, y)
 
     def camera_office(self) -> int | None:
         """Ground truth: the office under the centre of the camera's footprint, or None."""
-        x, y, th = self.robot.pose
+        x, y, th = self._pose
         d = self.config.camera.ahead
         return self.world.office_under(x + d * math.cos(th), y + d * math.sin(th))

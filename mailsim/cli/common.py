@@ -15,6 +15,7 @@ import typer
 
 from mailsim.config import Config, Setting, apply_settings, parse_setting
 from mailsim.errors import OutputError
+from mailsim.presets import noise_settings
 from mailsim.sim import World
 
 MapOption = Annotated[
@@ -24,12 +25,21 @@ SetOption = Annotated[
     list[str] | None,
     typer.Option("--set", metavar="KEY=VALUE", help="Set a config key (see 'mailsim config'); repeatable."),
 ]
+NoiseOption = Annotated[
+    str | None,
+    typer.Option(
+        "--noise", metavar="NAME|FILE", help="Noise preset (none, default, seed, harsh) or a YAML config file."
+    ),
+]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout; logs go to stderr.")]
 
 
-def layered_config(world: World, sets: Sequence[str] | None, extra: Sequence[Setting] = ()) -> Config:
-    """Defaults, then the map's ``defaults:``, then each ``--set`` in order, then ``extra`` options."""
-    settings = [parse_setting(text) for text in sets or ()]
+def layered_config(
+    world: World, sets: Sequence[str] | None, extra: Sequence[Setting] = (), noise: str | None = None
+) -> Config:
+    """Defaults, the map's ``defaults:``, the ``--noise`` preset, each ``--set`` in order, then ``extra``."""
+    settings = noise_settings(noise) if noise else []
+    settings += [parse_setting(text) for text in sets or ()]
     return apply_settings(world.config(), [*settings, *extra])
 
 

@@ -7,7 +7,7 @@ from typing import Annotated
 import typer
 import yaml
 
-from mailsim.cli.common import JsonOption, MapOption, SetOption, err, layered_config, print_json
+from mailsim.cli.common import JsonOption, MapOption, NoiseOption, SetOption, err, layered_config, print_json
 from mailsim.cli.logs import event_line, summary_lines
 from mailsim.config import Setting
 from mailsim.control.registry import load_controller
@@ -35,6 +35,7 @@ def run(
             help="Start position in office units (3.5 = midway between office 3 and 4) or 'random'.",
         ),
     ] = None,
+    noise: NoiseOption = None,
     sets: SetOption = None,
     json_out: JsonOption = False,
     max_time: Annotated[
@@ -54,7 +55,7 @@ def run(
         extra.append(Setting("start.at", _yaml_scalar(start), "--start", "start.at"))
     if max_time is not None:
         extra.append(Setting("sim.max_time", max_time, "--max-time", "sim.max_time"))
-    config = layered_config(world, sets, extra)
+    config = layered_config(world, sets, extra, noise)
     if seed is None:
         seed = fresh_seed()
         err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")

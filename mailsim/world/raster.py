@@ -37,6 +37,10 @@ class Floor:
     """(H, W, 3) uint8 colours."""
     line: np.ndarray
     """(H, W) float32 coverage of the visible line, 0-1."""
+    office: np.ndarray
+    """(H, W) float32 coverage of office patches, 0-1."""
+    office_id: np.ndarray
+    """(H, W) float32 (office id + 1) times its coverage: id = office_id / office - 1 where covered."""
     resolution: float
     """Metres per pixel."""
     x0: float
@@ -64,14 +68,16 @@ class Floor:
 
     @cached_property
     def table(self) -> np.ndarray:
-        """(H*W, 4) float32 rows ``[r, g, b, line]``: one gather reads everything the camera needs.
+        """(H*W, 6) float32 rows ``[r, g, b, line, office, office_id]``: one gather reads all the camera needs.
 
         Built on first use and kept, so every episode on this floor shares it.
         """
         h, w = self.shape
-        out = np.empty((h * w, 4), dtype=np.float32)
+        out = np.empty((h * w, 6), dtype=np.float32)
         out[:, :3] = self.rgb.reshape(-1, 3)
         out[:, 3] = self.line.reshape(-1)
+        out[:, 4] = self.office.reshape(-1)
+        out[:, 5] = self.office_id.reshape(-1)
         return out
 
 
@@ -93,7 +99,10 @@ def rasterise(spec: MapSpec, resolution: float | None = None) -> Floor:
     size = (width * SUPERSAMPLE, height * SUPERSAMPLE)
     colour = Image.new("RGB", size, spec.floor)
     line = Image.new("L", size, 0)
+    office_mask = Image.new("L", size, 0)
+    office_ids = Image.new("F", size, 0.0)
     paint, cover = ImageDraw.Draw(colour), ImageDraw.Draw(line)
+    mask, ids = ImageDraw.Draw(office_mask), ImageDraw.Draw(office_ids)
     # Pillow fills every pixel a polygon touches; insetting by half a sub-pixel makes it fill those whose
     # centres are inside, so areas (and the camera's means) come out right.
     inset = 0.5 / scale
@@ -114,6 +123,10 @@ def rasterise(spec: MapSpec, resolution: float | None = None) -> Floor:
         poly = px(loop.ribbon(a + inset, b - inset, w, w, step))
         paint.polygon(poly, fill=spec.palette[office.colour])
         cover.polygon(poly, fill=0)
+        mask.polygon(poly, fill=255)
+        ids.polygon(poly, fill=float(office.id + 1))
     rgb = np.asarray(colour.reduce(SUPERSAMPLE), dtype=np.uint8)
     coverage = np.asarray(line.reduce(SUPERSAMPLE), dtype=np.float32) / 255.0
-    return Floor(rgb=rgb, line=coverage, resolution=res, x0=x0, y1=y1)
+    offices = np.asarray(office_mask.reduce(SUPERSAMPLE), dtype=np.float32) / 255.0
+    office_id = np.asarray(office_ids.reduce(SUPERSAMPLE), dtype=np.float32)
+    return Floor(rgb=rgb, line=coverage, office=offices, office_id=office_id, resolution=res, x0=x0, y1=y1)
