@@ -1,5 +1,8 @@
+"""``python -m mailsim``: the same as the ``mailsim`` command."""
+
 import sys
 
 from mailsim.cli import main
 
-sys.exit(main())
+if __name__ == "__main__":
+    sys.exit(main())

@@ -127,7 +127,7 @@ class Camera:
         (r, g, b, cover, office, office_id), (_, _, _, moment, _, _) = self._gather(x, y, theta)
         if cfg.patch_noise:
             if office > 0.0:
-                visit = round(office_id / office) - 1
+                visit = round(office_id / office) - 1  # one office in view at a time: an exact ratio
                 if visit != self._visit:
                     s = cfg.patch_noise
                     self._visit, self._offset = visit, (s * noise.patch(), s * noise.patch(), s * noise.patch())

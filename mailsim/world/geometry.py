@@ -153,13 +153,14 @@ def build_loop(vertices: list[Point], corner_radius: float) -> Loop:
     turns = [_wrap(headings[i] - headings[i - 1]) for i in range(n)]
     for i, turn in enumerate(turns):
         if abs(abs(turn) - math.pi) < 1e-9:
-            raise ValueError(f"the path doubles back at vertex {i} {list(vertices[i])}")
+            raise ValueError(f"the path doubles back at point {i} {_show(vertices[i])}")
     tangent = [corner_radius * math.tan(abs(t) / 2) for t in turns]
     for i in range(n):
         if tangent[i] + tangent[(i + 1) % n] > edge_len[i] + 1e-12:
             raise ValueError(
-                f"corner_radius {corner_radius:g} does not fit the edge from {list(vertices[i])} "
-                f"to {list(vertices[(i + 1) % n])} ({edge_len[i]:g} m long)"
+                f"corner_radius {corner_radius:g} does not fit the edge from {_show(vertices[i])} "
+                f"to {_show(vertices[(i + 1) % n])} ({edge_len[i]:g} m long); expected at most "
+                f"{_largest_radius(turns, edge_len, i):.3g}"
             )
     segments: list[Segment] = []
     for i in range(n):
@@ -181,6 +182,17 @@ def build_loop(vertices: list[Point], corner_radius: float) -> Loop:
         starts.append(total)
         total += seg.length
     return Loop(tuple(segments), tuple(starts), total, signed_area(vertices) > 0)
+
+
+def _show(point: Point) -> str:
+    return f"[{point[0]:g}, {point[1]:g}]"
+
+
+def _largest_radius(turns: list[float], edge_len: list[float], i: int) -> float:
+    """The largest corner radius whose two fillets fit on edge ``i``."""
+    n = len(edge_len)
+    per_radius = math.tan(abs(turns[i]) / 2) + math.tan(abs(turns[(i + 1) % n]) / 2)
+    return edge_len[i] / per_radius if per_radius else math.inf
 
 
 def _wrap(angle: float) -> float:

@@ -143,7 +143,7 @@ class _Validator:
                 raise self.fail((*path, key), f"unknown key {key!r}.{hint}")
         for key in required:
             if key not in value:
-                raise self.fail(path, f"missing key {key!r}")
+                raise self.fail(path, f"missing key {key!r}" + ("" if path else " at the top level"))
         return value
 
     def number(
@@ -188,6 +188,8 @@ class _Validator:
     # --- the map ---
 
     def run(self) -> MapSpec:
+        if self.doc.data is None:
+            raise self.fail((), "the file is empty; expected a map with keys palette, line and offices")
         top = self.mapping(self.doc.data, (), _TOP_KEYS, _REQUIRED_TOP)
         name = self.text(top.get("name", Path(self.doc.name).stem), ("name",))
         description = self.text(top.get("description", ""), ("description",))
@@ -301,18 +303,23 @@ class _Validator:
         return tuple(offices)
 
     def check_order(self, offices: list[Office], loop: Loop) -> None:
-        """Offices must follow each other along the travel direction without overlapping."""
+        """Offices must follow each other along the travel direction, within one lap, not touching."""
         n = len(offices)
-        travelled = 0.0
-        for i in range(n):
+        previous = 0.0
+        for i in range(1, n):
+            ahead = (offices[i].s - offices[0].s) % loop.length  # distance travelled from office 0
+            if ahead <= previous:
+                raise self.fail(
+                    ("offices", i, "at"),
+                    f"office {i} comes before office {i - 1} along the line; "
+                    "expected offices listed in travel order (the direction of line.path)",
+                )
+            previous = ahead
+        for i in range(n if n > 1 else 0):
             a, b = offices[i], offices[(i + 1) % n]
-            gap = (b.s - a.s) % loop.length if n > 1 else loop.length
-            travelled += gap
-            clear = gap - a.length / 2 - b.length / 2
-            if clear <= 0 and n > 1:
-                raise self.fail(("offices", b.id), f"overlaps office {a.id}; offices must not touch along the line")
-        if n > 1 and abs(travelled - loop.length) > 1e-6:
-            raise self.fail(("offices",), "offices are not listed in travel order (the order of line.path)")
+            gap = (b.s - a.s) % loop.length
+            if gap - a.length / 2 - b.length / 2 <= 0:
+                raise self.fail(("offices", b.id), f"overlaps office {a.id}; expected patches that do not touch")
 
     def defaults(self, value: Any) -> tuple[Setting, ...]:
         path: KeyPath = ("defaults",)

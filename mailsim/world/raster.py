@@ -9,6 +9,7 @@ camera's readings vary smoothly as it moves.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -38,9 +39,9 @@ class Floor:
     line: np.ndarray
     """(H, W) float32 coverage of the visible line, 0-1."""
     office: np.ndarray
-    """(H, W) float32 coverage of office patches, 0-1."""
+    """(H, W) float32: 1 where the pixel's centre is on an office patch, else 0."""
     office_id: np.ndarray
-    """(H, W) float32 (office id + 1) times its coverage: id = office_id / office - 1 where covered."""
+    """(H, W) float32: the id + 1 of that office, else 0."""
     resolution: float
     """Metres per pixel."""
     x0: float
@@ -89,44 +90,65 @@ def rasterise(spec: MapSpec, resolution: float | None = None) -> Floor:
     reach = max(o.width for o in spec.offices) / 2 + MARGIN
     x0 = math.floor((min(xs) - reach) / res) * res
     y1 = math.ceil((max(ys) + reach) / res) * res
-    width = math.ceil((max(xs) + reach - x0) / res)
-    height = math.ceil((y1 - (min(ys) - reach)) / res)
-    scale = SUPERSAMPLE / res
-
-    def px(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        return [((x - x0) * scale, (y1 - y) * scale) for x, y in points]
-
-    size = (width * SUPERSAMPLE, height * SUPERSAMPLE)
-    colour = Image.new("RGB", size, spec.floor)
-    line = Image.new("L", size, 0)
-    office_mask = Image.new("L", size, 0)
-    office_ids = Image.new("F", size, 0.0)
-    paint, cover = ImageDraw.Draw(colour), ImageDraw.Draw(line)
-    mask, ids = ImageDraw.Draw(office_mask), ImageDraw.Draw(office_ids)
-    # Pillow fills every pixel a polygon touches; insetting by half a sub-pixel makes it fill those whose
-    # centres are inside, so areas (and the camera's means) come out right.
-    inset = 0.5 / scale
-    loop, half = spec.loop, spec.line_width / 2 - inset
+    size = (math.ceil((max(xs) + reach - x0) / res), math.ceil((y1 - (min(ys) - reach)) / res))
+    loop = spec.loop
     step = max(res, 0.01)
-    for start, seg in zip(loop.starts, loop.segments, strict=True):
-        poly = px(loop.ribbon(start, start + seg.length, half, half, step))
-        paint.polygon(poly, fill=spec.line_colour)
-        cover.polygon(poly, fill=255)
-    if spec.corner_radius == 0:  # round the sharp joins so the outer corner is not notched
-        r = half * scale
-        for cx, cy in px(list(spec.path)):
-            paint.ellipse((cx - r, cy - r, cx + r, cy + r), fill=spec.line_colour)
-            cover.ellipse((cx - r, cy - r, cx + r, cy + r), fill=255)
-    for office in spec.offices:
-        a, b = office.span
-        w = office.width / 2 - inset
-        poly = px(loop.ribbon(a + inset, b - inset, w, w, step))
-        paint.polygon(poly, fill=spec.palette[office.colour])
-        cover.polygon(poly, fill=0)
-        mask.polygon(poly, fill=255)
-        ids.polygon(poly, fill=float(office.id + 1))
-    rgb = np.asarray(colour.reduce(SUPERSAMPLE), dtype=np.uint8)
-    coverage = np.asarray(line.reduce(SUPERSAMPLE), dtype=np.float32) / 255.0
-    offices = np.asarray(office_mask.reduce(SUPERSAMPLE), dtype=np.float32) / 255.0
-    office_id = np.asarray(office_ids.reduce(SUPERSAMPLE), dtype=np.float32)
-    return Floor(rgb=rgb, line=coverage, office=offices, office_id=office_id, resolution=res, x0=x0, y1=y1)
+
+    def draw(mode: str, background: int | tuple[int, int, int], ss: int, paint: _Painter) -> np.ndarray:
+        """One layer drawn at ``ss`` sub-pixels per pixel and box-filtered down to the floor's pixels."""
+        scale = ss / res
+        # Pillow fills every pixel a polygon touches; insetting by half a sub-pixel makes it fill those
+        # whose centres are inside, so areas (and the camera's means) come out right.
+        inset = 0.5 / scale
+
+        def px(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+            return [((x - x0) * scale, (y1 - y) * scale) for x, y in points]
+
+        image = Image.new(mode, (size[0] * ss, size[1] * ss), background)
+        pen = ImageDraw.Draw(image)
+        half = spec.line_width / 2 - inset
+        line_polygons = [
+            px(loop.ribbon(a, a + seg.length, half, half, step))
+            for a, seg in zip(loop.starts, loop.segments, strict=True)
+        ]
+        joins = [] if spec.corner_radius else [(cx, cy, half * scale) for cx, cy in px(list(spec.path))]
+        office_polygons = []
+        for office in spec.offices:
+            a, b = office.span
+            w = office.width / 2 - inset
+            office_polygons.append(px(loop.ribbon(a + inset, b - inset, w, w, step)))
+        paint(pen, line_polygons, joins, office_polygons)
+        return np.asarray(image.reduce(ss) if ss > 1 else image)
+
+    def colours(pen: ImageDraw.ImageDraw, lines: _Polygons, joins: _Joins, offices: _Polygons) -> None:
+        _fill_line(pen, lines, joins, spec.line_colour)
+        for office, polygon in zip(spec.offices, offices, strict=True):
+            pen.polygon(polygon, fill=spec.palette[office.colour])
+
+    def line_cover(pen: ImageDraw.ImageDraw, lines: _Polygons, joins: _Joins, offices: _Polygons) -> None:
+        _fill_line(pen, lines, joins, 255)
+        for polygon in offices:
+            pen.polygon(polygon, fill=0)  # a patch hides the line under it
+
+    def office_ids(pen: ImageDraw.ImageDraw, lines: _Polygons, joins: _Joins, offices: _Polygons) -> None:
+        for office, polygon in zip(spec.offices, offices, strict=True):
+            pen.polygon(polygon, fill=office.id + 1)
+
+    rgb = draw("RGB", spec.floor, SUPERSAMPLE, colours).astype(np.uint8)
+    line = draw("L", 0, SUPERSAMPLE, line_cover).astype(np.float32) / 255.0
+    # Office ids are not averaged (a blend of ids means nothing): each pixel holds the id at its centre.
+    ids = draw("L", 0, 1, office_ids).astype(np.float32)
+    present = (ids > 0).astype(np.float32)
+    return Floor(rgb=rgb, line=line, office=present, office_id=ids, resolution=res, x0=x0, y1=y1)
+
+
+_Polygons = list[list[tuple[float, float]]]
+_Joins = list[tuple[float, float, float]]
+_Painter = Callable[[ImageDraw.ImageDraw, _Polygons, _Joins, _Polygons], None]
+
+
+def _fill_line(pen: ImageDraw.ImageDraw, polygons: _Polygons, joins: _Joins, fill: int | tuple[int, int, int]) -> None:
+    for polygon in polygons:
+        pen.polygon(polygon, fill=fill)
+    for cx, cy, r in joins:  # round the sharp corners so the outer side is not notched
+        pen.ellipse((cx - r, cy - r, cx + r, cy + r), fill=fill)

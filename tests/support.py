@@ -1,0 +1,34 @@
+"""Constants and types the tests share (importable: ``tests`` is on pytest's ``pythonpath``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+GALBRAITH = ROOT / "maps" / "galbraith.yaml"
+
+SMALL_MAP = """\
+name: small
+resolution: 0.01
+palette:
+  red: [255, 0, 0]
+  blue: [0, 0, 255]
+line:
+  width: 0.03
+  corner_radius: 0.3
+  path: [[0, 0], [3, 0], [3, 2], [0, 2], [0, 0]]
+offices:
+  - {colour: red, at: [1, 0]}
+  - {colour: blue, at: [2, 0]}
+  - {colour: red, at: [3, 1]}
+  - {colour: blue, at: [1.5, 2]}
+"""
+"""A valid small map: a 3 x 2 m counter-clockwise loop with four offices of two colours."""
+
+
+@dataclass
+class CliResult:
+    code: int
+    out: str
+    err: str

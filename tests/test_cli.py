@@ -1,0 +1,308 @@
+"""The command line as users meet it: outputs, exit codes and one-line errors for bad input."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from PIL import Image
+from support import GALBRAITH, SMALL_MAP, CliResult
+
+from mailsim import __version__
+
+Cli = Callable[..., CliResult]
+DEMO = ("run", "--map", GALBRAITH, "--deliver", "7", "9", "0")
+
+
+def test_demo_succeeds_with_a_summary_and_the_seeds_log(cli: Cli) -> None:
+    result = cli(*DEMO, "--seed", "1")
+    assert result.code == 0
+    assert "success: all 3 delivered at the right offices" in result.out
+    for target in ("7", "9", "0"):
+        assert any(line.split()[:2] == [target, target] and "right office" in line for line in result.out.splitlines())
+    log = result.err.splitlines()
+    assert sum("colour detected, stopping line following" in line for line in log) == 11
+    assert sum("delivering mail for office" in line for line in log) == 3
+    assert "measured orange" in log[2]
+    assert "most likely office 8, p = 0.297" in log[2]
+
+
+def test_without_a_seed_one_is_drawn_printed_and_recorded(cli: Cli) -> None:
+    result = cli(*DEMO, "--json", "--max-time", "1")
+    seed = json.loads(result.out)["seed"]
+    assert f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)" in result.err
+
+
+def test_json_is_one_object_with_the_contract_fields(cli: Cli) -> None:
+    result = cli(*DEMO, "--seed", "1", "--json")
+    assert result.code == 0
+    data = json.loads(result.out)  # exactly one object: json.loads rejects trailing data
+    for key in ("seed", "success", "deliveries", "sim_time_s", "wall_time_s", "steps", "events"):
+        assert key in data
+    assert data["seed"] == 1
+    assert data["success"] is True
+    assert [d["target"] for d in data["deliveries"]] == [7, 9, 0]
+    for d in data["deliveries"]:
+        assert set(d) >= {"target", "office", "believed", "confidence", "t"}
+        assert d["office"] == d["target"] == d["believed"]
+    assert data["steps"] == round(data["sim_time_s"] / 0.02)
+    assert {"detected", "measured", "delivered", "state", "end"} <= {e["kind"] for e in data["events"]}
+
+
+def test_same_seed_gives_identical_json_apart_from_wall_time(cli: Cli) -> None:
+    runs = []
+    for _ in range(2):
+        data = json.loads(cli(*DEMO, "--seed", "5", "--start", "random", "--json", "-q").out)
+        del data["wall_time_s"], data["real_time_factor"]
+        runs.append(data)
+    assert runs[0] == runs[1]
+
+
+def test_start_set_and_max_time_reach_the_episode(cli: Cli) -> None:
+    data = json.loads(
+        cli(*DEMO, "--seed", "1", "--start", "3.5", "--set", "camera.rgb_noise=0", "--max-time", "30", "--json").out
+    )
+    assert data["start"] == 3.5
+    assert data["config"]["camera"]["rgb_noise"] == 0.0
+    assert data["config"]["sim"]["max_time"] == 30.0
+    assert data["sim_time_s"] == 30.0
+
+
+def test_a_failed_outcome_exits_1(cli: Cli) -> None:
+    result = cli(*DEMO, "--seed", "1", "--max-time", "50")
+    assert result.code == 1
+    assert "FAILED: time ran out (sim.max_time = 50 s) with mail left" in result.out
+
+
+def test_noise_presets_change_the_noise(cli: Cli) -> None:
+    none = json.loads(cli(*DEMO, "--seed", "1", "--noise", "none", "--json", "-q").out)
+    seed = json.loads(cli(*DEMO, "--seed", "1", "--noise", "seed", "--json", "-q").out)
+    assert none["config"]["camera"]["rgb_noise"] == 0.0
+    assert seed["config"]["camera"]["patch_noise"] == 30.0
+    measured = [e for e in none["events"] if e["kind"] == "measured"]
+    assert measured[0]["rgb"] == [255.0, 174.0, 0.0]  # no noise: office 1's exact orange
+
+
+def test_noise_file(cli: Cli, write_map: Callable[..., Path]) -> None:
+    path = write_map("camera: {rgb_noise: 0, line_noise: 0}\nmotion: {speed_noise: 0}\n", "quiet.yaml")
+    data = json.loads(cli(*DEMO, "--seed", "1", "--noise", path, "--json", "-q", "--max-time", "1").out)
+    assert data["config"]["camera"]["line_noise"] == 0.0
+    assert data["config"]["motion"]["speed_noise"] == 0.0
+
+
+def test_localize_reproduces_appendix_b(cli: Cli) -> None:
+    obs = ("orange", "green", "yellow", "orange", "purple", "green", "purple")
+    result = cli("localize", "--map", GALBRAITH, "--json", *obs)
+    assert result.code == 0
+    steps = json.loads(result.out)["steps"]
+    seed_log = [
+        0.297297297297,
+        0.472766437583,
+        0.496902966849,
+        0.947776001153,
+        0.994972921793,
+        0.995389894178,
+        0.997261654386,
+    ]
+    assert [s["confidence"] for s in steps] == pytest.approx(seed_log, abs=5e-13)
+    assert [s["office"] + 1 for s in steps] == [9, 10, 11, 5, 6, 7, 8]  # the positions the seed printed
+    assert all(len(s["belief"]) == 11 and sum(s["belief"]) == pytest.approx(1.0) for s in steps)
+    assert [s["obs"] for s in steps] == list(obs)
+    table = cli("localize", "--map", GALBRAITH, *obs).out.splitlines()
+    assert table[1].split()[:5] == ["1", "orange", "forward", "8", "0.297297"]
+    assert table[7].split()[:5] == ["7", "purple", "forward", "7", "0.997262"]
+
+
+def test_localize_moves(cli: Cli) -> None:
+    steps = json.loads(cli("localize", "--map", GALBRAITH, "--json", "--", "orange", "=orange", "-green").out)["steps"]
+    assert [s["move"] for s in steps] == ["forward", "stay", "back"]
+    assert [s["obs"] for s in steps] == ["orange", "orange", "green"]
+
+
+def test_maps_check(cli: Cli, write_map: Callable[..., Path]) -> None:
+    good = cli("maps", "check", GALBRAITH)
+    assert good.code == 0
+    assert good.out.startswith(f"ok  {GALBRAITH}: galbraith, 11 offices,")
+    bad = write_map(SMALL_MAP.replace("colour: blue, at: [2, 0]", "colour: bleu, at: [2, 0]"), "bad.yaml")
+    both = cli("maps", "check", GALBRAITH, bad)
+    assert both.code == 2
+    assert both.out.count("ok  ") == 1
+    assert both.err == f"mailsim: error: {bad}:12: offices[1].colour: unknown colour 'bleu'. Did you mean 'blue'?\n"
+
+
+def test_render_map_writes_a_png_with_the_floor(cli: Cli, tmp_path: Path) -> None:
+    out = tmp_path / "map.png"
+    result = cli("render", "--map", GALBRAITH, "--out", out)
+    assert result.code == 0
+    image = Image.open(out).convert("RGB")
+    assert image.size == (1300, 1300)  # the floor raster: 6.5 m at 5 mm per pixel
+    colours = {c for _, c in image.getcolors(maxcolors=1 << 20)}
+    for code in ((72, 255, 72), (255, 174, 0), (145, 145, 255), (255, 255, 0)):
+        assert code in colours
+
+
+def test_config_lists_every_key(cli: Cli) -> None:
+    result = cli("config", "--map", GALBRAITH, "--set", "camera.rgb_noise=7")
+    assert result.code == 0
+    lines = {line.split()[0]: line for line in result.out.splitlines()}
+    assert lines["camera.rgb_noise"].split()[1] == "7"
+    assert lines["controller.confidence"].split()[1] == "0.92"
+    assert lines["start.at"].split()[1] == "0.5"
+
+
+def test_version_and_help_on_every_command(cli: Cli) -> None:
+    assert cli("--version").out == f"mailsim {__version__}\n"
+    for command in ([], ["run"], ["localize"], ["maps"], ["maps", "check"], ["render"], ["config"]):
+        result = cli(*command, "--help")
+        assert result.code == 0, command
+        assert "Usage: mailsim" in result.out
+
+
+# --- bad input: one line on stderr, exit 2, nothing on stdout -----------------------------------------
+
+
+def _map(tmp_path: Path, name: str, text: str) -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+BAD_MAPS = {
+    "malformed": (
+        SMALL_MAP.replace("name: small", "name: [small"),
+        "{p}:2: malformed YAML: expected ',' or ']', but got ':'",
+    ),
+    "unknown_key": (
+        SMALL_MAP.replace("resolution: 0.01", "resolutoin: 0.01"),
+        "{p}:2: resolutoin: unknown key 'resolutoin'. Did you mean 'resolution'?",
+    ),
+    "wrong_type": (
+        SMALL_MAP.replace("  width: 0.03", "  width: wide"),
+        "{p}:7: line.width: expected a number > 0; got 'wide'",
+    ),
+    "unknown_colour": (
+        SMALL_MAP.replace("colour: blue, at: [2, 0]", "colour: bleu, at: [2, 0]"),
+        "{p}:12: offices[1].colour: unknown colour 'bleu'. Did you mean 'blue'?",
+    ),
+    "negative_width": (
+        SMALL_MAP.replace("  width: 0.03", "  width: -0.03"),
+        "{p}:7: line.width: expected a number > 0; got -0.03",
+    ),
+    "open_path": (
+        SMALL_MAP.replace("[0, 2], [0, 0]]", "[0, 2]]"),
+        "{p}:9: line.path[3]: the path is open: it ends at [0, 2] but starts at [0, 0]; "
+        "expected a closed loop (repeat the first point at the end)",
+    ),
+    "bad_default": (
+        SMALL_MAP + "defaults:\n  camera: {rgb_nois: 3}\n",
+        "{p}:16: defaults.camera.rgb_nois: unknown key 'camera.rgb_nois'. Did you mean 'camera.rgb_noise'?",
+    ),
+    "empty": ("", "{p}: the file is empty; expected a map with keys palette, line and offices"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_MAPS))
+def test_bad_maps_get_one_clear_line_and_exit_2(cli: Cli, tmp_path: Path, case: str) -> None:
+    text, message = BAD_MAPS[case]
+    path = _map(tmp_path, f"{case}.yaml", text)
+    result = cli("run", "--map", path, "--deliver", "0", "--seed", "0")
+    assert (result.code, result.out) == (2, "")
+    assert result.err == f"mailsim: error: {message.format(p=path)}\n"
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("--deliver", "7", "12"), "mailsim: error: --deliver 12: office 12 is not in {m} (its offices are 0-10)"),
+        (
+            ("--deliver", "7", "--set", "camera.rgb_nois=3"),
+            "mailsim: error: --set: camera.rgb_nois: unknown key 'camera.rgb_nois'. Did you mean 'camera.rgb_noise'?",
+        ),
+        (
+            ("--deliver", "7", "--set", "camera.rgb_noise=loud"),
+            "mailsim: error: --set: camera.rgb_noise: expected a number >= 0; got 'loud'",
+        ),
+        (
+            ("--deliver", "7", "--set", "camera"),
+            "mailsim: error: --set camera: expected KEY=VALUE, e.g. camera.rgb_noise=5",
+        ),
+        (
+            ("--deliver", "7", "--start", "11"),
+            "mailsim: error: start.at: expected a position in [0, 11) office units or 'random'; got 11",
+        ),
+        (
+            ("--deliver", "7", "--start", "middle"),
+            "mailsim: error: --start: start.at: expected a position >= 0 in office units or 'random'; got 'middle'",
+        ),
+        (
+            ("--deliver", "7", "--noise", "hrash"),
+            "mailsim: error: --noise hrash: unknown preset 'hrash'; expected one of none, default, seed, harsh "
+            "or a YAML file. Did you mean 'harsh'?",
+        ),
+        (
+            ("--deliver", "7", "--controller", "sed"),
+            "mailsim: error: --controller sed: unknown controller 'sed'. Did you mean 'seed'?",
+        ),
+        (
+            ("--deliver", "x"),
+            "mailsim run: error: Invalid value for '--deliver': {int_error}. See 'mailsim run --help'.",
+        ),
+        ((), "mailsim run: error: Missing option '--deliver'. See 'mailsim run --help'."),
+    ],
+)
+def test_bad_arguments_get_one_clear_line_and_exit_2(cli: Cli, args: tuple[str, ...], message: str) -> None:
+    result = cli("run", "--map", GALBRAITH, "--seed", "0", *args)
+    assert (result.code, result.out) == (2, "")
+    assert result.err.count("\n") == 1
+    if "{int_error}" in message:
+        head, _ = message.split("{int_error}")
+        assert result.err.startswith(head)
+    else:
+        assert result.err == message.format(m=GALBRAITH) + "\n"
+
+
+def test_missing_and_unreadable_map_files(cli: Cli, tmp_path: Path) -> None:
+    missing = cli("run", "--map", tmp_path / "nope.yaml", "--deliver", "0")
+    assert (missing.code, missing.err) == (2, f"mailsim: error: {tmp_path / 'nope.yaml'}: no such file\n")
+    folder = cli("run", "--map", tmp_path, "--deliver", "0")
+    assert (folder.code, folder.err) == (2, f"mailsim: error: {tmp_path}: is a directory, expected a YAML file\n")
+    binary = tmp_path / "binary.yaml"
+    binary.write_bytes(b"\xff\xfe\x00")
+    result = cli("run", "--map", binary, "--deliver", "0")
+    assert (result.code, result.err) == (2, f"mailsim: error: {binary}: not UTF-8 text (byte 0)\n")
+    if hasattr(os, "geteuid") and os.geteuid() != 0:
+        locked = _map(tmp_path, "locked.yaml", SMALL_MAP)
+        locked.chmod(0)
+        result = cli("run", "--map", locked, "--deliver", "0")
+        assert (result.code, result.err) == (2, f"mailsim: error: {locked}: cannot read: Permission denied\n")
+
+
+def test_render_refuses_a_bad_output_before_doing_any_work(cli: Cli, tmp_path: Path) -> None:
+    gif = cli("render", "--map", GALBRAITH, "--out", tmp_path / "map.gif")
+    assert (gif.code, gif.err) == (
+        2,
+        f"mailsim: error: --out {tmp_path / 'map.gif'}: unsupported extension '.gif'; expected .png\n",
+    )
+    nowhere = tmp_path / "no" / "map.png"
+    result = cli("render", "--map", GALBRAITH, "--out", nowhere)
+    assert (result.code, result.err) == (
+        2,
+        f"mailsim: error: --out {nowhere}: folder {str(nowhere.parent)!r} does not exist\n",
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_installed_console_script_runs() -> None:
+    script = Path(sys.executable).with_name("mailsim")
+    command = [str(script)] if script.exists() else [sys.executable, "-m", "mailsim"]
+    done = subprocess.run(
+        [*command, "run", "--map", str(GALBRAITH), "--deliver", "12"], capture_output=True, text=True, check=False
+    )
+    assert done.returncode == 2
+    assert "Traceback" not in done.stderr
+    assert done.stderr.strip().endswith("(its offices are 0-10)")

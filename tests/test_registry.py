@@ -1,0 +1,77 @@
+"""Finding controllers: built-in names, entry points, module:Class and file.py:Class."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from mailsim.control import registry
+from mailsim.control.seed import SeedController
+from mailsim.errors import ControllerError
+
+
+def test_the_seed_controller_is_built_in() -> None:
+    assert registry.load_controller("seed") is SeedController
+    assert "seed" in registry.available()
+
+
+def test_module_colon_class() -> None:
+    assert registry.load_controller("mailsim.control.seed:SeedController") is SeedController
+
+
+def test_file_path_colon_class(tmp_path: Path) -> None:
+    path = tmp_path / "mine.py"
+    path.write_text("from mailsim.control.seed import SeedController\nclass Mine(SeedController):\n    pass\n")
+    factory = registry.load_controller(f"{path}:Mine")
+    assert issubclass(factory, SeedController)  # type: ignore[arg-type]
+    assert factory.__name__ == "Mine"
+
+
+def test_register_by_name(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(registry, "_REGISTRY", dict(registry._REGISTRY))
+    registry.register("twin", SeedController)
+    assert registry.load_controller("twin") is SeedController
+    assert registry.available()["twin"] == "mailsim.control.seed:SeedController"
+
+
+class _EntryPoint:
+    def __init__(self, name: str, value: str) -> None:
+        self.name, self.value = name, value
+
+    def load(self) -> object:
+        return registry._import(self.value, self.name)
+
+
+def test_entry_point_group(monkeypatch: pytest.MonkeyPatch) -> None:
+    def fake_entry_points(group: str) -> list[_EntryPoint]:
+        assert group == "mailsim.controllers"
+        return [_EntryPoint("plugin", "mailsim.control.seed:SeedController")]
+
+    monkeypatch.setattr(registry, "entry_points", fake_entry_points)
+    assert registry.load_controller("plugin") is SeedController
+    assert registry.available()["plugin"] == "mailsim.control.seed:SeedController"
+
+
+@pytest.mark.parametrize(
+    ("spec", "message"),
+    [
+        ("sed", "--controller sed: unknown controller 'sed'. Did you mean 'seed'?"),
+        ("nothing", "--controller nothing: unknown controller 'nothing'. Known: seed; or give module:Class."),
+        (
+            "no_such_module:X",
+            "--controller no_such_module:X: cannot import 'no_such_module': No module named 'no_such_module'",
+        ),
+        (
+            "mailsim.control.seed:SeedControler",
+            "--controller mailsim.control.seed:SeedControler: mailsim.control.seed has no controller "
+            "'SeedControler'. Did you mean 'SeedController'?",
+        ),
+        ("missing.py:X", "--controller missing.py:X: no such file 'missing.py'"),
+        (":X", "--controller :X: expected a name or module:Class"),
+    ],
+)
+def test_errors_say_what_was_wrong(spec: str, message: str) -> None:
+    with pytest.raises(ControllerError) as info:
+        registry.load_controller(spec)
+    assert str(info.value) == message
