@@ -13,7 +13,7 @@ from typing import Annotated
 import typer
 
 from mailsim import __version__
-from mailsim.cli import config_cmd, localize, maps, run
+from mailsim.cli import config_cmd, localize, maps, run, sweep
 from mailsim.errors import MailsimError
 
 __all__ = ["app", "main"]
@@ -43,7 +43,7 @@ def _root(
     """mailsim: the seed report's mail robot without ROS."""
 
 
-for module in (run, localize, maps, config_cmd):
+for module in (run, localize, maps, config_cmd, sweep):
     module.register(app)
 
 
@@ -68,7 +68,13 @@ MULTI_VALUE_OPTIONS = frozenset({"--deliver"})
 
 
 def expand_multi(args: Sequence[str]) -> list[str]:
-    """``--deliver 7 9 0`` -> ``--deliver 7 --deliver 9 --deliver 0``, up to the next option or ``--``."""
+    """``--deliver 7 9 0`` -> ``--deliver 7 --deliver 9 --deliver 0``, up to the next option or ``--``.
+
+    A negative number counts as a value, so that ``--deliver 7 -1`` reaches the check of office ids.
+
+    >>> expand_multi(["run", "--deliver", "7", "9", "--seed", "1"])
+    ['run', '--deliver', '7', '--deliver', '9', '--seed', '1']
+    """
     out: list[str] = []
     i = 0
     while i < len(args):
@@ -80,7 +86,7 @@ def expand_multi(args: Sequence[str]) -> list[str]:
             break
         if arg in MULTI_VALUE_OPTIONS:
             first = True
-            while i < len(args) and not args[i].startswith("-"):
+            while i < len(args) and (not args[i].startswith("-") or args[i][1:].isdigit()):
                 if not first:
                     out.append(arg)
                 out.append(args[i])
