@@ -78,7 +78,8 @@ class Camera:
         self._grid = (np.conj(a + 1j * across) / res).ravel()
         self._z = np.empty_like(self._grid)
         n = ROWS * COLS
-        self._weights = np.stack([np.full(n, 1.0 / n), col.ravel() / n]).astype(np.float32)
+        # Sums, not means: sums of the table's float32 values are exact, so an office reads its exact code.
+        self._weights = np.stack([np.ones(n), col.ravel()]).astype(np.float32)
         self._table = floor.table
         self._width_px = floor.shape[1]
         self._inv_res = 1.0 / res
@@ -96,19 +97,19 @@ class Camera:
         self._offset = (0.0, 0.0, 0.0)
 
     def _gather(self, x: float, y: float, theta: float) -> list[list[float]]:
-        """[[r, g, b, line, office, office_id] means, [.., line column moment, ..]] at the pose."""
+        """[[r, g, b, line, office, office_id] sums over the samples, [.., line column moment, ..]]."""
         z = self._z
         np.multiply(self._grid, complex(math.cos(theta), -math.sin(theta)), out=z)
         np.add(z, complex((x - self.floor.x0) * self._inv_res, (self.floor.y1 - y) * self._inv_res), out=z)
         flat = z.imag.astype(np.intp)
         flat *= self._width_px
         flat += z.real.astype(np.intp)
-        means: list[list[float]] = (self._weights @ self._table.take(flat, axis=0)).tolist()
-        return means
+        sums: list[list[float]] = (self._weights @ self._table.take(flat, axis=0)).tolist()
+        return sums
 
     def _line_column(self, cover: float, moment: float) -> float:
-        """The line's image column from its coverage and column moment; -1 when too little is seen."""
-        if cover * self._n < LINE_MIN:
+        """The line's image column from its summed coverage and column moment; -1 when too little is seen."""
+        if cover < LINE_MIN:
             return -1.0
         return (moment / cover + 0.5) * (IMAGE_WIDTH / COLS)
 
@@ -118,13 +119,16 @@ class Camera:
         The pose must keep the footprint on the floor raster (:class:`mailsim.sim.Simulation` checks).
         """
         (r, g, b, cover, _, _), (_, _, _, moment, _, _) = self._gather(x, y, theta)
-        return r, g, b, self._line_column(cover, moment)
+        n = self._n
+        return r / n, g / n, b / n, self._line_column(cover, moment)
 
     def read(self, x: float, y: float, theta: float) -> CameraReading:
         """One noisy frame at pose (x, y, theta)."""
         cfg, noise = self.cfg, self.noise
         assert noise is not None, "Camera.reset() gives the episode's noise first"
         (r, g, b, cover, office, office_id), (_, _, _, moment, _, _) = self._gather(x, y, theta)
+        n = self._n
+        r, g, b = r / n, g / n, b / n
         if cfg.patch_noise:
             if office > 0.0:
                 visit = round(office_id / office) - 1  # one office in view at a time: an exact ratio
@@ -132,7 +136,8 @@ class Camera:
                     s = cfg.patch_noise
                     self._visit, self._offset = visit, (s * noise.patch(), s * noise.patch(), s * noise.patch())
                 dr, dg, db = self._offset
-                r, g, b = r + office * dr, g + office * dg, b + office * db
+                share = office / n  # the patch's share of the view
+                r, g, b = r + share * dr, g + share * dg, b + share * db
             else:
                 self._visit = -1
         gain = noise.gain

@@ -16,7 +16,7 @@ import pymunk
 
 from mailsim.config import MotionConfig, RobotConfig
 
-__all__ = ["AXLE_TO_CENTRE", "FOOTPRINT", "Command", "Pose", "Robot", "Velocity", "unicycle_step"]
+__all__ = ["AXLE_TO_CENTRE", "FOOTPRINT", "Command", "Pose", "Robot", "Velocity", "chord_length", "unicycle_step"]
 
 FOOTPRINT = (0.281, 0.306)
 """Waffle Pi length and width, metres (ROBOTIS e-Manual: 281 x 306 x 141 mm)."""
@@ -58,15 +58,23 @@ class Command(NamedTuple):
 def unicycle_step(pose: Pose, v: float, w: float, dt: float) -> Pose:
     """The exact pose after driving (v, w) for ``dt`` seconds from ``pose``.
 
+    The displacement is the arc's chord, ``v dt sinc(w dt / 2)`` along the mean heading, which stays
+    accurate as ``w`` goes to 0 (where ``v / w`` forms would cancel).
+
     >>> unicycle_step(Pose(0.0, 0.0, 0.0), 1.0, 0.0, 2.0)
     Pose(x=2.0, y=0.0, theta=0.0)
     """
     x, y, th = pose
-    if abs(w) < 1e-12:
-        return Pose(x + v * dt * math.cos(th), y + v * dt * math.sin(th), th)
-    th1 = th + w * dt
-    r = v / w
-    return Pose(x + r * (math.sin(th1) - math.sin(th)), y - r * (math.cos(th1) - math.cos(th)), th1)
+    chord, mid = chord_length(v, w, dt), th + 0.5 * w * dt
+    return Pose(x + chord * math.cos(mid), y + chord * math.sin(mid), th + w * dt)
+
+
+def chord_length(v: float, w: float, dt: float) -> float:
+    """Length of the chord of the arc driven at (v, w) for ``dt`` seconds: ``v dt sin(h) / h``, h = w dt / 2."""
+    half = 0.5 * w * dt
+    if abs(half) < 1e-4:  # sin(h)/h by its series: exact to double precision here
+        return v * dt * (1.0 - half * half / 6.0)
+    return v * dt * math.sin(half) / half
 
 
 class Robot:
@@ -137,10 +145,9 @@ class Robot:
             if motion.turn_noise:
                 w *= 1.0 + motion.turn_noise * self._turn_noise()
         body = self.body
-        th = body.angle
-        half = 0.5 * w * dt
+        mid = body.angle + 0.5 * w * dt
         # Velocity along the chord of the arc, so pymunk's position update lands exactly on the arc.
-        chord = v * (math.sin(half) / half if abs(half) > 1e-9 else 1.0)
-        body.velocity = (chord * math.cos(th + half), chord * math.sin(th + half))
+        speed = chord_length(v, w, dt) / dt
+        body.velocity = (speed * math.cos(mid), speed * math.sin(mid))
         body.angular_velocity = w
         self.space.step(dt)

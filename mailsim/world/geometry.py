@@ -160,7 +160,7 @@ def build_loop(vertices: list[Point], corner_radius: float) -> Loop:
             raise ValueError(
                 f"corner_radius {corner_radius:g} does not fit the edge from {_show(vertices[i])} "
                 f"to {_show(vertices[(i + 1) % n])} ({edge_len[i]:g} m long); expected at most "
-                f"{_largest_radius(turns, edge_len, i):.3g}"
+                f"{math.floor(_largest_radius(turns, edge_len, i) * 1000) / 1000:g} m"
             )
     segments: list[Segment] = []
     for i in range(n):

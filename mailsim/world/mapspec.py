@@ -95,9 +95,10 @@ class MapSpec:
 
     def office_at(self, s: float, lateral: float) -> int | None:
         """The id of the office whose patch holds the point at arc length ``s``, offset ``lateral``."""
+        length = self.loop.length
         for office in self.offices:
-            a, b = office.span
-            if abs(lateral) <= office.width / 2 and (a <= s <= b or a <= s + self.loop.length <= b):
+            along = (s - office.s + length / 2) % length - length / 2  # signed distance from its centre
+            if abs(along) <= office.length / 2 and abs(lateral) <= office.width / 2:
                 return office.id
         return None
 
@@ -265,7 +266,7 @@ class _Validator:
         points = points[:-1]
         for i in range(len(points)):
             if math.dist(points[i], points[(i + 1) % len(points)]) < 1e-9:
-                raise self.fail((*path, i + 1), f"repeats the point before it {list(points[i])}")
+                raise self.fail((*path, i + 1), f"repeats the point before it [{points[i][0]:g}, {points[i][1]:g}]")
         if len(points) < 3:
             raise self.fail(path, "expected at least 3 distinct corners")
         crossing = _self_crossing(points)

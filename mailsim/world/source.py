@@ -82,11 +82,13 @@ def parse_yaml(text: str, name: str = "<string>") -> Document:
     try:
         node = loader.get_single_node()
         lines: dict[KeyPath, int] = {}
-        data = None if node is None else _build(loader, node, (), lines, name)
+        data = None if node is None else _Builder(loader, name, lines).build(node, (), node.start_mark.line + 1)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         where = f"{name}:{mark.line + 1}" if mark is not None else name
         problem = exc.problem or exc.context or "invalid YAML"
+        if isinstance(exc, yaml.composer.ComposerError) and exc.context:  # e.g. a second document
+            problem = f"{exc.context}, {problem}"
         raise MapError(f"{where}: malformed YAML: {problem}") from None
     except yaml.YAMLError as exc:
         raise MapError(f"{name}: malformed YAML: {exc}") from None
@@ -95,19 +97,38 @@ def parse_yaml(text: str, name: str = "<string>") -> Document:
     return Document(name, data, lines)
 
 
-def _build(loader: yaml.SafeLoader, node: yaml.Node, path: KeyPath, lines: dict[KeyPath, int], name: str) -> Any:
-    lines[path] = node.start_mark.line + 1
-    if isinstance(node, yaml.MappingNode):
-        out: dict[str, Any] = {}
-        for key_node, value_node in node.value:
-            key = loader.construct_object(key_node)
-            where = f"{name}:{key_node.start_mark.line + 1}"
-            if not isinstance(key, str):
-                raise MapError(f"{where}: {format_path(path) or 'top level'}: key {key!r} is not a name")
-            if key in out:
-                raise MapError(f"{where}: {format_path((*path, key))}: duplicate key")
-            out[key] = _build(loader, value_node, (*path, key), lines, name)
-        return out
-    if isinstance(node, yaml.SequenceNode):
-        return [_build(loader, item, (*path, i), lines, name) for i, item in enumerate(node.value)]
-    return loader.construct_object(node)
+class _Builder:
+    """Plain values from a composed YAML node tree, noting the line of every key path."""
+
+    def __init__(self, loader: yaml.SafeLoader, name: str, lines: dict[KeyPath, int]) -> None:
+        self.loader, self.name, self.lines = loader, name, lines
+
+    def build(self, node: yaml.Node, path: KeyPath, line: int) -> Any:
+        # A key path's line is the line of its key, so "line: missing key 'path'" points at "line:".
+        self.lines[path] = line
+        if isinstance(node, yaml.MappingNode):
+            out: dict[str, Any] = {}
+            for key_node, value_node in node.value:
+                key_line = key_node.start_mark.line + 1
+                where = f"{self.name}:{key_line}"
+                if key_node.tag == "tag:yaml.org,2002:merge":
+                    raise MapError(f"{where}: {format_path(path) or 'top level'}: merge keys (<<) are not supported")
+                key = self.scalar(key_node, path)
+                if not isinstance(key, str):
+                    raise MapError(f"{where}: {format_path(path) or 'top level'}: key {key!r} is not a name")
+                if key in out:
+                    raise MapError(f"{where}: {format_path((*path, key))}: duplicate key")
+                out[key] = self.build(value_node, (*path, key), key_line)
+            return out
+        if isinstance(node, yaml.SequenceNode):
+            return [self.build(item, (*path, i), item.start_mark.line + 1) for i, item in enumerate(node.value)]
+        return self.scalar(node, path)
+
+    def scalar(self, node: yaml.Node, path: KeyPath) -> Any:
+        """The value of ``node`` (deeply, for a collection used as a key); a bad tag is a MapError."""
+        try:
+            return self.loader.construct_object(node, deep=True)
+        except (ValueError, TypeError, KeyError, AttributeError, OverflowError):
+            where = f"{self.name}:{node.start_mark.line + 1}: {format_path(path) or 'top level'}"
+            kind = node.tag.rsplit(":", 1)[-1]
+            raise MapError(f"{where}: {node.value!r} is not a valid {kind}") from None
