@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import subprocess
 import sys
@@ -14,6 +15,7 @@ from PIL import Image
 from support import GALBRAITH, SMALL_MAP, CliResult
 
 from mailsim import __version__
+from mailsim.errors import OutputError
 
 Cli = Callable[..., CliResult]
 DEMO = ("run", "--map", GALBRAITH, "--deliver", "7", "9", "0")
@@ -139,7 +141,8 @@ def test_render_map_writes_a_png_with_the_floor(cli: Cli, tmp_path: Path) -> Non
     out = tmp_path / "map.png"
     result = cli("render", "--map", GALBRAITH, "--out", out)
     assert result.code == 0
-    image = Image.open(out).convert("RGB")
+    with Image.open(out) as png:
+        image = png.convert("RGB")
     assert image.size == (1300, 1300)  # the floor raster: 6.5 m at 5 mm per pixel
     colours = {c for _, c in image.getcolors(maxcolors=1 << 20)}
     for code in ((72, 255, 72), (255, 174, 0), (145, 145, 255), (255, 255, 0)):
@@ -306,3 +309,55 @@ def test_the_installed_console_script_runs() -> None:
     assert done.returncode == 2
     assert "Traceback" not in done.stderr
     assert done.stderr.strip().endswith("(its offices are 0-10)")
+
+
+# --- pictures of a run ---------------------------------------------------------------------------------
+
+
+def test_render_gif_of_the_run_with_the_requested_frame_rate(cli: Cli, tmp_path: Path) -> None:
+    out = tmp_path / "demo.gif"
+    result = cli(*DEMO, "--seed", "1", "--json", "-q", "--render", out, "--fps", "4", "--speedup", "40")
+    assert result.code == 0
+    sim_time = json.loads(result.out)["sim_time_s"]
+    with Image.open(out) as gif:
+        frames = gif.n_frames
+        assert gif.info["duration"] == 250  # 4 fps
+    assert frames == math.ceil(sim_time * 4 / 40) + 1
+    assert f"mailsim: wrote {out} ({frames} frames at 4 fps, 40x)" in result.err
+
+
+def test_render_png_of_the_run(cli: Cli, tmp_path: Path) -> None:
+    out = tmp_path / "demo.png"
+    result = cli(*DEMO, "--seed", "1", "-q", "--render", out)
+    assert result.code == 0
+    with Image.open(out) as image:
+        assert image.size == (1000, 600)
+
+
+@pytest.mark.parametrize(
+    ("name", "message"),
+    [
+        ("demo.jpg", "--render {p}: unsupported extension '.jpg'; expected .png, .gif, .mp4"),
+        ("no/demo.gif", "--render {p}: folder '{d}' does not exist"),
+    ],
+)
+def test_render_refuses_a_bad_path_before_the_run(cli: Cli, tmp_path: Path, name: str, message: str) -> None:
+    out = tmp_path / name
+    result = cli(*DEMO, "--seed", "1", "--render", out)
+    assert (result.code, result.out) == (2, "")
+    assert result.err == f"mailsim: error: {message.format(p=out, d=out.parent)}\n"
+
+
+def test_a_failure_while_drawing_leaves_the_log_and_json(
+    cli: Cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def broken(*args: object, **kwargs: object) -> int:
+        raise OutputError(f"--render {tmp_path / 'demo.gif'}: cannot write: No space left on device")
+
+    monkeypatch.setattr("mailsim.cli.run.render_gif", broken)
+    result = cli(*DEMO, "--seed", "1", "--json", "--render", tmp_path / "demo.gif")
+    assert result.code == 2
+    assert json.loads(result.out)["success"] is True
+    assert "delivering mail for office 0" in result.err
+    assert result.err.endswith("cannot write: No space left on device\n")
+    assert not (tmp_path / "demo.gif").exists()

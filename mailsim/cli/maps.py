@@ -7,8 +7,9 @@ from typing import Annotated
 
 import typer
 
-from mailsim.cli.common import MapOption, check_output, err, write_atomic
+from mailsim.cli.common import MapOption, err
 from mailsim.errors import MailsimError
+from mailsim.files import check_output, save_atomic
 from mailsim.render.mapimage import draw_map
 from mailsim.sim import World
 from mailsim.world.mapspec import load_map
@@ -46,7 +47,7 @@ def render(
     world = World.load(map_path)
     start = world.config().start.at
     image = draw_map(world, scale=scale, start_at=start if isinstance(start, float) else None)
-    write_atomic(out, lambda tmp: image.save(tmp, format="PNG"), "--out")
+    save_atomic(out, lambda tmp: image.save(tmp, format="PNG"), "--out")
     print(f"wrote {out} ({image.width}x{image.height})")
     return 0
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -12,8 +13,13 @@ from mailsim.cli.logs import event_line, summary_lines
 from mailsim.config import Setting
 from mailsim.control.registry import load_controller
 from mailsim.episode import check_targets, run_episode
+from mailsim.files import check_output
+from mailsim.render.replay import render_gif, require_video_writer
+from mailsim.render.summary import render_png
 from mailsim.rng import fresh_seed
 from mailsim.sim import World
+
+RENDER_SUFFIXES = (".png", ".gif", ".mp4")
 
 
 def run(
@@ -44,9 +50,24 @@ def run(
     controller: Annotated[
         str, typer.Option("--controller", metavar="NAME|module:Class", help="Controller to run.")
     ] = "seed",
+    render: Annotated[
+        Path | None,
+        typer.Option(
+            "--render",
+            metavar="OUT.png|OUT.gif",
+            help="Also draw the episode: a summary picture (.png) or a replay (.gif; .mp4 with the video extra).",
+        ),
+    ] = None,
+    fps: Annotated[float, typer.Option("--fps", min=0.1, max=60, help="Frames per second of a replay.")] = 10.0,
+    speedup: Annotated[
+        float, typer.Option("--speedup", min=0.1, help="Simulated seconds shown per second of a replay.")
+    ] = 20.0,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No log lines on stderr.")] = False,
 ) -> int:
     """Run one episode: follow the line, localize, deliver; exit 0 if every delivery was right, else 1."""
+    if render is not None:  # refused before the episode runs, not after
+        check_output(render, RENDER_SUFFIXES, "--render")
+        require_video_writer(render, "--render")
     factory = load_controller(controller)
     world = World.load(map_path)
     targets = check_targets(world, deliver)
@@ -69,7 +90,14 @@ def run(
     if json_out:
         print_json(result.to_json())
     else:
-        print("\n".join(summary_lines(result)))
+        print("\n".join(summary_lines(result)), flush=True)
+    if render is not None:  # after the log and JSON, so a failure here loses neither
+        if render.suffix.lower() == ".png":
+            render_png(result, world, render)
+            err(f"mailsim: wrote {render}")
+        else:
+            frames = render_gif(result, world, render, fps=fps, speedup=speedup)
+            err(f"mailsim: wrote {render} ({frames} frames at {fps:g} fps, {speedup:g}x)")
     return 0 if result.success else 1
 
 

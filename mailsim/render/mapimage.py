@@ -1,20 +1,33 @@
-"""The rasterised floor as a picture, with office ids, the doors' side and the default start."""
+"""The rasterised floor as a picture, with office ids, the doors' side and the default start.
+
+:class:`MapView` is the one metre -> image transform every picture uses: ``mailsim render`` draws the
+whole floor with it (:func:`draw_map`), episode pictures a window around the loop (:meth:`MapView.fit`).
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import lru_cache
 
+import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
 from mailsim.sim import World
 
-__all__ = ["draw_map", "font", "world_to_image"]
+__all__ = ["INK", "MapView", "draw_map", "font", "world_to_image"]
 
 INK = (40, 40, 40)
+START = (220, 40, 40)
+
+Font = ImageFont.FreeTypeFont | ImageFont.ImageFont
+XY = tuple[float, float]
 
 
-def font(size: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
-    """Pillow's bundled font at ``size`` pixels."""
+@lru_cache(maxsize=32)
+def font(size: int) -> Font:
+    """Pillow's bundled font at ``size`` pixels (loaded once per size)."""
     return ImageFont.load_default(size=size)
 
 
@@ -24,38 +37,121 @@ def world_to_image(world: World, x: float, y: float, scale: float = 1.0) -> tupl
     return col * scale, row * scale
 
 
+@dataclass(frozen=True, eq=False)
+class MapView:
+    """A window onto the floor: the world rectangle from ``x_min`` / ``y_max`` drawn at ``px_per_m``.
+
+    Image column 0 is at ``x_min`` and row 0 at ``y_max`` (rows grow downwards, as in the floor raster).
+    """
+
+    world: World
+    px_per_m: float
+    """image pixels per metre"""
+    x_min: float
+    """world x of the image's left edge, metres"""
+    y_max: float
+    """world y of the image's top edge, metres"""
+    size: tuple[int, int]
+    """(width, height) in pixels"""
+
+    @classmethod
+    def full(cls, world: World, scale: float = 1.0) -> MapView:
+        """The whole floor at ``scale`` image pixels per floor pixel."""
+        floor = world.floor
+        rows, cols = floor.shape
+        return cls(world, scale / floor.resolution, floor.x0, floor.y1, (round(cols * scale), round(rows * scale)))
+
+    @classmethod
+    def fit(cls, world: World, longest: int = 600, margin: float = 0.35) -> MapView:
+        """The loop's bounding box plus ``margin`` metres, ``longest`` pixels along its longer side.
+
+        The window is clipped to the drawn floor.
+        """
+        xs = [p[0] for p in world.spec.path]
+        ys = [p[1] for p in world.spec.path]
+        fx0, fx1, fy0, fy1 = world.floor.bounds
+        x0, x1 = max(min(xs) - margin, fx0), min(max(xs) + margin, fx1)
+        y0, y1 = max(min(ys) - margin, fy0), min(max(ys) + margin, fy1)
+        k = longest / max(x1 - x0, y1 - y0)
+        return cls(world, k, x0, y1, (round((x1 - x0) * k), round((y1 - y0) * k)))
+
+    def to_image(self, x: float, y: float) -> XY:
+        """Image (column, row) of world point (x, y), as floats."""
+        return (x - self.x_min) * self.px_per_m, (self.y_max - y) * self.px_per_m
+
+    def points(self, xy: np.ndarray) -> np.ndarray:
+        """(N, 2) world points -> (N, 2) image points."""
+        out = np.empty((len(xy), 2))
+        out[:, 0] = (xy[:, 0] - self.x_min) * self.px_per_m
+        out[:, 1] = (self.y_max - xy[:, 1]) * self.px_per_m
+        return out
+
+    def polygon(self, corners: Iterable[XY]) -> list[XY]:
+        """World points -> image points, for ``ImageDraw.polygon``."""
+        return [self.to_image(x, y) for x, y in corners]
+
+    def meters(self, m: float) -> float:
+        """A length in metres as pixels."""
+        return m * self.px_per_m
+
+    def floor_image(self) -> Image.Image:
+        """The floor raster resampled into this window."""
+        floor = self.world.floor
+        image = Image.fromarray(floor.rgb, "RGB")
+        res = floor.resolution
+        w, h = self.size
+        c0, r0 = (self.x_min - floor.x0) / res, (floor.y1 - self.y_max) / res
+        c1, r1 = c0 + w / self.px_per_m / res, r0 + h / self.px_per_m / res
+        box = (max(c0, 0.0), max(r0, 0.0), min(c1, float(image.width)), min(r1, float(image.height)))
+        if (w, h) == image.size and box == (0.0, 0.0, float(image.width), float(image.height)):
+            return image
+        return image.resize((w, h), Image.Resampling.LANCZOS, box=box)
+
+    def label_at(self, office_id: int, beyond: float = 0.12) -> XY:
+        """Image point of an office's id label: ``beyond`` metres past the patch on the doors' side."""
+        spec = self.world.spec
+        office = spec.offices[office_id]
+        offset = spec.inward * (office.width / 2 + beyond)
+        x, y, _ = spec.loop.at(office.s)
+        nx, ny = spec.loop.normal(office.s)
+        return self.to_image(x + offset * nx, y + offset * ny)
+
+    @property
+    def label_size(self) -> int:
+        """Font size of the office ids, pixels."""
+        return max(12, round(0.12 * self.px_per_m))
+
+    def draw_labels(self, draw: ImageDraw.ImageDraw) -> None:
+        """Each office's id, beyond its patch on the doors' side, where the office's room would be."""
+        label = font(self.label_size)
+        for office in self.world.spec.offices:
+            draw.text(self.label_at(office.id), str(office.id), fill=INK, font=label, anchor="mm")
+
+    def base(self) -> Image.Image:
+        """The floor with the office ids: the static picture every map drawing starts from."""
+        image = self.floor_image()
+        self.draw_labels(ImageDraw.Draw(image))
+        return image
+
+    def draw_arrow(self, draw: ImageDraw.ImageDraw, x: float, y: float, heading: float, size: float = 0.1) -> None:
+        """A filled arrowhead at world (x, y) pointing along ``heading``, ``size`` metres long."""
+        tip = (x + size * math.cos(heading), y + size * math.sin(heading))
+        left = (x + size * 0.6 * math.cos(heading + 2.5), y + size * 0.6 * math.sin(heading + 2.5))
+        right = (x + size * 0.6 * math.cos(heading - 2.5), y + size * 0.6 * math.sin(heading - 2.5))
+        draw.polygon(self.polygon((tip, left, right)), fill=START)
+
+
 def draw_map(world: World, *, scale: float = 1.0, start_at: float | None = None) -> Image.Image:
     """The floor at ``scale`` pixels per raster pixel, with each office's id on its door side.
 
     ``start_at`` (office units) marks a start position with an arrow in the travel direction.
     """
-    spec, floor = world.spec, world.floor
-    image = Image.fromarray(floor.rgb, "RGB")
-    if scale != 1.0:
-        rows, cols = floor.shape
-        image = image.resize((round(cols * scale), round(rows * scale)), Image.Resampling.LANCZOS)
+    spec = world.spec
+    view = MapView.full(world, scale)
+    image = view.base()
     draw = ImageDraw.Draw(image)
-    px_per_m = scale / floor.resolution
-    label = font(max(12, round(0.12 * px_per_m)))
-    for office in spec.offices:
-        # Put the id beyond the patch on the doors' side, where the office's room would be.
-        offset = spec.inward * (office.width / 2 + 0.12)
-        x, y, _ = spec.loop.at(office.s)
-        nx, ny = spec.loop.normal(office.s)
-        draw.text(
-            world_to_image(world, x + offset * nx, y + offset * ny, scale),
-            str(office.id),
-            fill=INK,
-            font=label,
-            anchor="mm",
-        )
     if start_at is not None:
-        x, y, h = spec.loop.at(spec.position_s(start_at))
-        size = 0.1
-        tip = (x + size * math.cos(h), y + size * math.sin(h))
-        left = (x + size * 0.6 * math.cos(h + 2.5), y + size * 0.6 * math.sin(h + 2.5))
-        right = (x + size * 0.6 * math.cos(h - 2.5), y + size * 0.6 * math.sin(h - 2.5))
-        draw.polygon([world_to_image(world, *p, scale) for p in (tip, left, right)], fill=(220, 40, 40))
+        view.draw_arrow(draw, *spec.loop.at(spec.position_s(start_at)))
     title = f"{spec.name}: {len(spec.offices)} offices, {spec.loop.length:.1f} m loop, doors {spec.doors}"
-    draw.text((8, 8), title, fill=INK, font=font(max(12, round(0.08 * px_per_m))))
+    draw.text((8, 8), title, fill=INK, font=font(max(12, round(0.08 * view.px_per_m))))
     return image

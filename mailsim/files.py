@@ -1,0 +1,69 @@
+"""Writing output files: checked before any work, replaced only once complete.
+
+Every picture and table mailsim writes goes through :func:`save_atomic`, so a file half-written when
+something fails is never left under the name the user asked for.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from mailsim.errors import OutputError
+
+__all__ = ["check_output", "save_atomic"]
+
+
+def _name(path: Path, what: str) -> str:
+    return f"{what} {path}" if what else str(path)
+
+
+def check_output(path: Path, suffixes: Sequence[str], what: str = "") -> str:
+    """``path``'s suffix (lower case) if it is one of ``suffixes`` and its folder is writable.
+
+    Otherwise an :class:`OutputError`, e.g. ``--out map.gif: unsupported extension '.gif'; expected .png``;
+    ``what`` names the option the path came from.
+    """
+    name = _name(path, what)
+    suffix = path.suffix.lower()
+    if suffix not in suffixes:
+        raise OutputError(f"{name}: unsupported extension {path.suffix or '(none)'!r}; expected {', '.join(suffixes)}")
+    folder = path.parent if str(path.parent) else Path(".")
+    if not folder.is_dir():
+        raise OutputError(f"{name}: folder {str(folder)!r} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise OutputError(f"{name}: folder {str(folder)!r} is not writable")
+    if path.is_dir():
+        raise OutputError(f"{name}: is a directory")
+    return suffix
+
+
+def save_atomic(path: Path, write: Callable[[Path], None], what: str = "") -> None:
+    """Run ``write(tmp)`` on a temporary file beside ``path``, then move it to ``path``.
+
+    An OS error becomes an :class:`OutputError`; the temporary file never outlives the call.
+    """
+    folder = path.parent if str(path.parent) else Path(".")
+    try:
+        fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
+    except OSError as exc:
+        raise OutputError(f"{_name(path, what)}: cannot write: {exc.strerror or exc}") from None
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        write(tmp)
+        # mkstemp makes the file readable by its owner only; give it the mode a plain open() would.
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise OutputError(f"{_name(path, what)}: cannot write: {exc.strerror or exc}") from None
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
