@@ -315,7 +315,7 @@ def test_pictures_get_the_usual_file_mode(demo: EpisodeResult, galbraith: World,
 
 
 def test_unwritable_output_is_an_output_error(demo: EpisodeResult, galbraith: World, tmp_path: Path) -> None:
-    with pytest.raises(OutputError, match="folder .* does not exist"):
+    with pytest.raises(OutputError, match=r"folder .* does not exist"):
         render_png(demo, galbraith, tmp_path / "missing" / "x.png")
     (tmp_path / "taken.png").mkdir()
     with pytest.raises(OutputError, match="is a directory"):
