@@ -224,7 +224,7 @@ class BeliefPanel:
         if event.kind == "measured":
             r, g, b = (round(c) for c in d["rgb"])
             draw.rectangle((x, mid - 6, x + 14, mid + 6), fill=(r, g, b), outline=MUTED)
-            line = f"{d['colour']}: most likely {d['office']} (p {d['confidence']:.2f})"
+            line = f"{d['colour']}: most likely {d['office']} (p {d['confidence']:.3f})"
             draw.text((x + 22, mid), line, fill=INK, font=text, anchor="lm")
             if not d["correct"]:
                 x_end = x + 22 + draw.textlength(line, font=text) + 10
