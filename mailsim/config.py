@@ -17,9 +17,8 @@ from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-import yaml
-
-from mailsim.errors import ConfigError, did_you_mean
+from mailsim.errors import ConfigError, closest
+from mailsim.world.source import parse_value
 
 __all__ = [
     "CameraConfig",
@@ -96,7 +95,7 @@ class Moves:
 
     def parse(self, raw: Any) -> tuple[float, float, float]:
         if isinstance(raw, str):
-            raw = [yaml.safe_load(part) for part in raw.split(",")]
+            raw = [parse_value(part) for part in raw.split(",")]
         if not isinstance(raw, list | tuple) or len(raw) != 3:
             raise ValueError
         probs = tuple(Number(lo=0.0, hi=1.0).parse(p) for p in raw)
@@ -310,11 +309,7 @@ def parse_setting(text: str, where: str = "--set") -> Setting:
     key, sep, raw = text.partition("=")
     if not sep or not key.strip():
         raise ConfigError(f"{where} {text}: expected KEY=VALUE, e.g. camera.rgb_noise=5")
-    try:
-        value = yaml.safe_load(raw) if raw.strip() else None
-    except yaml.YAMLError:
-        value = raw
-    return Setting(key.strip(), value, where)
+    return Setting(key.strip(), parse_value(raw) if raw.strip() else None, where)
 
 
 def lookup(key: str, origin: str) -> KeyInfo:
@@ -322,12 +317,15 @@ def lookup(key: str, origin: str) -> KeyInfo:
     keys = config_keys()
     if key in keys:
         return keys[key]
-    hint = did_you_mean(key, keys)
-    if not hint:
-        section = key.split(".")[0]
-        same = [k for k in keys if k.startswith(section + ".")]
+    section, _, name = key.partition(".")
+    same = [k for k in keys if k.startswith(section + ".")]
+    if same:  # a known section: compare field names, not the shared prefix
+        match = closest(name, [k.split(".", 1)[1] for k in same])
+        hint = f" Did you mean '{section}.{match}'?" if match else f" Keys of {section!r}: {', '.join(same)}."
+    else:
+        match = closest(key, keys)
         sections = sorted({k.split(".")[0] for k in keys})
-        hint = f" Keys of {section!r}: {', '.join(same)}." if same else f" Sections: {', '.join(sections)}."
+        hint = f" Did you mean {match!r}?" if match else f" Sections: {', '.join(sections)}."
     raise ConfigError(f"{origin}: unknown key {key!r}.{hint}")
 
 

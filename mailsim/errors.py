@@ -26,6 +26,7 @@ __all__ = [
     "MapError",
     "OutputError",
     "UsageError",
+    "closest",
     "did_you_mean",
 ]
 
@@ -54,6 +55,12 @@ class OutputError(MailsimError):
     """An output path that cannot be written."""
 
 
+def closest(word: str, choices: Iterable[str]) -> str | None:
+    """The choice closest to ``word``, or None when none is close enough to be a misspelling."""
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
+    return close[0] if close else None
+
+
 def did_you_mean(word: str, choices: Iterable[str]) -> str:
     """Return ``" Did you mean 'x'?"`` for the closest of ``choices``, or ``""`` when none is close.
 
@@ -62,5 +69,5 @@ def did_you_mean(word: str, choices: Iterable[str]) -> str:
     >>> did_you_mean("zzz", ["yellow", "green"])
     ''
     """
-    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    return f" Did you mean {close[0]!r}?" if close else ""
+    match = closest(word, choices)
+    return f" Did you mean {match!r}?" if match else ""

@@ -6,7 +6,6 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-import yaml
 
 from mailsim.cli.common import JsonOption, MapOption, NoiseOption, SetOption, err, layered_config, print_json
 from mailsim.cli.logs import event_line, summary_lines
@@ -18,6 +17,7 @@ from mailsim.render.replay import render_gif, require_video_writer
 from mailsim.render.summary import render_png
 from mailsim.rng import fresh_seed
 from mailsim.sim import World
+from mailsim.world.source import parse_value
 
 RENDER_SUFFIXES = (".png", ".gif", ".mp4")
 
@@ -73,7 +73,7 @@ def run(
     targets = check_targets(world, deliver)
     extra = []
     if start is not None:
-        extra.append(Setting("start.at", _yaml_scalar(start), "--start", "start.at"))
+        extra.append(Setting("start.at", parse_value(start), "--start", "start.at"))
     if max_time is not None:
         extra.append(Setting("sim.max_time", max_time, "--max-time", "sim.max_time"))
     config = layered_config(world, sets, extra, noise)
@@ -99,13 +99,6 @@ def run(
             frames = render_gif(result, world, render, fps=fps, speedup=speedup)
             err(f"mailsim: wrote {render} ({frames} frames at {fps:g} fps, {speedup:g}x)")
     return 0 if result.success else 1
-
-
-def _yaml_scalar(text: str) -> object:
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError:
-        return text
 
 
 def register(app: typer.Typer) -> None:

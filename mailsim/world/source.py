@@ -7,6 +7,7 @@ key path, the line it was written on, so that a validator can say ``galbraith.ya
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,7 +17,32 @@ import yaml
 
 from mailsim.errors import MailsimError, MapError
 
-__all__ = ["Document", "KeyPath", "format_path", "load_yaml", "parse_yaml"]
+__all__ = ["Document", "KeyPath", "Loader", "format_path", "load_yaml", "parse_value", "parse_yaml"]
+
+
+class Loader(yaml.SafeLoader):
+    """PyYAML's safe loader, reading ``1e-3`` as a float as YAML 1.2 does (YAML 1.1 wants ``1.0e-3``)."""
+
+
+Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+def parse_value(text: str) -> Any:
+    """``text`` read as one YAML value (``"5"`` -> 5, ``"1e-3"`` -> 0.001, ``"random"`` -> ``"random"``);
+    text that is not valid YAML is returned as it is.
+
+    >>> parse_value("1e-3"), parse_value("[1, 2]"), parse_value("a: b: c")
+    (0.001, [1, 2], 'a: b: c')
+    """
+    try:
+        return yaml.load(text, Loader=Loader)
+    except yaml.YAMLError:
+        return text
+
 
 KeyPath = tuple[str | int, ...]
 
@@ -78,7 +104,7 @@ def load_yaml(path: str | Path) -> Document:
 
 def parse_yaml(text: str, name: str = "<string>") -> Document:
     """Parse YAML ``text``; ``name`` is used in error messages."""
-    loader = yaml.SafeLoader(text)
+    loader = Loader(text)
     try:
         node = loader.get_single_node()
         lines: dict[KeyPath, int] = {}
@@ -100,7 +126,7 @@ def parse_yaml(text: str, name: str = "<string>") -> Document:
 class _Builder:
     """Plain values from a composed YAML node tree, noting the line of every key path."""
 
-    def __init__(self, loader: yaml.SafeLoader, name: str, lines: dict[KeyPath, int]) -> None:
+    def __init__(self, loader: Loader, name: str, lines: dict[KeyPath, int]) -> None:
         self.loader, self.name, self.lines = loader, name, lines
 
     def build(self, node: yaml.Node, path: KeyPath, line: int) -> Any:
