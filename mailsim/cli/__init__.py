@@ -13,7 +13,7 @@ from typing import Annotated
 import typer
 
 from mailsim import __version__
-from mailsim.cli import config_cmd, localize, maps, run
+from mailsim.cli import config_cmd, localize, maps, run, sweep
 from mailsim.errors import MailsimError
 
 __all__ = ["app", "main"]
@@ -43,7 +43,7 @@ def _root(
     """mailsim: the seed report's mail robot without ROS."""
 
 
-for module in (run, localize, maps, config_cmd):
+for module in (run, localize, maps, config_cmd, sweep):
     module.register(app)
 
 

@@ -1,0 +1,233 @@
+"""``mailsim sweep``: many seeded episodes over a grid of settings, as a table, a summary and a plot."""
+
+from __future__ import annotations
+
+import enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    ProgressColumn,
+    Task,
+    TaskID,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
+from rich.text import Text
+
+from mailsim.cli.common import JsonOption, MapOption, NoiseOption, SetOption, err, print_json
+from mailsim.sweep import SweepInterrupted, SweepProgress, SweepResult, run_sweep
+from mailsim.sweep.grid import format_value
+
+
+class Backend(enum.StrEnum):
+    local = "local"
+    dask = "dask"
+
+
+def sweep(
+    map_path: MapOption,
+    deliver: Annotated[
+        list[int],
+        typer.Option(
+            "--deliver", metavar="ID...", help="Office ids to deliver to, e.g. --deliver 7 9 0.", show_default=False
+        ),
+    ],
+    episodes: Annotated[
+        int,
+        typer.Option(
+            "--episodes", min=1, metavar="N", help="Seeded episodes per cell of the grid.", show_default=False
+        ),
+    ],
+    out: Annotated[
+        Path,
+        typer.Option(
+            "--out",
+            metavar="FILE",
+            help="Table of episodes: .csv, .jsonl or .parquet (needs pyarrow).",
+            show_default=False,
+        ),
+    ],
+    vary: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--vary", metavar="KEY=V1,V2,...", help="Vary a config key over these values; repeatable (a grid)."
+        ),
+    ] = None,
+    workers: Annotated[
+        int | None,
+        typer.Option(
+            "--workers", min=1, metavar="N", help="Worker processes (default: the CPU count); 1 runs in-process."
+        ),
+    ] = None,
+    seed: Annotated[
+        int | None, typer.Option("--seed", min=0, metavar="N", help="Root seed; drawn and printed when not given.")
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Continue an interrupted sweep in --out: run only missing episodes.")
+    ] = False,
+    backend: Annotated[Backend, typer.Option("--backend", help="Where episodes run.")] = Backend.local,
+    address: Annotated[
+        str | None,
+        typer.Option(
+            "--address", metavar="URL", help="Dask scheduler, e.g. tcp://host:8786 (default: start a local cluster)."
+        ),
+    ] = None,
+    noise: NoiseOption = None,
+    sets: SetOption = None,
+    json_out: JsonOption = False,
+    plot: Annotated[
+        Path | None,
+        typer.Option(
+            "--plot", metavar="FILE.png", help="Plot success rate against each varied key (needs matplotlib)."
+        ),
+    ] = None,
+    max_time: Annotated[
+        float | None,
+        typer.Option("--max-time", metavar="S", help="Give up an episode after this many simulated seconds."),
+    ] = None,
+    controller: Annotated[
+        str, typer.Option("--controller", metavar="NAME|module:Class", help="Controller to run.")
+    ] = "seed",
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> int:
+    """Run seeded episodes over a grid of settings; stream a row per episode to --out; summarise each cell.
+
+    Episodes start anywhere on the loop (start.at=random) unless --set or --vary give start.at.
+    Exit 0 when the sweep completes, 2 on bad input, 130 on Ctrl-C (then --resume finishes it).
+    """
+    bar = _ProgressBar(out, enabled=not quiet)
+    try:
+        result = run_sweep(
+            map_path=map_path,
+            targets=deliver,
+            episodes=episodes,
+            out=out,
+            vary=vary or (),
+            sets=sets or (),
+            noise=noise,
+            max_time=max_time,
+            controller=controller,
+            seed=seed,
+            resume=resume,
+            backend=backend.value,
+            workers=workers,
+            address=address,
+            plot=plot,
+            progress=bar,
+        )
+    except SweepInterrupted as stop:
+        bar.close()
+        err(
+            f"mailsim: interrupted: {stop.done} of {stop.total} episodes are in {stop.out}; "
+            f"run the same command with --resume to finish it"
+        )
+        return 130
+    finally:
+        bar.close()
+    if result.errors:
+        err(f"mailsim: warning: {result.errors} episodes crashed; their messages are in the error column of {out}")
+    note = "" if len(result.cells) == 1 else " (in cell 0; --json gives each cell's command)"
+    err(f"mailsim: replay an episode from its seed with: {result.cells[0].reproduce}{note}")
+    if json_out:
+        print_json(result.to_json())
+    else:
+        print("\n".join(summary_lines(result)))
+    return 0
+
+
+def summary_lines(result: SweepResult) -> list[str]:
+    """The summary table: one line per cell."""
+    keys = list(result.grid.keys)
+    head = ["cell", *keys, "episodes", "errors", "success", "95% CI", "wrong", "t mean (s)", "t p95 (s)"]
+    body = []
+    for c in result.cells:
+        s = c.stats
+        ci = s.success_ci
+        body.append(
+            [
+                str(c.cell),
+                *(format_value(c.values[k]) for k in keys),
+                str(s.episodes),
+                str(s.errors),
+                _pct(s.success_rate),
+                f"{ci[0] * 100:.1f}-{ci[1] * 100:.1f}%" if ci else "-",
+                _pct(s.wrong_rate),
+                _secs(s.sim_time_mean_s),
+                _secs(s.sim_time_p95_s),
+            ]
+        )
+    widths = [max(len(row[i]) for row in [head, *body]) for i in range(len(head))]
+    lines = ["  ".join(f"{v:>{w}}" for v, w in zip(row, widths, strict=True)) for row in [head, *body]]
+    state = "complete" if result.complete else "INCOMPLETE"
+    lines.append(
+        f"\n{result.episodes} episodes in {len(result.cells)} cells, {state}: {result.ran} run now, "
+        f"{result.resumed} already in {result.out}, {result.errors} errors, {result.wall_time_s:.1f} s"
+    )
+    return lines
+
+
+def _pct(x: float | None) -> str:
+    return "-" if x is None else f"{x * 100:.1f}%"
+
+
+def _secs(x: float | None) -> str:
+    return "-" if x is None else f"{x:.1f}"
+
+
+class _RateColumn(ProgressColumn):
+    """Episodes per second."""
+
+    def render(self, task: Task) -> Text:
+        speed = task.finished_speed or task.speed
+        return Text("- ep/s" if speed is None else f"{speed:.1f} ep/s", style="progress.data.speed")
+
+
+class _ProgressBar:
+    """The sweep's progress callback: a rich bar on stderr with rate and ETA."""
+
+    def __init__(self, out: Path, *, enabled: bool) -> None:
+        self.out, self.enabled = out, enabled
+        self._progress: Progress | None = None
+        self._task: TaskID | None = None
+        self._started = False
+
+    def __call__(self, p: SweepProgress) -> None:
+        if not self._started:
+            self._started = True
+            if p.seed_drawn:
+                err(f"mailsim: seed {p.seed} (pass --seed {p.seed} to run this sweep again)")
+            if p.resumed:
+                err(f"mailsim: resuming {self.out}: {p.resumed} of {p.total} episodes already done")
+            if self.enabled:
+                self._progress = Progress(
+                    TextColumn("sweep"),
+                    BarColumn(),
+                    MofNCompleteColumn(),
+                    _RateColumn(),
+                    TimeElapsedColumn(),
+                    TextColumn("ETA"),
+                    TimeRemainingColumn(),
+                    TextColumn("{task.fields[errors]} errors"),
+                    console=Console(stderr=True),
+                )
+                self._progress.start()
+                self._task = self._progress.add_task("sweep", total=p.total, completed=p.done, errors=p.errors)
+            return
+        if self._progress is not None and self._task is not None:
+            self._progress.update(self._task, completed=p.done, errors=p.errors)
+
+    def close(self) -> None:
+        if self._progress is not None:
+            self._progress.stop()
+            self._progress = None
+
+
+def register(app: typer.Typer) -> None:
+    app.command("sweep")(sweep)

@@ -1,0 +1,346 @@
+"""Sweeps: many seeded episodes over a grid of settings, streamed to a table and summarised.
+
+:func:`run_sweep` is what ``mailsim sweep`` calls. The data flow, one module each::
+
+    --vary ──grid──▶ cells ──plan──▶ one Config per cell, spec ──seeds──▶ (cell, episode, seed) tasks
+         ──backends──▶ worker: run_episode ─▶ row ──table──▶ OUT (streamed, flushed; sorted at the end)
+         ──stats──▶ per-cell summary ──plot──▶ PNG
+
+The result does not depend on the worker count, the backend or interruptions: every episode's seed
+is derived from the root seed and its (cell, episode) alone, and the finished table is sorted.
+The library never prints; it reports progress through a callback.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import AbstractContextManager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from mailsim.errors import MailsimError, OutputError
+from mailsim.rng import fresh_seed
+from mailsim.sweep import backends, worker
+from mailsim.sweep.backends import SweepError
+from mailsim.sweep.grid import Grid, json_value, parse_vary
+from mailsim.sweep.plan import Plan, prepare
+from mailsim.sweep.plot import plot_sweep
+from mailsim.sweep.seeds import episode_seed
+from mailsim.sweep.spec import check_same, read_sidecar, write_sidecar
+from mailsim.sweep.stats import CellStats, cell_stats, wilson
+from mailsim.sweep.table import COLUMNS, TableFile
+from mailsim.sweep.worker import Row, Task
+
+__all__ = [
+    "COLUMNS",
+    "CellStats",
+    "CellSummary",
+    "Grid",
+    "SweepError",
+    "SweepInterrupted",
+    "SweepProgress",
+    "SweepResult",
+    "cell_stats",
+    "episode_seed",
+    "parse_vary",
+    "run_sweep",
+    "wilson",
+]
+
+
+@dataclass(frozen=True)
+class SweepProgress:
+    """Where a sweep is: sent once before the first episode and after every finished one."""
+
+    total: int
+    """episodes in the whole sweep"""
+    done: int
+    """episodes in the table, including those found there when resuming"""
+    resumed: int
+    """episodes found in the table when the sweep started"""
+    errors: int
+    """episodes that crashed, in this run"""
+    seed: int
+    seed_drawn: bool
+    """the root seed was drawn, not given"""
+
+
+ProgressCallback = Callable[[SweepProgress], None]
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C during a sweep: every finished episode is in the table, which ``--resume`` continues."""
+
+    def __init__(self, out: Path, done: int, total: int) -> None:
+        super().__init__(f"{done} of {total} episodes are in {out}")
+        self.out, self.done, self.total = out, done, total
+
+
+@dataclass(frozen=True)
+class CellSummary:
+    cell: int
+    values: dict[str, Any]
+    """the cell's value of each varied key"""
+    stats: CellStats
+    reproduce: str
+    """``mailsim run`` command replaying an episode of this cell; put its ``seed`` for SEED"""
+
+    def to_json(self) -> dict[str, Any]:
+        values = {k: json_value(v) for k, v in self.values.items()}
+        return {"cell": self.cell, "values": values, **self.stats.to_json(), "reproduce": self.reproduce}
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    spec: dict[str, Any]
+    out: Path
+    grid: Grid
+    cells: tuple[CellSummary, ...]
+    complete: bool
+    """every (cell, episode) is in the table exactly once"""
+    ran: int
+    """episodes run by this call"""
+    resumed: int
+    """episodes that were already in the table"""
+    wall_time_s: float
+    plot: Path | None
+    plot_panels: tuple[str, ...]
+
+    @property
+    def episodes(self) -> int:
+        return sum(c.stats.episodes for c in self.cells)
+
+    @property
+    def errors(self) -> int:
+        return sum(c.stats.errors for c in self.cells)
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``mailsim sweep --json`` object."""
+        return {
+            "spec": self.spec,
+            "out": str(self.out),
+            "complete": self.complete,
+            "episodes": self.episodes,
+            "ran": self.ran,
+            "resumed": self.resumed,
+            "errors": self.errors,
+            "wall_time_s": round(self.wall_time_s, 3),
+            "plot": None if self.plot is None else str(self.plot),
+            "columns": [*self.grid.keys, *COLUMNS],
+            "cells": [c.to_json() for c in self.cells],
+        }
+
+
+def run_sweep(
+    *,
+    map_path: str | Path,
+    targets: Sequence[int],
+    episodes: int,
+    out: str | Path,
+    vary: Sequence[str] = (),
+    sets: Sequence[str] = (),
+    noise: str | None = None,
+    max_time: float | None = None,
+    controller: str = "seed",
+    seed: int | None = None,
+    resume: bool = False,
+    backend: str = "local",
+    workers: int | None = None,
+    address: str | None = None,
+    plot: str | Path | None = None,
+    progress: ProgressCallback | None = None,
+    chunk_size: int | None = None,
+) -> SweepResult:
+    """Run ``episodes`` seeded episodes in every cell of the ``vary`` grid and summarise them.
+
+    ``vary`` and ``sets`` are ``KEY=V1,V2,...`` and ``KEY=VALUE`` texts, as on the command line.
+    Rows stream to ``out`` (``.csv``, ``.jsonl``, or ``.parquet`` with pyarrow); with ``resume`` an
+    existing table made by the same spec is continued, else an existing ``out`` is refused. With
+    ``workers=1`` episodes run in this process; else on a local process pool (``backend="local"``) or
+    on Dask (``backend="dask"``, the cluster at ``address`` or a new local one). ``chunk_size`` fixes
+    the episodes per task (by default it adapts so that a task takes about a quarter of a second).
+
+    Every input is checked before the first episode runs. Raises :class:`SweepInterrupted` on Ctrl-C
+    (the table stays resumable) and :class:`~mailsim.errors.MailsimError` on bad input.
+    """
+    wall0 = time.perf_counter()
+    plan = prepare(
+        map_path=map_path,
+        targets=targets,
+        episodes=episodes,
+        out=out,
+        vary=vary,
+        sets=sets,
+        noise=noise,
+        max_time=max_time,
+        controller=controller,
+        resume=resume,
+        backend=backend,
+        workers=workers,
+        address=address,
+        plot=plot,
+    )
+    table = plan.table
+    existing = table.exists()
+    drawn = complete = False
+    if existing:
+        stored, complete = read_sidecar(table.out)
+        if seed is None:
+            seed = stored.get("seed")
+            if not isinstance(seed, int):
+                raise OutputError(f"--resume: {table.out}: its spec has no seed; pass --seed")
+        check_same(stored, plan.spec(seed), table.out)
+    elif seed is None:
+        seed, drawn = fresh_seed(), True
+    if isinstance(seed, bool) or seed < 0:
+        raise MailsimError(f"--seed {seed}: expected a non-negative integer")
+    spec = plan.spec(seed)
+
+    done = np.zeros((plan.cells, plan.episodes), dtype=bool)
+    if existing:
+        for cell, episode in table.scan():
+            if not (0 <= cell < plan.cells and 0 <= episode < plan.episodes):
+                raise OutputError(f"--resume: {table.out}: row (cell {cell}, episode {episode}) is not in this sweep")
+            done[cell, episode] = True
+    resumed = int(done.sum())
+
+    ran = 0
+    if resumed < plan.total or not (existing and complete):
+        ran = _run(plan, table, spec, seed, done, resumed, drawn, existing, progress, chunk_size)
+        rows = table.finalize()
+        complete = rows == plan.total
+        write_sidecar(table.out, spec, complete=complete)
+    summaries = _summaries(plan, table, seed)
+    panels: tuple[str, ...] = ()
+    if plan.plot is not None:
+        panels = tuple(plot_sweep(plan.plot, plan.grid, [c.stats for c in summaries], title=_title(plan)))
+    return SweepResult(
+        spec=spec,
+        out=table.out,
+        grid=plan.grid,
+        cells=tuple(summaries),
+        complete=complete,
+        ran=ran,
+        resumed=resumed,
+        wall_time_s=time.perf_counter() - wall0,
+        plot=plan.plot,
+        plot_panels=panels,
+    )
+
+
+def _run(
+    plan: Plan,
+    table: TableFile,
+    spec: dict[str, Any],
+    seed: int,
+    done: np.ndarray,
+    resumed: int,
+    drawn: bool,
+    existing: bool,
+    progress: ProgressCallback | None,
+    chunk_size: int | None,
+) -> int:
+    """Run the episodes not yet in the table; returns how many ran."""
+    if resumed == plan.total:  # all there, only the finishing is missing: no workers needed
+        return 0
+    tasks = (
+        (cell, episode, episode_seed(seed, cell, episode))
+        for cell in range(plan.cells)
+        for episode in range(plan.episodes)
+        if not done[cell, episode]
+    )
+    chunker = _Chunker(tasks, chunk_size)
+    backend: AbstractContextManager[backends.Runner]
+    if plan.workers == 1 and plan.backend == "local":
+        worker.prime(plan.job, plan.world)
+        chunker.fixed = 1
+        backend = backends.inprocess(plan.job)
+    elif plan.backend == "local":
+        backend = backends.pool(plan.job, plan.workers)
+    else:
+        backend = backends.dask(plan.job, plan.workers, plan.address)
+    values = [dict(zip(plan.grid.keys, plan.grid.values(c), strict=True)) for c in range(plan.cells)]
+    count, errors = resumed, 0
+
+    def report() -> None:
+        if progress is not None:
+            progress(SweepProgress(plan.total, count, resumed, errors, seed, drawn))
+
+    with backend as run:  # workers are up (or reachable) before the table is touched
+        write_sidecar(table.out, spec, complete=False)
+        if not existing:
+            table.create()
+        report()
+        try:
+            with table.writer() as writer:
+                for rows in run(chunker):
+                    for row in rows:
+                        writer.write({**values[row["cell"]], **row})
+                        count += 1
+                        errors += bool(row["error"])
+                        report()
+                    chunker.observe(rows)
+        except KeyboardInterrupt:
+            raise SweepInterrupted(table.out, count, plan.total) from None
+    return count - resumed
+
+
+class _Chunker:
+    """Groups tasks into chunks sized so that one takes about ``TARGET_S`` of a worker's time.
+
+    The size only changes how often rows come back, never what they hold.
+    """
+
+    TARGET_S = 0.25
+    MAX = 64
+
+    def __init__(self, tasks: Iterator[Task], fixed: int | None) -> None:
+        self.tasks, self.fixed = tasks, fixed
+        self._time, self._n = 0.0, 0
+
+    def observe(self, rows: Sequence[Row]) -> None:
+        for row in rows:
+            self._time += float(row["wall_time_s"])
+            self._n += 1
+
+    @property
+    def size(self) -> int:
+        if self.fixed is not None:
+            return self.fixed
+        if self._n == 0:
+            return 1
+        mean = max(self._time / self._n, 1e-6)
+        return max(1, min(self.MAX, int(self.TARGET_S / mean)))
+
+    def __iter__(self) -> Iterator[list[Task]]:
+        while True:
+            chunk = list(itertools.islice(self.tasks, self.size))
+            if not chunk:
+                return
+            yield chunk
+
+
+def _summaries(plan: Plan, table: TableFile, seed: int) -> list[CellSummary]:
+    by_cell: dict[int, CellStats] = {}
+    for cell, rows in itertools.groupby(table.rows(), key=lambda r: int(r["cell"])):
+        by_cell[cell] = cell_stats(rows)
+    empty = cell_stats([])
+    return [
+        CellSummary(
+            cell=cell,
+            values=dict(zip(plan.grid.keys, plan.grid.values(cell), strict=True)),
+            stats=by_cell.get(cell, empty),
+            reproduce=plan.reproduce(cell),
+        )
+        for cell in range(plan.cells)
+    ]
+
+
+def _title(plan: Plan) -> str:
+    deliver = " ".join(map(str, plan.job.targets))
+    return f"{Path(plan.job.map_name).name}: deliver {deliver}, {plan.episodes} episodes per cell"

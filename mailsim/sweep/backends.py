@@ -1,0 +1,178 @@
+"""Where episodes run: in this process, in a pool of local processes, or on a Dask cluster.
+
+Each backend is a context manager that starts its workers (or connects to them) and yields a
+:data:`Runner`: a function that takes an iterator of chunks (lists of :data:`~mailsim.sweep.worker.Task`) and yields
+each chunk's rows as soon as it is done, in completion order. At most twice as many chunks as workers are in
+flight, so memory stays flat however many episodes a sweep has. The rows do not depend on the
+backend: each task carries its own seed, and a worker's state (the world, the controller factory)
+never leaks from one episode to the next.
+
+Ctrl-C is the parent's alone: pool processes ignore SIGINT, and leaving a backend early (an
+interrupt, an error) terminates the processes it started.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import logging
+import multiprocessing
+import signal
+import threading
+from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from contextlib import ExitStack, contextmanager, suppress
+from typing import Any
+
+from mailsim.errors import MailsimError, UsageError
+from mailsim.sweep import worker
+from mailsim.sweep.worker import Job, Row, Task
+
+__all__ = ["BACKENDS", "Runner", "SweepError", "check_dask", "dask", "inprocess", "pool"]
+
+BACKENDS = ("local", "dask")
+
+Chunk = Sequence[Task]
+Runner = Callable[[Iterable[Chunk]], Generator[list[Row], None, None]]
+"""Runs chunks and yields each one's rows as it finishes."""
+
+
+class SweepError(MailsimError):
+    """A sweep that cannot go on (a worker process died, a cluster cannot be reached)."""
+
+
+@contextmanager
+def inprocess(job: Job) -> Iterator[Runner]:
+    """Run every chunk here, one after another (``--workers 1``)."""
+
+    def run(chunks: Iterable[Chunk]) -> Generator[list[Row], None, None]:
+        for chunk in chunks:
+            yield worker.run_tasks(job, chunk)
+
+    yield run
+
+
+@contextmanager
+def _sigint_ignored() -> Iterator[None]:
+    """Ignore Ctrl-C while child processes start, so that they inherit SIG_IGN from their birth."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+@contextmanager
+def pool(job: Job, workers: int) -> Iterator[Runner]:
+    """Run chunks on ``workers`` local processes, each set up once with ``job``."""
+    context = multiprocessing.get_context("spawn")
+    executor = ProcessPoolExecutor(workers, mp_context=context, initializer=worker.init_worker, initargs=(job,))
+
+    def run(chunks: Iterable[Chunk]) -> Generator[list[Row], None, None]:
+        source = iter(chunks)
+        pending: dict[Future[list[Row]], Chunk] = {}
+
+        def fill() -> None:
+            while len(pending) < 2 * workers:
+                chunk = next(source, None)
+                if chunk is None:
+                    return
+                pending[executor.submit(worker.run_chunk, chunk)] = chunk
+
+        with _sigint_ignored():  # the first submissions start the processes
+            fill()
+        while pending:
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                chunk = pending.pop(future)
+                try:
+                    rows = future.result()
+                except BrokenProcessPool:
+                    raise SweepError(
+                        f"a worker process died while running episodes {_describe(chunk)} (or others in flight)"
+                    ) from None
+                yield rows
+            fill()
+
+    try:
+        yield run
+    except BaseException:
+        _terminate(executor)
+        raise
+    else:
+        executor.shutdown(wait=True)
+
+
+def _terminate(executor: ProcessPoolExecutor) -> None:
+    processes = list((executor._processes or {}).values())
+    executor.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        with suppress(Exception):
+            process.terminate()
+    for process in processes:
+        with suppress(Exception):
+            process.join(timeout=5)
+
+
+def _describe(chunk: Chunk) -> str:
+    return ", ".join(f"(cell {cell}, episode {episode})" for cell, episode, _ in chunk)
+
+
+def check_dask() -> None:
+    """Refuse ``--backend dask`` early when dask.distributed is not installed."""
+    if importlib.util.find_spec("distributed") is None:
+        raise UsageError("--backend dask: needs dask.distributed, which is not installed; pip install 'mailsim[dask]'")
+
+
+CONNECT_TIMEOUT_S = 10.0
+"""How long to try to reach a Dask scheduler given by ``--address``."""
+
+
+@contextmanager
+def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
+    """Run chunks on the Dask cluster at ``address``, or on a new local one of ``workers`` processes."""
+    distributed: Any = importlib.import_module("distributed")  # untyped: an optional extra
+    with ExitStack() as stack:
+        if address is None:
+            with _sigint_ignored():
+                cluster = distributed.LocalCluster(
+                    n_workers=workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    silence_logs=logging.WARNING,
+                )
+            stack.callback(cluster.close)
+            client = distributed.Client(cluster)
+        else:
+            try:
+                client = distributed.Client(address, timeout=CONNECT_TIMEOUT_S)
+            except (OSError, TimeoutError) as exc:
+                raise SweepError(f"--address {address}: cannot reach a Dask scheduler there: {exc}") from None
+        stack.callback(client.close)
+        limit = 2 * (len(client.scheduler_info().get("workers", {})) or workers)
+        shipped = client.scatter(job, broadcast=True)
+
+        def run(chunks: Iterable[Chunk]) -> Generator[list[Row], None, None]:
+            source = iter(chunks)
+            running = distributed.as_completed()
+
+            def fill() -> None:
+                while running.count() < limit:
+                    chunk = next(source, None)
+                    if chunk is None:
+                        return
+                    running.add(client.submit(worker.run_tasks, shipped, list(chunk), pure=False))
+
+            fill()
+            for future in running:
+                rows: list[Row] = future.result()
+                future.release()
+                yield rows
+                fill()
+
+        yield run

@@ -1,0 +1,224 @@
+"""A sweep's plan: every input checked, the cells' configs built, the spec written down.
+
+:func:`prepare` does all the checking a sweep needs before its first episode, and nothing else: it
+reads the map and the controller, parses the grid, builds one config per cell, and checks the output
+paths, but it writes no file. Any problem is a one-line :class:`~mailsim.errors.MailsimError`.
+
+Each cell's config is layered as ``mailsim run`` layers one: the defaults and the map's
+``defaults:``, then ``--noise``, ``start.at=random`` (unless ``--noise``, ``--set`` or ``--vary`` give
+``start.at``), each ``--set``, ``--max-time``, and last the cell's ``--vary`` values. So
+:attr:`Plan.reproduce` is a ``mailsim run`` command that replays any row from its seed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shlex
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from mailsim import __version__
+from mailsim.config import Config, Setting, apply_settings, check_value, lookup, parse_setting
+from mailsim.control.registry import load_controller
+from mailsim.episode import check_targets
+from mailsim.errors import ConfigError, OutputError, UsageError
+from mailsim.files import check_output
+from mailsim.presets import noise_settings
+from mailsim.sim import World, check_start
+from mailsim.sweep.backends import BACKENDS, check_dask
+from mailsim.sweep.grid import Grid, format_value, json_value, parse_vary
+from mailsim.sweep.plot import check_plot
+from mailsim.sweep.table import SUFFIXES, TableFile, pyarrow_available
+from mailsim.sweep.worker import Job
+
+__all__ = ["Plan", "prepare"]
+
+START_DEFAULT = Setting("start.at", "random", "sweep default")
+
+
+@dataclass(frozen=True, eq=False)
+class Plan:
+    """A checked sweep, ready to run (seed aside: it may come from the table being resumed)."""
+
+    job: Job
+    world: World
+    grid: Grid
+    episodes: int
+    table: TableFile
+    backend: str
+    workers: int
+    address: str | None
+    plot: Path | None
+    spec_base: dict[str, Any]
+    """the spec without its seed"""
+    run_args: tuple[str, ...]
+    """``mailsim run`` arguments shared by every cell"""
+
+    @property
+    def cells(self) -> int:
+        return len(self.grid)
+
+    @property
+    def total(self) -> int:
+        return self.cells * self.episodes
+
+    def spec(self, seed: int) -> dict[str, Any]:
+        return {**self.spec_base, "seed": seed}
+
+    def reproduce(self, cell: int | None = None, seed: int | str = "SEED") -> str:
+        """The ``mailsim run`` command that replays an episode of ``cell`` from its ``seed`` column."""
+        args = list(self.run_args)
+        if cell is not None:
+            for key, value in zip(self.grid.keys, self.grid.values(cell), strict=True):
+                args += ["--set", f"{key}={format_value(value)}"]
+        args += ["--seed", str(seed)]
+        return shlex.join(["mailsim", "run", *args])
+
+
+def prepare(
+    *,
+    map_path: str | Path,
+    targets: Sequence[int],
+    episodes: int,
+    out: str | Path,
+    vary: Sequence[str] = (),
+    sets: Sequence[str] = (),
+    noise: str | None = None,
+    max_time: float | None = None,
+    controller: str = "seed",
+    resume: bool = False,
+    backend: str = "local",
+    workers: int | None = None,
+    address: str | None = None,
+    plot: str | Path | None = None,
+) -> Plan:
+    """Check every input of a sweep and build its :class:`Plan`; writes nothing."""
+    if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
+        raise UsageError(f"--episodes {episodes}: expected at least 1 episode per cell")
+    if backend not in BACKENDS:
+        raise UsageError(f"--backend {backend}: expected one of {', '.join(BACKENDS)}")
+    if address is not None and backend != "dask":
+        raise UsageError(f"--address {address}: only used with --backend dask")
+    n_workers = (os.cpu_count() or 1) if workers is None else workers
+    if n_workers < 1:
+        raise UsageError(f"--workers {workers}: expected at least 1")
+
+    load_controller(controller)
+    world = World.load(map_path)
+    map_text = Path(map_path).read_text(encoding="utf-8")
+    map_hash = hashlib.sha256(map_text.encode("utf-8")).hexdigest()
+    targets = check_targets(world, targets)
+    grid = parse_vary(vary)
+
+    base: list[Setting] = noise_settings(noise) if noise else []
+    noise_keys = {s.key for s in base}
+    user_sets = [parse_setting(text) for text in sets]
+    for setting in user_sets:
+        if setting.key in grid.keys:
+            raise ConfigError(f"--set {setting.key}: also varied by --vary {setting.key}; give it in one place")
+    if max_time is not None and "sim.max_time" in grid.keys:
+        raise ConfigError("--max-time: sim.max_time is also varied by --vary sim.max_time; give it in one place")
+    start_given = "start.at" in {*noise_keys, *(s.key for s in user_sets), *grid.keys}
+    if not start_given:
+        base.append(START_DEFAULT)
+    base += user_sets
+    if max_time is not None:
+        base.append(Setting("sim.max_time", max_time, "--max-time", "sim.max_time"))
+    configs = tuple(_cell_config(world, base, grid, cell) for cell in range(len(grid)))
+
+    out_path = Path(out)
+    check_output(out_path, SUFFIXES, "--out")
+    if out_path.suffix.lower() == ".parquet" and not pyarrow_available():
+        raise OutputError(
+            f"--out {out_path}: Parquet output needs pyarrow (pip install pyarrow); or use .csv or .jsonl"
+        )
+    table = TableFile(out_path, grid)
+    if table.exists() and not resume:
+        raise OutputError(f"--out {out_path}: exists; pass --resume to continue it or remove it")
+    plot_path = None if plot is None else Path(plot)
+    if plot_path is not None:
+        check_output(plot_path, (".png",), "--plot")
+        check_plot()
+    if backend == "dask":
+        check_dask()
+
+    job = Job(
+        map_text=map_text,
+        map_name=str(map_path),
+        map_sha256=map_hash,
+        targets=targets,
+        controller=_portable(controller),
+        configs=configs,
+    )
+    spec_base = {
+        "version": __version__,
+        "map": {"path": str(map_path), "sha256": map_hash},
+        "deliver": list(targets),
+        "episodes": episodes,
+        "vary": grid.to_json(),
+        "settings": [[s.key, json_value(_checked(s))] for s in base],
+        "controller": {"spec": controller, "sha256": _controller_hash(controller)},
+    }
+    run_args = ["--map", str(map_path), "--deliver", *map(str, targets)]
+    if noise:
+        run_args += ["--noise", noise]
+    for text in sets:
+        run_args += ["--set", text]
+    if not start_given:
+        run_args += ["--start", "random"]
+    if max_time is not None:
+        run_args += ["--max-time", format_value(float(max_time))]
+    if controller != "seed":
+        run_args += ["--controller", controller]
+    return Plan(
+        job=job,
+        world=world,
+        grid=grid,
+        episodes=episodes,
+        table=table,
+        backend=backend,
+        workers=n_workers,
+        address=address,
+        plot=plot_path,
+        spec_base=spec_base,
+        run_args=tuple(run_args),
+    )
+
+
+def _cell_config(world: World, base: list[Setting], grid: Grid, cell: int) -> Config:
+    config = apply_settings(world.config(), [*base, *grid.settings(cell)])
+    at = config.start.at
+    if at != "random":
+        where = f"--vary start.at={format_value(at)}" if "start.at" in grid.keys else "start.at"
+        try:
+            check_start(at, len(world.spec.offices))
+        except UsageError as exc:
+            raise UsageError(f"{where}: {str(exc).removeprefix('start.at: ')}") from None
+    return config
+
+
+def _checked(setting: Setting) -> Any:
+    return check_value(lookup(setting.key, setting.origin), setting.value, setting.origin)
+
+
+def _file_part(controller: str) -> str | None:
+    module, sep, _ = controller.rpartition(":")
+    if sep and (module.endswith(".py") or "/" in module):
+        return module
+    return None
+
+
+def _portable(controller: str) -> str:
+    """``path/to/file.py:Class`` with an absolute path, so other processes find the same file."""
+    module = _file_part(controller)
+    if module is None:
+        return controller
+    return f"{Path(module).resolve()}:{controller.rpartition(':')[2]}"
+
+
+def _controller_hash(controller: str) -> str | None:
+    module = _file_part(controller)
+    return None if module is None else hashlib.sha256(Path(module).read_bytes()).hexdigest()

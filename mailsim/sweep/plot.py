@@ -1,0 +1,101 @@
+"""``--plot``: success rate against each varied key, with 95% Wilson intervals as error bars.
+
+One panel per varied key (one panel in all for a sweep without ``--vary``). In a grid of several
+keys each panel **marginalises** over the others: the point at ``camera.rgb_noise = 4`` pools every
+episode of every cell with that value, whatever the other keys were, and its interval is the Wilson
+interval of the pooled counts. Numeric values are placed on a numeric axis; others (``random``,
+probability triples) are evenly spaced and labelled.
+
+matplotlib is the optional extra ``mailsim[plot]``; it is imported only here, with the Agg backend.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from mailsim.errors import OutputError
+from mailsim.sweep.grid import Grid, format_value
+from mailsim.sweep.stats import CellStats, wilson
+
+__all__ = ["check_plot", "marginal", "plot_sweep"]
+
+
+def check_plot() -> None:
+    """Refuse ``--plot`` early when matplotlib is not installed."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        raise OutputError("--plot: needs matplotlib, which is not installed; pip install 'mailsim[plot]'") from None
+
+
+def marginal(grid: Grid, stats: Sequence[CellStats], axis: int) -> list[tuple[Any, int, int]]:
+    """(value, successes, n) of axis ``axis``'s values, pooled over the other axes.
+
+    >>> from mailsim.sweep.grid import parse_vary
+    >>> grid = parse_vary(["camera.rgb_noise=2,4", "controller.confidence=0.8,0.9"])
+    >>> cells = [CellStats(episodes=10, errors=0, successes=s, wrong=0) for s in (9, 8, 5, 4)]
+    >>> marginal(grid, cells, 0)
+    [(2.0, 17, 20), (4.0, 9, 20)]
+    >>> marginal(grid, cells, 1)
+    [(0.8, 14, 20), (0.9, 12, 20)]
+    """
+    values = grid.axes[axis].values
+    totals = {i: [0, 0] for i in range(len(values))}
+    for cell, s in enumerate(stats):
+        i = values.index(grid.values(cell)[axis])
+        totals[i][0] += s.successes
+        totals[i][1] += s.n
+    return [(values[i], k, n) for i, (k, n) in totals.items()]
+
+
+def plot_sweep(path: Path, grid: Grid, stats: Sequence[CellStats], title: str = "") -> list[str]:
+    """Draw the success-rate panels to ``path`` (PNG); returns the panels' titles, left to right."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    panels = (
+        [(axis.key, marginal(grid, stats, i)) for i, axis in enumerate(grid.axes)]
+        if grid.axes
+        else [("all episodes", [("all", sum(s.successes for s in stats), sum(s.n for s in stats))])]
+    )
+    fig, axes = plt.subplots(1, len(panels), figsize=(max(5.0, 4.2 * len(panels)), 3.8), squeeze=False, sharey=True)
+    titles = []
+    try:
+        for ax, (key, points) in zip(axes[0], panels, strict=True):
+            numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v, _, _ in points)
+            xs = [float(v) for v, _, _ in points] if numeric else list(range(len(points)))
+            rates, lo_err, hi_err = [], [], []
+            for _, k, n in points:
+                rate = k / n if n else float("nan")
+                lo, hi = wilson(k, n)
+                rates.append(rate)
+                lo_err.append(rate - lo if n else 0.0)
+                hi_err.append(hi - rate if n else 0.0)
+            ax.errorbar(xs, rates, yerr=[lo_err, hi_err], marker="o", capsize=4, linestyle="-")
+            if not numeric:
+                ax.set_xticks(xs, [format_value(v) for v, _, _ in points])
+            ax.set_xlabel(key)
+            ax.set_ylim(-0.02, 1.02)
+            ax.grid(True, alpha=0.3)
+            ax.set_title(key)
+            titles.append(key)
+        axes[0][0].set_ylabel("success rate (95% Wilson CI)")
+        if title:
+            fig.suptitle(title, fontsize=10)
+        fig.tight_layout()
+        tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+        try:
+            fig.savefig(tmp, format="png", dpi=100)
+            os.replace(tmp, path)
+        except OSError as exc:
+            raise OutputError(f"--plot {path}: cannot write: {exc.strerror or exc}") from None
+        finally:
+            tmp.unlink(missing_ok=True)
+    finally:
+        plt.close(fig)
+    return titles

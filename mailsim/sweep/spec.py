@@ -1,0 +1,96 @@
+"""A sweep's spec: everything that decides its rows, kept beside the table for ``--resume``.
+
+The spec is written to ``OUT.spec.json`` before the first episode runs. Resuming compares the spec
+the command line describes now with the stored one and refuses any difference, naming the first:
+rows made under other settings must never be mixed into one table. The map is identified by the hash
+of its content, not its path, so a sweep can be resumed from another folder.
+
+The sidecar also says whether the table is ``complete`` (every episode present, sorted); a table
+whose sidecar says ``false`` is a sweep still running or interrupted.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from mailsim.errors import OutputError
+
+__all__ = ["FORMAT", "check_same", "read_sidecar", "sidecar_path", "write_sidecar"]
+
+FORMAT = "mailsim-sweep/1"
+
+_IGNORED = {("map", "path")}
+"""Fields that may differ on resume: where the map is, not what it holds."""
+
+
+def sidecar_path(out: Path) -> Path:
+    return out.with_name(out.name + ".spec.json")
+
+
+def write_sidecar(out: Path, spec: dict[str, Any], *, complete: bool) -> None:
+    """Write ``OUT.spec.json`` atomically."""
+    path = sidecar_path(out)
+    doc = {"format": FORMAT, "complete": complete, "spec": spec}
+    tmp = path.with_name(f".{path.name}.tmp")
+    try:
+        tmp.write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+        tmp.replace(path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise OutputError(f"--out {out}: cannot write {path.name}: {exc.strerror or exc}") from None
+
+
+def read_sidecar(out: Path) -> tuple[dict[str, Any], bool]:
+    """The stored spec and whether the table is complete."""
+    path = sidecar_path(out)
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise OutputError(
+            f"--resume: {out} has no {path.name} beside it, so it cannot be matched to this sweep; "
+            f"remove {out} to start over"
+        ) from None
+    except (OSError, ValueError) as exc:
+        raise OutputError(f"--resume: {path}: unreadable ({exc}); remove it and {out} to start over") from None
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT or not isinstance(doc.get("spec"), dict):
+        raise OutputError(f"--resume: {path}: not a {FORMAT} spec; remove it and {out} to start over")
+    return doc["spec"], bool(doc.get("complete"))
+
+
+def check_same(stored: dict[str, Any], now: dict[str, Any], out: Path) -> None:
+    """Refuse to resume ``out`` with a spec that differs from the one it was started with.
+
+    >>> check_same({"episodes": 4, "seed": 1}, {"episodes": 8, "seed": 1}, Path("t.csv"))
+    Traceback (most recent call last):
+    ...
+    mailsim.errors.OutputError: --resume: t.csv was started by a different sweep: episodes was 4, now 8; \
+rerun with the options it was started with, or remove t.csv and t.csv.spec.json to start over
+    """
+    diff = _first_difference(stored, now, ())
+    if diff is not None:
+        field, old, new = diff
+        raise OutputError(
+            f"--resume: {out} was started by a different sweep: {field} was {_show(old)}, now {_show(new)}; "
+            f"rerun with the options it was started with, or remove {out} and {sidecar_path(out).name} to start over"
+        )
+
+
+def _first_difference(a: Any, b: Any, path: tuple[str, ...]) -> tuple[str, Any, Any] | None:
+    if path in _IGNORED:
+        return None
+    if isinstance(a, dict) and isinstance(b, dict) and a.keys() == b.keys():
+        for key in a:
+            found = _first_difference(a.get(key), b.get(key), (*path, key))
+            if found is not None:
+                return found
+        return None
+    if a != b:
+        return ".".join(path) or "spec", a, b
+    return None
+
+
+def _show(value: Any) -> str:
+    text = json.dumps(value, separators=(",", ":"))
+    return text if len(text) <= 60 else text[:57] + "..."
