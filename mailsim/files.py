@@ -40,10 +40,12 @@ def check_output(path: Path, suffixes: Sequence[str], what: str = "") -> str:
     return suffix
 
 
-def save_atomic(path: Path, write: Callable[[Path], None], what: str = "") -> None:
+def save_atomic(path: Path, write: Callable[[Path], object], what: str = "") -> None:
     """Run ``write(tmp)`` on a temporary file beside ``path``, then move it to ``path``.
 
-    An OS error becomes an :class:`OutputError`; the temporary file never outlives the call.
+    The file is synced to disk before it replaces ``path``, so after a crash ``path`` holds either the
+    old content or the new. An OS error becomes an :class:`OutputError`; the temporary file never
+    outlives the call.
     """
     folder = path.parent if str(path.parent) else Path(".")
     try:
@@ -54,6 +56,8 @@ def save_atomic(path: Path, write: Callable[[Path], None], what: str = "") -> No
     tmp = Path(name)
     try:
         write(tmp)
+        with tmp.open("rb") as f:
+            os.fsync(f.fileno())
         # mkstemp makes the file readable by its owner only; give it the mode a plain open() would.
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)

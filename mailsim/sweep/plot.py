@@ -1,26 +1,29 @@
 """``--plot``: success rate against each varied key, with 95% Wilson intervals as error bars.
 
-One panel per varied key (one panel in all for a sweep without ``--vary``). In a grid of several
-keys each panel **marginalises** over the others: the point at ``camera.rgb_noise = 4`` pools every
-episode of every cell with that value, whatever the other keys were, and its interval is the Wilson
-interval of the pooled counts. Numeric values are placed on a numeric axis; others (``random``,
-probability triples) are evenly spaced and labelled.
+One panel per varied key (one panel in all for a sweep without ``--vary``). In a grid of two keys each
+panel draws one line per value of the other key. In a grid of three or more, each panel
+**marginalises** over the others: the point at ``camera.rgb_noise = 4`` pools every episode of every
+cell with that value, whatever the other keys were, and its interval is the Wilson interval of the
+pooled counts. Numeric values are placed on a numeric axis; others (``random``, probability triples)
+are evenly spaced and labelled.
 
 matplotlib is the optional extra ``mailsim[plot]``; it is imported only here, with the Agg backend.
 """
 
 from __future__ import annotations
 
-import os
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 from mailsim.errors import OutputError
+from mailsim.files import save_atomic
 from mailsim.sweep.grid import Grid, format_value
 from mailsim.sweep.stats import CellStats, wilson
 
-__all__ = ["check_plot", "marginal", "plot_sweep"]
+__all__ = ["check_plot", "marginal", "plot_sweep", "series"]
+
+Points = list[tuple[Any, int, int]]
 
 
 def check_plot() -> None:
@@ -31,8 +34,9 @@ def check_plot() -> None:
         raise OutputError("--plot: needs matplotlib, which is not installed; pip install 'mailsim[plot]'") from None
 
 
-def marginal(grid: Grid, stats: Sequence[CellStats], axis: int) -> list[tuple[Any, int, int]]:
-    """(value, successes, n) of axis ``axis``'s values, pooled over the other axes.
+def marginal(grid: Grid, stats: Sequence[CellStats], axis: int, where: dict[int, Any] | None = None) -> Points:
+    """(value, successes, n) of axis ``axis``'s values, pooled over the other axes (those cells only
+    whose axis ``j`` has the value ``where[j]``, when given).
 
     >>> from mailsim.sweep.grid import parse_vary
     >>> grid = parse_vary(["camera.rgb_noise=2,4", "controller.confidence=0.8,0.9"])
@@ -41,14 +45,31 @@ def marginal(grid: Grid, stats: Sequence[CellStats], axis: int) -> list[tuple[An
     [(2.0, 17, 20), (4.0, 9, 20)]
     >>> marginal(grid, cells, 1)
     [(0.8, 14, 20), (0.9, 12, 20)]
+    >>> marginal(grid, cells, 0, where={1: 0.9})
+    [(2.0, 8, 10), (4.0, 4, 10)]
     """
     values = grid.axes[axis].values
     totals = {i: [0, 0] for i in range(len(values))}
     for cell, s in enumerate(stats):
-        i = values.index(grid.values(cell)[axis])
+        cell_values = grid.values(cell)
+        if where and any(cell_values[j] != v for j, v in where.items()):
+            continue
+        i = values.index(cell_values[axis])
         totals[i][0] += s.successes
         totals[i][1] += s.n
     return [(values[i], k, n) for i, (k, n) in totals.items()]
+
+
+def series(grid: Grid, stats: Sequence[CellStats], axis: int) -> list[tuple[str, Points]]:
+    """The lines of axis ``axis``'s panel: one per value of the other key in a two-key grid, else one
+    line pooled over the other keys. Each is (legend label, points); a lone line has no label."""
+    if len(grid.axes) != 2:
+        return [("", marginal(grid, stats, axis))]
+    other = 1 - axis
+    key = grid.axes[other].key
+    return [
+        (f"{key} = {format_value(v)}", marginal(grid, stats, axis, where={other: v})) for v in grid.axes[other].values
+    ]
 
 
 def plot_sweep(path: Path, grid: Grid, stats: Sequence[CellStats], title: str = "") -> list[str]:
@@ -59,26 +80,18 @@ def plot_sweep(path: Path, grid: Grid, stats: Sequence[CellStats], title: str = 
     import matplotlib.pyplot as plt
 
     panels = (
-        [(axis.key, marginal(grid, stats, i)) for i, axis in enumerate(grid.axes)]
+        [(axis.key, series(grid, stats, i)) for i, axis in enumerate(grid.axes)]
         if grid.axes
-        else [("all episodes", [("all", sum(s.successes for s in stats), sum(s.n for s in stats))])]
+        else [("all episodes", [("", [("all", sum(s.successes for s in stats), sum(s.n for s in stats))])])]
     )
     fig, axes = plt.subplots(1, len(panels), figsize=(max(5.0, 4.2 * len(panels)), 3.8), squeeze=False, sharey=True)
     titles = []
     try:
-        for ax, (key, points) in zip(axes[0], panels, strict=True):
-            numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v, _, _ in points)
-            xs = [float(v) for v, _, _ in points] if numeric else list(range(len(points)))
-            rates, lo_err, hi_err = [], [], []
-            for _, k, n in points:
-                rate = k / n if n else float("nan")
-                lo, hi = wilson(k, n)
-                rates.append(rate)
-                lo_err.append(rate - lo if n else 0.0)
-                hi_err.append(hi - rate if n else 0.0)
-            ax.errorbar(xs, rates, yerr=[lo_err, hi_err], marker="o", capsize=4, linestyle="-")
-            if not numeric:
-                ax.set_xticks(xs, [format_value(v) for v, _, _ in points])
+        for ax, (key, lines) in zip(axes[0], panels, strict=True):
+            for label, points in lines:
+                _draw_line(ax, points, label)
+            if any(label for label, _ in lines):
+                ax.legend(fontsize=8)
             ax.set_xlabel(key)
             ax.set_ylim(-0.02, 1.02)
             ax.grid(True, alpha=0.3)
@@ -88,14 +101,22 @@ def plot_sweep(path: Path, grid: Grid, stats: Sequence[CellStats], title: str = 
         if title:
             fig.suptitle(title, fontsize=10)
         fig.tight_layout()
-        tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-        try:
-            fig.savefig(tmp, format="png", dpi=100)
-            os.replace(tmp, path)
-        except OSError as exc:
-            raise OutputError(f"--plot {path}: cannot write: {exc.strerror or exc}") from None
-        finally:
-            tmp.unlink(missing_ok=True)
+        save_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100), "--plot")
     finally:
         plt.close(fig)
     return titles
+
+
+def _draw_line(ax: Any, points: Points, label: str) -> None:
+    numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v, _, _ in points)
+    xs = [float(v) for v, _, _ in points] if numeric else list(range(len(points)))
+    rates, lo_err, hi_err = [], [], []
+    for _, k, n in points:
+        rate = k / n if n else float("nan")
+        lo, hi = wilson(k, n)
+        rates.append(rate)
+        lo_err.append(rate - lo if n else 0.0)
+        hi_err.append(hi - rate if n else 0.0)
+    ax.errorbar(xs, rates, yerr=[lo_err, hi_err], marker="o", capsize=4, linestyle="-", label=label or None)
+    if not numeric:
+        ax.set_xticks(xs, [format_value(v) for v, _, _ in points])

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from mailsim.errors import OutputError
+from mailsim.files import save_atomic
 
 __all__ = ["FORMAT", "check_same", "read_sidecar", "sidecar_path", "write_sidecar"]
 
@@ -33,13 +34,8 @@ def write_sidecar(out: Path, spec: dict[str, Any], *, complete: bool) -> None:
     """Write ``OUT.spec.json`` atomically."""
     path = sidecar_path(out)
     doc = {"format": FORMAT, "complete": complete, "spec": spec}
-    tmp = path.with_name(f".{path.name}.tmp")
-    try:
-        tmp.write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n", encoding="utf-8")
-        tmp.replace(path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise OutputError(f"--out {out}: cannot write {path.name}: {exc.strerror or exc}") from None
+    text = json.dumps(doc, indent=2, allow_nan=False) + "\n"
+    save_atomic(path, lambda tmp: tmp.write_text(text, encoding="utf-8"), "--out")
 
 
 def read_sidecar(out: Path) -> tuple[dict[str, Any], bool]:

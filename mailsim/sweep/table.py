@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import IO, Any, Protocol
 
 from mailsim.errors import OutputError
+from mailsim.files import save_atomic
 from mailsim.sweep.grid import Grid, format_value, json_value
 from mailsim.world.source import parse_value
 
@@ -293,7 +294,7 @@ class TableFile:
         string_keys = {f.name for f in fields if f.type == pa.string()}
         columns = {c: [format_value(r[c]) if c in string_keys else r[c] for r in rows] for c in self.columns}
         table = pa.table(columns, schema=schema)
-        _replace(self.out, lambda tmp: pq.write_table(table, tmp))
+        save_atomic(self.out, lambda tmp: pq.write_table(table, tmp), "--out")
 
     def _unpack_parquet(self) -> None:
         fmt = self.fmt
@@ -310,20 +311,4 @@ def _write_lines(path: Path, lines: Sequence[str]) -> None:
         with tmp.open("w", encoding="utf-8", newline="") as f:
             f.writelines(line + "\n" for line in lines)
 
-    _replace(path, write)
-
-
-def _replace(path: Path, write: Any) -> None:
-    """Write through ``write(tmp)`` to a temporary file beside ``path``, then move it into place."""
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    try:
-        write(tmp)
-        with tmp.open("rb") as f:
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise OutputError(f"--out {path}: cannot write: {exc.strerror or exc}") from None
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    save_atomic(path, write, "--out")
