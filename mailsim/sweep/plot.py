@@ -62,7 +62,16 @@ def marginal(grid: Grid, stats: Sequence[CellStats], axis: int, where: dict[int,
 
 def series(grid: Grid, stats: Sequence[CellStats], axis: int) -> list[tuple[str, Points]]:
     """The lines of axis ``axis``'s panel: one per value of the other key in a two-key grid, else one
-    line pooled over the other keys. Each is (legend label, points); a lone line has no label."""
+    line pooled over the other keys. Each is (legend label, points); a lone line has no label.
+
+    >>> from mailsim.sweep.grid import parse_vary
+    >>> grid = parse_vary(["camera.rgb_noise=2,4", "controller.confidence=0.8,0.9"])
+    >>> cells = [CellStats(episodes=10, errors=0, successes=s, wrong=0) for s in (9, 8, 5, 4)]
+    >>> for label, points in series(grid, cells, 0):
+    ...     print(label, points)
+    controller.confidence = 0.8 [(2.0, 9, 10), (4.0, 5, 10)]
+    controller.confidence = 0.9 [(2.0, 8, 10), (4.0, 4, 10)]
+    """
     if len(grid.axes) != 2:
         return [("", marginal(grid, stats, axis))]
     other = 1 - axis
