@@ -22,7 +22,7 @@ import numpy as np
 
 from mailsim.config import CameraConfig
 from mailsim.rng import Gaussian, Uniform
-from mailsim.world.raster import Floor
+from mailsim.world.raster import COVER_SCALE, Floor
 
 __all__ = ["IMAGE_WIDTH", "Camera", "CameraNoise", "CameraReading"]
 
@@ -34,6 +34,9 @@ ROWS, COLS = 8, 48
 
 LINE_MIN = 0.5
 """Least line coverage, in samples' worth, for the line to count as seen."""
+
+_COL_SCALE = 2 * ROWS
+"""Columns are shifted row by row in steps of 1 / (2 ROWS) of a column: scaled by this, they are integers."""
 
 
 class CameraReading(NamedTuple):
@@ -78,8 +81,10 @@ class Camera:
         self._grid = (np.conj(a + 1j * across) / res).ravel()
         self._z = np.empty_like(self._grid)
         n = ROWS * COLS
-        # Sums, not means: sums of the table's float32 values are exact, so an office reads its exact code.
-        self._weights = np.stack([np.ones(n), col.ravel()]).astype(np.float32)
+        # Every table entry is an integer (see Floor.table) and so is every weight: 1, and the column
+        # coordinate in sixteenths. The sums are then exact integers in double precision, whatever order
+        # the matrix product adds them in, so readings are the same to the bit on any BLAS and CPU.
+        self._weights = np.stack([np.ones(n), np.rint(col.ravel() * _COL_SCALE)]).astype(np.float64)
         self._table = floor.table
         self._width_px = floor.shape[1]
         self._inv_res = 1.0 / res
@@ -108,10 +113,11 @@ class Camera:
         return sums
 
     def _line_column(self, cover: float, moment: float) -> float:
-        """The line's image column from its summed coverage and column moment; -1 when too little is seen."""
-        if cover < LINE_MIN:
+        """The line's image column from the summed coverage (0-255 per sample) and its column moment;
+        -1 when less than ``LINE_MIN`` samples' worth of line is in view."""
+        if cover < LINE_MIN * COVER_SCALE:
             return -1.0
-        return (moment / cover + 0.5) * (IMAGE_WIDTH / COLS)
+        return (moment / (cover * _COL_SCALE) + 0.5) * (IMAGE_WIDTH / COLS)
 
     def sample(self, x: float, y: float, theta: float) -> tuple[float, float, float, float]:
         """Noise-free (r, g, b, line column) at pose (x, y, theta); line column is -1 when unseen.

@@ -22,6 +22,7 @@ from mailsim.control.base import Controller, ControllerContext
 from mailsim.errors import UsageError
 from mailsim.localize import most_likely
 from mailsim.rng import SeedLike
+from mailsim.robot import Pose
 from mailsim.sim import Simulation, World
 
 __all__ = ["DeliveryRecord", "EpisodeResult", "Event", "check_targets", "run_episode"]
@@ -223,7 +224,7 @@ def run_episode(
     controller.reset(ctx)
     deliveries: list[DeliveryRecord] = []
     delivered: set[int] = set()
-    poses: list[tuple[float, ...]] = [tuple(sim.pose)] if record_trajectory else []
+    poses: list[Pose] = [sim.pose] if record_trajectory else []
     max_steps = math.ceil(config.sim.max_time / config.sim.dt - 1e-9)
     act, step, dt = controller.act, sim.step, sim.dt
     finished = False
@@ -243,7 +244,7 @@ def run_episode(
             break
         reading = step(action)
         if record_trajectory:
-            poses.append(tuple(sim.pose))
+            poses.append(sim.pose)
         if sim.off_map:
             break
     outcome = _outcome(deliveries, delivered, targets, finished, sim.off_map)

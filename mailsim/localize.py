@@ -7,6 +7,7 @@ arrays; :class:`BayesLocalizer` keeps a belief between calls for a controller.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Literal, Protocol
 
@@ -45,7 +46,7 @@ def update(belief: np.ndarray, weights: np.ndarray) -> np.ndarray:
     over from a uniform belief rather than dividing by zero.
     """
     post: np.ndarray = belief * weights
-    total = float(post.sum())
+    total = math.fsum(post.tolist())  # correctly rounded: the same on every machine
     if total <= 0.0:
         return np.full(len(belief), 1.0 / len(belief))
     return post / total

@@ -280,3 +280,14 @@ def test_patch_offset_is_scaled_by_the_patch_in_view(galbraith: World) -> None:
     assert all(0.0 <= w <= 1.0 + 1e-6 for w in weights)
     assert all(b >= a - 1e-6 for a, b in itertools.pairwise(weights))
     assert any(0.1 < w < 0.9 for w in weights)
+
+
+def test_the_cameras_sums_are_exact_integers_so_readings_do_not_depend_on_blas(galbraith: World) -> None:
+    # Table entries and weights are integers, so the matrix product's sums are exact in any order.
+    camera = Camera(galbraith.floor, CameraConfig())
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        s = float(rng.uniform(0, galbraith.spec.loop.length))
+        x, y, heading = galbraith.spec.loop.at(s)
+        sums = camera._gather(x + rng.normal(0, 0.03), y + rng.normal(0, 0.03), heading + rng.normal(0, 0.3))
+        assert all(float(v).is_integer() for row in sums for v in row)

@@ -160,7 +160,7 @@ def test_config_lists_every_key(cli: Cli) -> None:
 
 def test_version_and_help_on_every_command(cli: Cli) -> None:
     assert cli("--version").out == f"mailsim {__version__}\n"
-    for command in ([], ["run"], ["localize"], ["maps"], ["maps", "check"], ["render"], ["config"]):
+    for command in ([], ["run"], ["localize"], ["maps"], ["maps", "check"], ["render"], ["config"], ["sweep"]):
         result = cli(*command, "--help")
         assert result.code == 0, command
         assert "Usage: mailsim" in result.out

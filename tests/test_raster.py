@@ -14,7 +14,7 @@ from support import SMALL_MAP
 
 from mailsim.sim import World
 from mailsim.world.mapspec import load_map
-from mailsim.world.raster import Floor, rasterise
+from mailsim.world.raster import COVER_SCALE, Floor, rasterise
 
 
 def pixel_at(floor: Floor, x: float, y: float) -> tuple[int, int]:
@@ -173,9 +173,10 @@ def test_table_rows_hold_every_channel(galbraith: World) -> None:
     x, y, _ = galbraith.spec.loop.at(office.s + 0.2)  # inside the patch, near its exit edge
     for px, py in ((x, y), (2.3, 0.0), (2.3, 0.012), (1.0, 1.0)):
         row, col = pixel_at(floor, px, py)
-        expected = [*floor.rgb[row, col].tolist(), floor.line[row, col], floor.office[row, col]]
-        expected.append(floor.office_id[row, col])
+        coverage = round(float(floor.line[row, col]) * COVER_SCALE)  # the table holds it in 0-255 steps
+        expected = [*floor.rgb[row, col].tolist(), coverage, floor.office[row, col], floor.office_id[row, col]]
         assert table[row * w + col].tolist() == pytest.approx(expected)
+        assert all(float(v).is_integer() for v in table[row * w + col])
 
 
 def test_table_is_built_once(galbraith: World) -> None:

@@ -18,10 +18,13 @@ from PIL import Image, ImageDraw
 
 from mailsim.world.mapspec import MapSpec
 
-__all__ = ["Floor", "rasterise"]
+__all__ = ["COVER_SCALE", "Floor", "rasterise"]
 
 SUPERSAMPLE = 3
 """Sub-pixels per pixel side when drawing; 3 keeps edges smooth and the scratch image small."""
+
+COVER_SCALE = 255
+"""Line coverage in the camera's table: 0 (none) to this (the whole pixel)."""
 
 MARGIN = 0.75
 """Floor drawn around the loop's outline, metres: room for the robot and its camera to stray."""
@@ -71,12 +74,15 @@ class Floor:
     def table(self) -> np.ndarray:
         """(H*W, 6) float32 rows ``[r, g, b, line, office, office_id]``: one gather reads all the camera needs.
 
+        Every entry is an integer: RGB 0-255, line coverage 0-255 (:data:`COVER_SCALE` = fully covered),
+        office 0/1 and id + 1.
+
         Built on first use and kept, so every episode on this floor shares it.
         """
         h, w = self.shape
         out = np.empty((h * w, 6), dtype=np.float32)
         out[:, :3] = self.rgb.reshape(-1, 3)
-        out[:, 3] = self.line.reshape(-1)
+        out[:, 3] = np.rint(self.line.reshape(-1) * COVER_SCALE)  # integers, so the camera's sums are exact
         out[:, 4] = self.office.reshape(-1)
         out[:, 5] = self.office_id.reshape(-1)
         return out
