@@ -76,11 +76,11 @@ class Camera:
         col = np.arange(COLS)[None, :] + shift[:, None]  # (ROWS, COLS) column coordinate of each sample
         across = cfg.width / 2 - (col + 0.5) / COLS * cfg.width  # left positive
         a = np.broadcast_to(along[:, None], col.shape)
-        # Pixel coordinates as complex numbers col + 1j*row: rotating the footprint by the heading is
-        # one complex multiply. World (a, b) maps to pixel (a, -b)/res, hence the conjugate.
-        self._grid = (np.conj(a + 1j * across) / res).ravel()
-        self._z = np.empty_like(self._grid)
+        # Each sample's offset in pixels for heading 0: world (a, b) is pixel (a, -b) / res.
+        self._dcol = np.ascontiguousarray((a / res).ravel())
+        self._drow = np.ascontiguousarray((-across / res).ravel())
         n = ROWS * COLS
+        self._t1, self._t2 = np.empty(n), np.empty(n)
         # Every table entry is an integer (see Floor.table) and so is every weight: 1, and the column
         # coordinate in sixteenths. The sums are then exact integers in double precision, whatever order
         # the matrix product adds them in, so readings are the same to the bit on any BLAS and CPU.
@@ -103,12 +103,22 @@ class Camera:
 
     def _gather(self, x: float, y: float, theta: float) -> list[list[float]]:
         """[[r, g, b, line, office, office_id] sums over the samples, [.., line column moment, ..]]."""
-        z = self._z
-        np.multiply(self._grid, complex(math.cos(theta), -math.sin(theta)), out=z)
-        np.add(z, complex((x - self.floor.x0) * self._inv_res, (self.floor.y1 - y) * self._inv_res), out=z)
-        flat = z.imag.astype(np.intp)
+        c, s = math.cos(theta), math.sin(theta)
+        dcol, drow, t1, t2 = self._dcol, self._drow, self._t1, self._t2
+        # The footprint rotated by the heading, in separate multiplies and adds: a fused multiply-add
+        # (which numpy's complex multiply uses on some CPUs) could move a sample across a pixel edge.
+        np.multiply(dcol, c, out=t1)
+        np.multiply(drow, s, out=t2)
+        np.add(t1, t2, out=t1)
+        np.add(t1, (x - self.floor.x0) * self._inv_res, out=t1)
+        cols = t1.astype(np.intp)
+        np.multiply(drow, c, out=t1)
+        np.multiply(dcol, s, out=t2)
+        np.subtract(t1, t2, out=t1)
+        np.add(t1, (self.floor.y1 - y) * self._inv_res, out=t1)
+        flat = t1.astype(np.intp)
         flat *= self._width_px
-        flat += z.real.astype(np.intp)
+        flat += cols
         sums: list[list[float]] = (self._weights @ self._table.take(flat, axis=0)).tolist()
         return sums
 
