@@ -26,8 +26,8 @@ def main(episodes: int) -> None:
             run_episode(world, config, [7, 9, 0], seed, SeedController(), record_trajectory=False)
             for seed in range(episodes)
         ]
-        measured = [e for r in results for e in r.measurements]
-        right = sum(bool(e.data["correct"]) for e in measured) / max(len(measured), 1)
+        measured = sum(len(r.measurements) for r in results)
+        right = sum(r.measurements_correct for r in results) / max(measured, 1)
         success = sum(r.success for r in results) / episodes
         print(f"{noise:>11}  {success:>7.0%}  {right:>13.0%}")
 

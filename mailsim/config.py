@@ -12,6 +12,7 @@ command line. Values are checked where they are given, so a bad one is reported 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
@@ -274,7 +275,8 @@ class KeyInfo:
     default: Any
 
 
-def config_keys() -> dict[str, KeyInfo]:
+@functools.cache
+def config_keys() -> Mapping[str, KeyInfo]:
     """Every dotted key of :class:`Config`, in tree order."""
     keys: dict[str, KeyInfo] = {}
     for section in dataclasses.fields(Config):
@@ -334,7 +336,8 @@ def check_value(info: KeyInfo, value: Any, origin: str) -> Any:
     try:
         return info.kind.parse(value)
     except (ValueError, TypeError):
-        raise ConfigError(f"{origin}: expected {info.kind.expect}; got {value!r}") from None
+        shown = "null" if value is None else repr(value)  # as it was written
+        raise ConfigError(f"{origin}: expected {info.kind.expect}; got {shown}") from None
 
 
 def apply_settings(config: Config, settings: Iterable[Setting]) -> Config:

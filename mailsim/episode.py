@@ -111,11 +111,21 @@ class EpisodeResult:
 
     @property
     def measurements(self) -> tuple[Event, ...]:
+        """The ``measured`` events: every colour the controller measured."""
         return tuple(e for e in self.events if e.kind == "measured")
+
+    @property
+    def measurements_correct(self) -> int:
+        """How many measured colours were the colour of the office truly under the camera."""
+        return sum(bool(e.data["correct"]) for e in self.measurements)
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall-clock second (infinite for an episode too quick to time)."""
+        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else math.inf
 
     def to_json(self) -> dict[str, Any]:
         """The ``mailsim run --json`` object."""
-        measured = self.measurements
         return {
             "version": __version__,
             "map": self.map_name,
@@ -129,12 +139,11 @@ class EpisodeResult:
             "delivered_correct": self.correct,
             "delivered_wrong": self.wrong,
             "missed": self.missed,
-            "measurements": len(measured),
-            "measurements_correct": sum(bool(e.data["correct"]) for e in measured),
+            "measurements": len(self.measurements),
+            "measurements_correct": self.measurements_correct,
             "sim_time_s": round(self.sim_time_s, 6),
             "wall_time_s": self.wall_time_s,
             "steps": self.steps,
-            "real_time_factor": self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else None,
             "config": to_dict(self.config),
             "events": [e.to_json() for e in self.events],
         }
@@ -228,7 +237,7 @@ def run_episode(
     max_steps = math.ceil(config.sim.max_time / config.sim.dt - 1e-9)
     act, step, dt = controller.act, sim.step, sim.dt
     finished = False
-    for k in range(max_steps):
+    for k in range(max_steps if not sim.off_map else 0):
         t = k * dt
         action = act(reading, t)
         claim = action.deliver

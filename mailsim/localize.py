@@ -77,7 +77,7 @@ class BayesLocalizer:
         self.cfg = cfg
         self.office_colours = np.asarray(office_colours)
         self.n_colours = n_colours
-        self.belief = np.full(len(office_colours), 1.0 / len(office_colours))
+        self.reset()
 
     def reset(self) -> None:
         """Back to the uniform belief: the robot could be anywhere."""

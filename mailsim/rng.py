@@ -56,8 +56,8 @@ def fresh_seed() -> int:
     return secrets.randbits(32)
 
 
-class Gaussian:
-    """Standard normal draws from ``rng``, fetched in blocks so one draw costs a list index."""
+class _Buffered:
+    """Draws from ``rng`` fetched ``block`` at a time, so that one draw costs a list index."""
 
     __slots__ = ("_block", "_buf", "_i", "_rng")
 
@@ -66,29 +66,34 @@ class Gaussian:
         self._buf: list[float] = []
         self._i = 0
 
+    def _fetch(self, n: int) -> list[float]:
+        raise NotImplementedError
+
     def __call__(self) -> float:
         if self._i == len(self._buf):
-            self._buf = self._rng.standard_normal(self._block).tolist()
+            self._buf = self._fetch(self._block)
             self._i = 0
         value = self._buf[self._i]
         self._i += 1
         return value
 
 
-class Uniform:
-    """Uniform [0, 1) draws from ``rng``, fetched in blocks."""
+class Gaussian(_Buffered):
+    """Standard normal draws from ``rng``: the same sequence as ``rng.standard_normal()`` called again
+    and again."""
 
-    __slots__ = ("_block", "_buf", "_i", "_rng")
+    __slots__ = ()
 
-    def __init__(self, rng: np.random.Generator, block: int = 1024) -> None:
-        self._rng, self._block = rng, block
-        self._buf: list[float] = []
-        self._i = 0
+    def _fetch(self, n: int) -> list[float]:
+        values: list[float] = self._rng.standard_normal(n).tolist()
+        return values
 
-    def __call__(self) -> float:
-        if self._i == len(self._buf):
-            self._buf = self._rng.random(self._block).tolist()
-            self._i = 0
-        value = self._buf[self._i]
-        self._i += 1
-        return value
+
+class Uniform(_Buffered):
+    """Uniform [0, 1) draws from ``rng``: the same sequence as ``rng.random()`` called again and again."""
+
+    __slots__ = ()
+
+    def _fetch(self, n: int) -> list[float]:
+        values: list[float] = self._rng.random(n).tolist()
+        return values

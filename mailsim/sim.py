@@ -8,12 +8,13 @@ files; :func:`mailsim.episode.run_episode` puts a controller in its loop.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from mailsim.camera import Camera, CameraNoise, CameraReading
-from mailsim.config import Config, apply_settings
-from mailsim.errors import UsageError
+from mailsim.config import Config, Setting
+from mailsim.errors import ConfigError, UsageError
 from mailsim.rng import Gaussian, SeedLike, Uniform, streams
 from mailsim.robot import Pose, Robot, Velocity
 from mailsim.world.mapspec import MapSpec, load_map
@@ -42,16 +43,15 @@ class World:
     @classmethod
     def load(cls, path: str | Path) -> World:
         """Load, validate and rasterise the map at ``path``."""
-        spec = load_map(path)
-        return cls(spec, rasterise(spec))
+        return cls.from_spec(load_map(path))
 
     @classmethod
     def from_spec(cls, spec: MapSpec) -> World:
         return cls(spec, rasterise(spec))
 
-    def config(self, base: Config | None = None) -> Config:
-        """``base`` (default: :class:`Config`) with the map's ``defaults:`` applied."""
-        return apply_settings(base or Config(), self.spec.defaults)
+    def config(self, settings: Sequence[Setting] = ()) -> Config:
+        """The defaults, the map's ``defaults:``, then ``settings`` (see :meth:`MapSpec.config`)."""
+        return self.spec.config(settings)
 
     def office_under(self, x: float, y: float) -> int | None:
         """Ground truth: the id of the office whose patch holds point (x, y), or None."""
@@ -70,6 +70,13 @@ class Simulation:
         x0, x1, y0, y1 = world.floor.bounds
         m = self.camera.reach + world.floor.resolution
         self._box = (x0 + m, x1 - m, y0 + m, y1 - m)
+        xs, ys = [p[0] for p in world.spec.path], [p[1] for p in world.spec.path]
+        if not (x0 + m < min(xs) and max(xs) < x1 - m and y0 + m < min(ys) and max(ys) < y1 - m):
+            room = min(min(xs) - x0, x1 - max(xs), min(ys) - y0, y1 - max(ys))
+            raise ConfigError(
+                f"camera: the view reaches {self.camera.reach:.2f} m from the axle (camera.ahead, .width, .length), "
+                f"more than the {room:.2f} m of floor drawn around the line of {world.spec.source}"
+            )
         self.steps = 0
         self.off_map = False
         self.start_at = 0.0

@@ -60,7 +60,7 @@ def test_same_seed_gives_identical_json_apart_from_wall_time(cli: Cli) -> None:
     runs = []
     for _ in range(2):
         data = json.loads(cli(*DEMO, "--seed", "5", "--start", "random", "--json", "-q").out)
-        del data["wall_time_s"], data["real_time_factor"]
+        del data["wall_time_s"]
         runs.append(data)
     assert runs[0] == runs[1]
 
@@ -236,7 +236,7 @@ def test_bad_maps_get_one_clear_line_and_exit_2(cli: Cli, tmp_path: Path, case: 
         ),
         (
             ("--deliver", "7", "--start", "11"),
-            "mailsim: error: start.at: expected a position in [0, 11) office units or 'random'; got 11",
+            "mailsim: error: --start: start.at: expected a position in [0, 11) office units of {m} or 'random'; got 11",
         ),
         (
             ("--deliver", "7", "--start", "middle"),
@@ -361,3 +361,69 @@ def test_a_failure_while_drawing_leaves_the_log_and_json(
     assert "delivering mail for office 0" in result.err
     assert result.err.endswith("cannot write: No space left on device\n")
     assert not (tmp_path / "demo.gif").exists()
+
+
+def test_deliver_with_an_equals_sign(cli: Cli) -> None:
+    data = json.loads(cli("run", "--map", GALBRAITH, "--deliver=7", "9", "--seed", "1", "--json", "-q").out)
+    assert data["targets"] == [7, 9]
+
+
+def test_a_crash_keeps_its_traceback_and_exits_3(cli: Cli, tmp_path: Path) -> None:
+    module = tmp_path / "crashy.py"
+    module.write_text(
+        "from mailsim import SeedController\n"
+        "class Crashy(SeedController):\n"
+        "    def act(self, reading, t):\n"
+        "        if t > 1:\n"
+        "            raise ValueError('oops')\n"
+        "        return super().act(reading, t)\n"
+    )
+    result = cli(*DEMO, "--seed", "1", "-q", "--controller", f"{module}:Crashy")
+    assert result.code == 3
+    assert "Traceback (most recent call last)" in result.err
+    assert f'File "{module}", line 5, in act' in result.err
+    assert result.err.endswith("mailsim: error: crashed with the ValueError above (exit status 3)\n")
+
+
+def test_a_map_default_start_outside_the_map_is_refused_with_its_line(cli: Cli, write_map: Callable[..., Path]) -> None:
+    path = write_map(SMALL_MAP + "defaults:\n  start: {at: 4}\n", "far.yaml")
+    result = cli("maps", "check", path)
+    assert result.code == 2
+    assert result.err == (
+        f"mailsim: error: {path}:16: defaults.start.at: expected a position in [0, 4) office units of {path} "
+        "or 'random'; got 4\n"
+    )
+
+
+def test_a_camera_that_sees_past_the_floor_is_refused(cli: Cli) -> None:
+    result = cli(*DEMO, "--seed", "1", "--set", "camera.ahead=3")
+    assert (result.code, result.out) == (2, "")
+    assert result.err == (
+        "mailsim: error: camera: the view reaches 3.13 m from the axle (camera.ahead, .width, .length), "
+        f"more than the 0.95 m of floor drawn around the line of {GALBRAITH}\n"
+    )
+
+
+def test_config_json_is_the_resolved_tree(cli: Cli) -> None:
+    tree = json.loads(cli("config", "--map", GALBRAITH, "--noise", "none", "--set", "controller.kp=0.01", "--json").out)
+    assert tree["controller"]["kp"] == 0.01
+    assert tree["camera"]["rgb_noise"] == 0.0
+    assert tree["start"]["at"] == 0.5
+
+
+def test_python_dash_m_mailsim() -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "mailsim", "localize", "--map", str(GALBRAITH), "--json", "orange"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["steps"][0]["office"] == 8
+
+
+def test_every_outcome_has_a_verdict() -> None:
+    from mailsim.cli.logs import VERDICTS
+    from mailsim.episode import OUTCOMES
+
+    assert set(VERDICTS) == set(OUTCOMES)

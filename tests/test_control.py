@@ -227,3 +227,16 @@ def test_parts_can_be_replaced_by_subclassing() -> None:
     drive = Driver(controller)
     drive.feed(office(1), 6.0 + DT)  # orange: offices 1, 4, 8 tie at 0.297 >= 0.25; ties go to 8
     assert any(a.deliver is not None and a.deliver.target == 8 for _, a in drive.actions)
+
+
+def test_a_delivery_pause_holds_still_between_the_turns() -> None:
+    log = Log()
+    controller = SeedController(planner=lambda ctx: LoopPlanner(0.0))
+    controller.reset(context((10,), log, Config(controller=ControllerConfig(deliver_pause=2.0))))
+    drive = Driver(controller)
+    drive.feed(office(3), 6.0 + 6.0)  # detect, measure at 6 s, turn in until 12 s
+    pause = drive.feed(office(3), 2.0)
+    assert all(a.v == 0.0 and a.w == 0.0 for a in pause)
+    back = drive.feed(office(3), 6.0)
+    assert sum(a.w for a in back) * DT == pytest.approx(-math.pi / 2)
+    assert drive.feed(office(3), DT)[0].done

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
 import pytest
 
 from mailsim.camera import CameraReading
@@ -23,7 +24,7 @@ def configure(world: World, *settings: str) -> Config:
 
 def comparable(result: EpisodeResult) -> dict[str, Any]:
     data = result.to_json()
-    del data["wall_time_s"], data["real_time_factor"]
+    del data["wall_time_s"]
     return data
 
 
@@ -180,3 +181,27 @@ def test_targets_must_be_offices_of_the_map(galbraith: World, targets: list[int]
     with pytest.raises(UsageError) as info:
         check_targets(galbraith, targets)
     assert str(info.value) == message.format(src=galbraith.spec.source)
+
+
+def test_start_offset_and_heading(galbraith: World) -> None:
+    spec = galbraith.spec
+    sim = Simulation(galbraith, configure(galbraith, "start.at=0.5", "start.offset=0.02", "start.heading=0.1"))
+    sim.reset(0)
+    x, y, heading = sim.pose
+    x0, y0, h0 = spec.loop.at(spec.position_s(0.5))  # on the bottom edge, heading +x: left is +y
+    assert (x, y, heading) == pytest.approx((x0, y0 + 0.02, h0 + 0.1))
+
+
+def test_start_noise_draws_a_different_offset_and_heading_per_seed(galbraith: World) -> None:
+    config = configure(galbraith, "start.offset_noise=0.02", "start.heading_noise=0.05")
+    poses = []
+    for seed in range(30):
+        sim = Simulation(galbraith, config)
+        sim.reset(seed)
+        poses.append(sim.pose)
+    lateral = [p.y for p in poses]
+    headings = [p.theta for p in poses]
+    assert 0.01 < float(np.std(lateral)) < 0.03
+    assert 0.025 < float(np.std(headings)) < 0.075
+    # The start position itself is unchanged: only its offset and heading are drawn.
+    assert {round(p.x, 9) for p in poses} == {round(poses[0].x, 9)}

@@ -5,9 +5,13 @@ from __future__ import annotations
 import json
 import runpy
 from collections.abc import Callable
+from typing import Any
 
 import pytest
 from support import GALBRAITH, ROOT, CliResult
+
+from mailsim.config import Config
+from mailsim.control.seed import SeedController
 
 EXAMPLES = ROOT / "examples"
 
@@ -35,14 +39,27 @@ def test_example_controllers_deliver_the_demo(cli: Callable[..., CliResult], spe
     assert data["controller"] == str(EXAMPLES / spec)
 
 
-def test_eager_planner_lowers_the_threshold() -> None:
+def test_eager_planner_delivers_where_the_seeds_rule_waits() -> None:
+    import numpy as np
+
     module = runpy.run_path(str(EXAMPLES / "eager_planner.py"))
-    controller = module["EagerController"]()
-    assert controller.make_planner(None).confidence == 0.8
+    belief = np.full(11, 0.15 / 10)
+    belief[7] = 0.85  # between the example's 0.8 and the seed's 0.92
+    assert module["EagerController"]().make_planner(None).decide(belief, {7}) == 7
+    assert SeedController().make_planner(_context()).decide(belief, {7}) is None
+
+
+def _context() -> Any:
+    class Ctx:
+        config = Config()
+
+    return Ctx()
 
 
 def test_noise_study_prints_a_row_per_level(capsys: pytest.CaptureFixture[str]) -> None:
     module = runpy.run_path(str(EXAMPLES / "noise_study.py"))
-    module["main"](1)
-    rows = capsys.readouterr().out.splitlines()
-    assert [row.split()[0] for row in rows[1:]] == ["0", "30", "60", "90"]
+    module["main"](2)
+    rows = [row.split() for row in capsys.readouterr().out.splitlines()[1:]]
+    assert [row[0] for row in rows] == ["0", "30", "60", "90"]
+    assert rows[0][1:] == ["100%", "100%"]  # no noise: both episodes delivered, every colour right
+    assert all(row[1].endswith("%") and row[2].endswith("%") for row in rows)

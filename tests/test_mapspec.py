@@ -280,7 +280,7 @@ ERRORS = [
         "resolution: 0.01",
         "resolution: 0.1",
         MapError,
-        "{f}:2: resolution: expected a number > 0 and <= 0.05; got 0.1",
+        "{f}:2: resolution: expected a number >= 0.001 and <= 0.05; got 0.1",
         id="resolution-too-coarse",
     ),
     pytest.param(

@@ -62,7 +62,7 @@ def _measured_right(world: World, preset: str, episodes: int) -> tuple[float, fl
         run_episode(world, config, [7, 9, 0], s, SeedController(), record_trajectory=False) for s in range(episodes)
     ]
     measured = [e for r in results for e in r.measurements]
-    return sum(bool(e.data["correct"]) for e in measured) / len(measured), sum(r.success for r in results) / episodes
+    return sum(r.measurements_correct for r in results) / len(measured), sum(r.success for r in results) / episodes
 
 
 def test_the_seed_preset_measures_about_90_percent_right(galbraith: World) -> None:

@@ -75,3 +75,32 @@ def test_errors_say_what_was_wrong(spec: str, message: str) -> None:
     with pytest.raises(ControllerError) as info:
         registry.load_controller(spec)
     assert str(info.value) == message
+
+
+@pytest.mark.parametrize(
+    ("source", "attr", "message"),
+    [
+        ("def f(:\n", "X", "--controller {p}:X: {p}:1: syntax error: invalid syntax"),
+        ("x = 1 / 0\n", "X", "--controller {p}:X: loading {p} failed at {p}:1: ZeroDivisionError: division by zero"),
+    ],
+)
+def test_a_controller_file_that_fails_to_load_is_one_line(tmp_path: Path, source: str, attr: str, message: str) -> None:
+    path = tmp_path / "broken.py"
+    path.write_text(source)
+    with pytest.raises(ControllerError) as info:
+        registry.load_controller(f"{path}:{attr}")
+    assert str(info.value) == message.format(p=path)
+
+
+def test_make_controller_checks_what_the_factory_made(tmp_path: Path) -> None:
+    path = tmp_path / "odd.py"
+    path.write_text("class Boom:\n    def __init__(self):\n        raise RuntimeError('boom')\n")
+    with pytest.raises(ControllerError) as info:
+        registry.make_controller(registry.load_controller(f"{path}:Boom"), "odd")
+    assert str(info.value) == f"--controller odd: making the controller failed at {path}:3: RuntimeError: boom"
+    with pytest.raises(ControllerError) as info:
+        registry.make_controller(registry.load_controller("os:getcwd"), "os:getcwd")
+    assert str(info.value) == (
+        "--controller os:getcwd: made a str, not a controller; expected an object with reset(ctx) and act(reading, t)"
+    )
+    assert isinstance(registry.make_controller(SeedController, "seed"), SeedController)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.metadata
 import shutil
 import subprocess
 import sys
@@ -34,4 +35,9 @@ def test_public_api_is_importable() -> None:
 
     missing = [name for name in mailsim.__all__ if not hasattr(mailsim, name)]
     assert missing == []
-    assert sys.modules["mailsim"].__version__ == mailsim.__version__
+
+
+def test_the_installed_version_is_the_packages() -> None:
+    import mailsim
+
+    assert importlib.metadata.version("mailsim") == mailsim.__version__

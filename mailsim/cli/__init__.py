@@ -7,6 +7,7 @@ line on stderr and exit status 2; anything else is a bug and keeps its traceback
 from __future__ import annotations
 
 import sys
+import traceback
 from collections.abc import Sequence
 from typing import Annotated
 
@@ -70,28 +71,31 @@ MULTI_VALUE_OPTIONS = frozenset({"--deliver"})
 def expand_multi(args: Sequence[str]) -> list[str]:
     """``--deliver 7 9 0`` -> ``--deliver 7 --deliver 9 --deliver 0``, up to the next option or ``--``.
 
-    A negative number counts as a value, so that ``--deliver 7 -1`` reaches the check of office ids.
+    ``--deliver=7 9`` works the same; a negative number counts as a value, so that ``--deliver 7 -1``
+    reaches the check of office ids.
 
     >>> expand_multi(["run", "--deliver", "7", "9", "--seed", "1"])
     ['run', '--deliver', '7', '--deliver', '9', '--seed', '1']
+    >>> expand_multi(["run", "--deliver=7", "9"])
+    ['run', '--deliver', '7', '--deliver', '9']
     """
     out: list[str] = []
     i = 0
     while i < len(args):
         arg = args[i]
-        out.append(arg)
         i += 1
         if arg == "--":
-            out.extend(args[i:])
+            out.extend(args[i - 1 :])
             break
-        if arg in MULTI_VALUE_OPTIONS:
-            first = True
-            while i < len(args) and (not args[i].startswith("-") or args[i][1:].isdigit()):
-                if not first:
-                    out.append(arg)
-                out.append(args[i])
-                first = False
-                i += 1
+        flag, eq, first = arg.partition("=")
+        if flag not in MULTI_VALUE_OPTIONS:
+            out.append(arg)
+            continue
+        values = [first] if eq else []
+        while i < len(args) and (not args[i].startswith("-") or args[i][1:].isdigit()):
+            values.append(args[i])
+            i += 1
+        out.extend([flag] if not values else [part for v in values for part in (flag, v)])
     return out
 
 
@@ -119,6 +123,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("mailsim: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # not bad input: a bug, or a controller that crashed; keep the whole traceback
+        traceback.print_exc()
+        print(f"mailsim: error: crashed with the {type(exc).__name__} above (exit status 3)", file=sys.stderr)
+        return 3
     return status if isinstance(status, int) else 0
 
 

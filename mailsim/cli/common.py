@@ -10,7 +10,7 @@ from typing import Annotated, Any, TextIO
 
 import typer
 
-from mailsim.config import Config, Setting, apply_settings, parse_setting
+from mailsim.config import Config, Setting, parse_setting
 from mailsim.presets import noise_settings
 from mailsim.sim import World
 
@@ -27,6 +27,21 @@ NoiseOption = Annotated[
         "--noise", metavar="NAME|FILE", help="Noise preset (none, default, seed, harsh) or a YAML config file."
     ),
 ]
+DeliverOption = Annotated[
+    list[int],
+    typer.Option(
+        "--deliver", metavar="ID...", help="Office ids to deliver to, e.g. --deliver 7 9 0.", show_default=False
+    ),
+]
+ControllerOption = Annotated[
+    str,
+    typer.Option(
+        "--controller", metavar="NAME|module:Class", help="Controller to run: a name, module:Class or file.py:Class."
+    ),
+]
+MaxTimeOption = Annotated[
+    float | None, typer.Option("--max-time", metavar="S", help="Give up an episode after this many simulated seconds.")
+]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout; logs go to stderr.")]
 
 
@@ -36,7 +51,7 @@ def layered_config(
     """Defaults, the map's ``defaults:``, the ``--noise`` preset, each ``--set`` in order, then ``extra``."""
     settings = noise_settings(noise) if noise else []
     settings += [parse_setting(text) for text in sets or ()]
-    return apply_settings(world.config(), [*settings, *extra])
+    return world.config([*settings, *extra])
 
 
 def err(line: str) -> None:

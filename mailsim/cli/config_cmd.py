@@ -7,21 +7,21 @@ from typing import Annotated
 
 import typer
 
-from mailsim.cli.common import JsonOption, SetOption, print_json
+from mailsim.cli.common import JsonOption, NoiseOption, SetOption, print_json
 from mailsim.config import Config, apply_settings, config_keys, get_value, parse_setting, to_dict
+from mailsim.presets import noise_settings
 from mailsim.world.mapspec import load_map
 
 
 def config(
     map_path: Annotated[Path | None, typer.Option("--map", help="Include this map's defaults.")] = None,
+    noise: NoiseOption = None,
     sets: SetOption = None,
     json_out: JsonOption = False,
 ) -> int:
     """List the config keys that --set and --vary accept, with their values."""
-    cfg = Config()
-    if map_path is not None:
-        cfg = apply_settings(cfg, load_map(map_path).defaults)
-    cfg = apply_settings(cfg, [parse_setting(s) for s in sets or ()])
+    settings = [*(noise_settings(noise) if noise else []), *(parse_setting(s) for s in sets or ())]
+    cfg = load_map(map_path).config(settings) if map_path is not None else apply_settings(Config(), settings)
     if json_out:
         print_json(to_dict(cfg))
         return 0

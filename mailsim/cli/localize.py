@@ -7,7 +7,7 @@ from typing import Annotated, Any
 import typer
 
 from mailsim.cli.common import JsonOption, MapOption, SetOption, print_json
-from mailsim.config import Config, apply_settings, parse_setting
+from mailsim.config import parse_setting
 from mailsim.errors import UsageError, did_you_mean
 from mailsim.localize import MOVES, BayesLocalizer, Move, most_likely
 from mailsim.world.mapspec import MapSpec, load_map
@@ -42,7 +42,7 @@ def localize(
 ) -> int:
     """Run the discrete Bayes filter on OBS and print the belief after each observation."""
     spec = load_map(map_path)
-    config = apply_settings(apply_settings(Config(), spec.defaults), [parse_setting(s) for s in sets or ()])
+    config = spec.config([parse_setting(s) for s in sets or ()])
     parsed = [parse_observation(text, spec) for text in observations]
     localizer = BayesLocalizer(config.localizer, spec.office_colours, len(spec.colour_names))
     steps: list[dict[str, Any]] = []

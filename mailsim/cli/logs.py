@@ -24,6 +24,16 @@ def event_line(event: Event) -> str | None:
     return None
 
 
+VERDICTS = {
+    "success": "success: all {targets} delivered at the right offices",
+    "wrong_delivery": "FAILED: mail delivered at the wrong office",
+    "missed": "FAILED: the controller finished with mail left",
+    "timeout": "FAILED: time ran out (sim.max_time = {max_time:g} s) with mail left",
+    "left_map": "FAILED: the robot drove off the map",
+}
+"""The summary's last line for each of :data:`~mailsim.episode.OUTCOMES`."""
+
+
 def summary_lines(result: EpisodeResult) -> list[str]:
     """A plain-text summary: one row per target, then the verdict."""
     rows = [f"{'target':>6}  {'delivered at':>12}  {'believed':>8}  {'p':>5}  {'t (s)':>7}  result"]
@@ -41,19 +51,11 @@ def summary_lines(result: EpisodeResult) -> list[str]:
             rows.append(
                 f"{d.target:>6}  {d.office!s:>12}  {d.believed:>8}  {d.confidence:5.3f}  {d.t:7.2f}  not a target"
             )
-    rtf = result.sim_time_s / result.wall_time_s if result.wall_time_s > 0 else float("inf")
-    measured = result.measurements
-    right = sum(bool(e.data["correct"]) for e in measured)
-    verdict = {
-        "success": f"success: all {len(result.targets)} delivered at the right offices",
-        "wrong_delivery": "FAILED: mail delivered at the wrong office",
-        "missed": "FAILED: the controller finished with mail left",
-        "timeout": f"FAILED: time ran out (sim.max_time = {result.config.sim.max_time:g} s) with mail left",
-        "left_map": "FAILED: the robot drove off the map",
-    }[result.outcome]
+    verdict = VERDICTS[result.outcome].format(targets=len(result.targets), max_time=result.config.sim.max_time)
     rows.append("")
     rows.append(
-        f"{verdict}; {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.2f} s ({rtf:,.0f}x real time), "
-        f"{result.steps} steps, {right}/{len(measured)} colours measured right"
+        f"{verdict}; {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.2f} s "
+        f"({result.real_time_factor:,.0f}x real time), {result.steps} steps, "
+        f"{result.measurements_correct}/{len(result.measurements)} colours measured right"
     )
     return rows

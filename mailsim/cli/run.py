@@ -7,10 +7,21 @@ from typing import Annotated
 
 import typer
 
-from mailsim.cli.common import JsonOption, MapOption, NoiseOption, SetOption, err, layered_config, print_json
+from mailsim.cli.common import (
+    ControllerOption,
+    DeliverOption,
+    JsonOption,
+    MapOption,
+    MaxTimeOption,
+    NoiseOption,
+    SetOption,
+    err,
+    layered_config,
+    print_json,
+)
 from mailsim.cli.logs import event_line, summary_lines
 from mailsim.config import Setting
-from mailsim.control.registry import load_controller
+from mailsim.control.registry import load_controller, make_controller
 from mailsim.episode import check_targets, run_episode
 from mailsim.files import check_output
 from mailsim.render.replay import render_gif, require_video_writer
@@ -24,12 +35,7 @@ RENDER_SUFFIXES = (".png", ".gif", ".mp4")
 
 def run(
     map_path: MapOption,
-    deliver: Annotated[
-        list[int],
-        typer.Option(
-            "--deliver", metavar="ID...", help="Office ids to deliver to, e.g. --deliver 7 9 0.", show_default=False
-        ),
-    ],
+    deliver: DeliverOption,
     seed: Annotated[
         int | None, typer.Option("--seed", min=0, help="Seed of the episode's noise; drawn and printed when not given.")
     ] = None,
@@ -44,12 +50,8 @@ def run(
     noise: NoiseOption = None,
     sets: SetOption = None,
     json_out: JsonOption = False,
-    max_time: Annotated[
-        float | None, typer.Option("--max-time", metavar="S", help="Give up after this many simulated seconds.")
-    ] = None,
-    controller: Annotated[
-        str, typer.Option("--controller", metavar="NAME|module:Class", help="Controller to run.")
-    ] = "seed",
+    max_time: MaxTimeOption = None,
+    controller: ControllerOption = "seed",
     render: Annotated[
         Path | None,
         typer.Option(
@@ -68,7 +70,7 @@ def run(
     if render is not None:  # refused before the episode runs, not after
         check_output(render, RENDER_SUFFIXES, "--render")
         require_video_writer(render, "--render")
-    factory = load_controller(controller)
+    robot_controller = make_controller(load_controller(controller), controller)
     world = World.load(map_path)
     targets = check_targets(world, deliver)
     extra = []
@@ -80,7 +82,7 @@ def run(
     if seed is None:
         seed = fresh_seed()
         err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")
-    result = run_episode(world, config, targets, seed, factory(), controller_name=controller)
+    result = run_episode(world, config, targets, seed, robot_controller, controller_name=controller)
     if not quiet:
         err(f"mailsim: {map_path} deliver {' '.join(map(str, targets))} from {result.start_at:g}, seed {seed}")
         for event in result.events:

@@ -21,7 +21,17 @@ from rich.progress import (
 )
 from rich.text import Text
 
-from mailsim.cli.common import JsonOption, MapOption, NoiseOption, SetOption, err, print_json
+from mailsim.cli.common import (
+    ControllerOption,
+    DeliverOption,
+    JsonOption,
+    MapOption,
+    MaxTimeOption,
+    NoiseOption,
+    SetOption,
+    err,
+    print_json,
+)
 from mailsim.sweep import SweepInterrupted, SweepProgress, SweepResult, run_sweep
 from mailsim.sweep.grid import format_value
 
@@ -33,12 +43,7 @@ class Backend(enum.StrEnum):
 
 def sweep(
     map_path: MapOption,
-    deliver: Annotated[
-        list[int],
-        typer.Option(
-            "--deliver", metavar="ID...", help="Office ids to deliver to, e.g. --deliver 7 9 0.", show_default=False
-        ),
-    ],
+    deliver: DeliverOption,
     episodes: Annotated[
         int,
         typer.Option(
@@ -88,13 +93,8 @@ def sweep(
             "--plot", metavar="FILE.png", help="Plot success rate against each varied key (needs matplotlib)."
         ),
     ] = None,
-    max_time: Annotated[
-        float | None,
-        typer.Option("--max-time", metavar="S", help="Give up an episode after this many simulated seconds."),
-    ] = None,
-    controller: Annotated[
-        str, typer.Option("--controller", metavar="NAME|module:Class", help="Controller to run.")
-    ] = "seed",
+    max_time: MaxTimeOption = None,
+    controller: ControllerOption = "seed",
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
 ) -> int:
     """Run seeded episodes over a grid of settings; stream a row per episode to --out; summarise each cell.

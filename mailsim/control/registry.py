@@ -17,7 +17,7 @@ from pathlib import Path
 from mailsim.control.base import Controller
 from mailsim.errors import ControllerError, did_you_mean
 
-__all__ = ["ENTRY_POINT_GROUP", "available", "load_controller", "register"]
+__all__ = ["ENTRY_POINT_GROUP", "available", "load_controller", "make_controller", "register"]
 
 ENTRY_POINT_GROUP = "mailsim.controllers"
 
@@ -49,7 +49,9 @@ def load_controller(spec: str) -> Factory:
             try:
                 return ep.load()  # type: ignore[no-any-return]
             except Exception as exc:  # a broken plug-in is the user's input, not a mailsim bug
-                raise ControllerError(f"--controller {spec}: entry point {ep.value} failed to load: {exc}") from None
+                raise ControllerError(
+                    f"--controller {spec}: entry point {ep.value} failed to load at {_where(exc)}: {_describe(exc)}"
+                ) from None
     if ":" in spec:
         return _import(spec, spec)
     hint = did_you_mean(spec, available()) or f" Known: {', '.join(sorted(available()))}; or give module:Class."
@@ -69,11 +71,45 @@ def _import(target: str, spec: str) -> Factory:
         raise
     except ImportError as exc:
         raise ControllerError(f"--controller {spec}: cannot import {module_name!r}: {exc}") from None
+    except SyntaxError as exc:
+        raise ControllerError(f"--controller {spec}: {exc.filename}:{exc.lineno}: syntax error: {exc.msg}") from None
+    except Exception as exc:  # the user's module failed while loading: say where, in one line
+        raise ControllerError(
+            f"--controller {spec}: loading {module_name} failed at {_where(exc)}: {_describe(exc)}"
+        ) from None
     factory = getattr(module, attr, None)
     if not callable(factory):
         hint = did_you_mean(attr, [n for n in dir(module) if not n.startswith("_")])
         raise ControllerError(f"--controller {spec}: {module_name} has no controller {attr!r}.{hint}")
     return factory  # type: ignore[no-any-return]
+
+
+def make_controller(factory: Factory, spec: str) -> Controller:
+    """Call ``factory`` and check that it made a controller (an object with ``reset`` and ``act``)."""
+    try:
+        controller = factory()
+    except Exception as exc:
+        raise ControllerError(
+            f"--controller {spec}: making the controller failed at {_where(exc)}: {_describe(exc)}"
+        ) from None
+    if not (callable(getattr(controller, "reset", None)) and callable(getattr(controller, "act", None))):
+        raise ControllerError(
+            f"--controller {spec}: made a {type(controller).__name__}, not a controller; "
+            "expected an object with reset(ctx) and act(reading, t)"
+        )
+    return controller
+
+
+def _where(exc: BaseException) -> str:
+    """``file:line`` of the innermost frame of ``exc``'s traceback."""
+    tb = exc.__traceback__
+    while tb is not None and tb.tb_next is not None:
+        tb = tb.tb_next
+    return f"{tb.tb_frame.f_code.co_filename}:{tb.tb_lineno}" if tb is not None else "?"
+
+
+def _describe(exc: BaseException) -> str:
+    return " ".join(f"{type(exc).__name__}: {exc}".split())
 
 
 def _import_file(path: Path, spec: str) -> object:

@@ -18,8 +18,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-import numpy as np
-
 from mailsim.camera import CameraReading
 from mailsim.control.base import Action, ControllerContext, Delivery
 from mailsim.control.follow import LineFollower, PIDFollower
@@ -34,8 +32,6 @@ _EPS = 1e-9  # durations are compared with this slack: 300 steps of 0.02 s are 6
 # Phases of the state machine; the names are what the recorder sees.
 FOLLOWING, CROSSING, ROLLING, MEASURING, TURNING_IN, PAUSING, TURNING_BACK, DONE = range(8)
 _STATE_NAMES = ("following", "crossing", "crossing", "measuring", "delivering", "delivering", "delivering", "done")
-
-PartFactory = Callable[[ControllerContext], object]
 
 
 class SeedController:
@@ -75,10 +71,7 @@ class SeedController:
         self.follower.reset()
         self.localizer.reset()
         self.pending = set(ctx.targets)
-        self.belief: np.ndarray | None = None
         self.last_detection = -math.inf  # the seed's coolDown: detection is possible at once
-        self.phase = FOLLOWING
-        self.phase_start = 0.0
         self.w = 0.0
         self._state_name = ""
         self._enter(FOLLOWING, 0.0)
@@ -154,7 +147,7 @@ class SeedController:
         """Classify the colour, update the belief and ask the planner whether to deliver here."""
         ctx, cfg = self.ctx, self.cfg
         colour = nearest_colour(reading.rgb, ctx.colour_codes)
-        self.belief = belief = self.localizer.step("forward", colour)
+        belief = self.localizer.step("forward", colour)
         ctx.recorder.measured(t, ctx.colour_names[colour], reading.rgb, belief)
         target = self.planner.decide(belief, self.pending)
         if target is None:

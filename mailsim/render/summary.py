@@ -219,7 +219,7 @@ class Summary:
         draw.text((x, top + 12), f"{result.map_name}{seed}: deliver {targets}", fill=MUTED, font=small)
         draw.text((x, top + 32), result.outcome.replace("_", " "), fill=GOOD if result.success else BAD, font=font(26))
         measured = result.measurements
-        right_colours = sum(bool(e.data["correct"]) for e in measured)
+        right_colours = result.measurements_correct
         lines = [
             f"{result.sim_time_s:.1f} s simulated, {result.steps} steps, controller {result.controller}",
             f"colours measured: {len(measured)}, {right_colours} right, {len(measured) - right_colours} wrong",

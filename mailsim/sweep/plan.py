@@ -21,13 +21,13 @@ from pathlib import Path
 from typing import Any
 
 from mailsim import __version__
-from mailsim.config import Config, Setting, apply_settings, check_value, lookup, parse_setting
-from mailsim.control.registry import load_controller
+from mailsim.config import Config, Setting, check_value, lookup, parse_setting
+from mailsim.control.registry import load_controller, make_controller
 from mailsim.episode import check_targets
 from mailsim.errors import ConfigError, OutputError, UsageError
 from mailsim.files import check_output
 from mailsim.presets import noise_settings
-from mailsim.sim import World, check_start
+from mailsim.sim import World
 from mailsim.sweep.backends import BACKENDS, check_dask
 from mailsim.sweep.grid import Grid, format_value, json_value, parse_vary
 from mailsim.sweep.plot import check_plot
@@ -106,7 +106,7 @@ def prepare(
     if n_workers < 1:
         raise UsageError(f"--workers {workers}: expected at least 1")
 
-    load_controller(controller)
+    make_controller(load_controller(controller), controller)  # fails here, not in every episode
     world = World.load(map_path)
     map_text = Path(map_path).read_text(encoding="utf-8")
     map_hash = hashlib.sha256(map_text.encode("utf-8")).hexdigest()
@@ -189,15 +189,7 @@ def prepare(
 
 
 def _cell_config(world: World, base: list[Setting], grid: Grid, cell: int) -> Config:
-    config = apply_settings(world.config(), [*base, *grid.settings(cell)])
-    at = config.start.at
-    if at != "random":
-        where = f"--vary start.at={format_value(at)}" if "start.at" in grid.keys else "start.at"
-        try:
-            check_start(at, len(world.spec.offices))
-        except UsageError as exc:
-            raise UsageError(f"{where}: {str(exc).removeprefix('start.at: ')}") from None
-    return config
+    return world.config([*base, *grid.settings(cell)])
 
 
 def _checked(setting: Setting) -> Any:

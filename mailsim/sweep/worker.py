@@ -92,7 +92,7 @@ def episode_row(result: EpisodeResult, cell: int, episode: int, seed: int) -> Ro
         "sim_time_s": round(result.sim_time_s, 6),
         "start_at": round(result.start_at, 9),
         "measurements": len(measured),
-        "measurements_correct": sum(bool(e.data["correct"]) for e in measured),
+        "measurements_correct": result.measurements_correct,
         "wall_time_s": round(result.wall_time_s, 6),
         "error": "",
     }

@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mailsim.config import Config, Setting, apply_settings, flatten
-from mailsim.errors import did_you_mean
+from mailsim.config import Config, Number, Setting, apply_settings, flatten
+from mailsim.errors import ConfigError, did_you_mean
 from mailsim.world.geometry import Loop, build_loop
 from mailsim.world.source import Document, KeyPath, format_path, load_yaml
 
@@ -40,6 +40,14 @@ _LINE_KEYS = ("colour", "width", "corner_radius", "path")
 _OFFICE_KEYS = ("colour", "at", "length", "width")
 _SIZE_KEYS = ("length", "width")
 _NAME = re.compile(r"^[a-z][a-z0-9_-]*$")
+
+POSITIVE, NONNEGATIVE = Number(lo=0.0, lo_open=True), Number(lo=0.0)
+RESOLUTION = Number(lo=0.001, hi=0.05)
+"""Metres per floor pixel: finer than 1 mm costs memory for nothing the camera could see."""
+FLOOR_MARGIN = 0.75
+"""Floor drawn around the offices' outline, metres: room for the robot and its camera to stray."""
+MAX_PIXELS = 25_000_000
+"""Largest floor raster (pixels): 25 M is a 25 m loop at the default 5 mm, about 1 GB while drawing."""
 
 
 @dataclass(frozen=True)
@@ -102,6 +110,21 @@ class MapSpec:
                 return office.id
         return None
 
+    def config(self, settings: Sequence[Setting] = ()) -> Config:
+        """The config for an episode on this map: the defaults, the map's ``defaults:``, then ``settings``.
+
+        Values that only make sense against the map (``start.at`` must be one of its positions) are
+        checked here, naming where the offending value was set.
+        """
+        layered = [*self.defaults, *settings]
+        config = apply_settings(Config(), layered)
+        at, n = config.start.at, len(self.offices)
+        if at != "random" and not 0 <= float(at) < n:
+            origin = next((s.origin for s in reversed(layered) if s.key == "start.at"), "start.at")
+            expected = f"a position in [0, {n}) office units of {self.source} or 'random'"
+            raise ConfigError(f"{origin}: expected {expected}; got {float(at):g}")
+        return config
+
     def position_s(self, at: float) -> float:
         """Arc length of position ``at`` in office units: office k's centre is ``k``; wraps."""
         n = len(self.offices)
@@ -147,19 +170,13 @@ class _Validator:
                 raise self.fail(path, f"missing key {key!r}" + ("" if path else " at the top level"))
         return value
 
-    def number(
-        self, value: Any, path: KeyPath, *, positive: bool = False, nonneg: bool = False, hi: float | None = None
-    ) -> float:
-        expect = (
-            "a number"
-            + (" > 0" if positive else " >= 0" if nonneg else "")
-            + (f" and <= {hi:g}" if hi is not None else "")
-        )
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-            raise self.fail(path, f"expected {expect}; got {_show(value)}")
-        if (positive and value <= 0) or (nonneg and value < 0) or (hi is not None and value > hi):
-            raise self.fail(path, f"expected {expect}; got {value!r}")
-        return float(value)
+    def number(self, value: Any, path: KeyPath, kind: Number) -> float:
+        try:
+            number = kind.parse(value)
+        except ValueError:
+            raise self.fail(path, f"expected {kind.expect}; got {_show(value)}") from None
+        assert number is not None
+        return number
 
     def rgb(self, value: Any, path: KeyPath) -> RGB:
         ok = (
@@ -194,13 +211,13 @@ class _Validator:
         top = self.mapping(self.doc.data, (), _TOP_KEYS, _REQUIRED_TOP)
         name = self.text(top.get("name", Path(self.doc.name).stem), ("name",))
         description = self.text(top.get("description", ""), ("description",))
-        resolution = self.number(top.get("resolution", 0.005), ("resolution",), positive=True, hi=0.05)
+        resolution = self.number(top.get("resolution", 0.005), ("resolution",), RESOLUTION)
         floor = self.rgb(top.get("floor", [255, 255, 255]), ("floor",))
         palette = self.palette(top["palette"])
         line = self.mapping(top["line"], ("line",), _LINE_KEYS, ("width", "path"))
         line_colour = self.rgb(line.get("colour", [0, 0, 0]), ("line", "colour"))
-        width = self.number(line["width"], ("line", "width"), positive=True)
-        radius = self.number(line.get("corner_radius", 0.0), ("line", "corner_radius"), nonneg=True)
+        width = self.number(line["width"], ("line", "width"), POSITIVE)
+        radius = self.number(line.get("corner_radius", 0.0), ("line", "corner_radius"), NONNEGATIVE)
         vertices = self.path(line["path"])
         try:
             loop = build_loop(vertices, radius)
@@ -209,14 +226,21 @@ class _Validator:
                 ("line", "corner_radius") if "corner_radius" in str(exc) else ("line", "path"), str(exc)
             ) from None
         size = self.mapping(top.get("office_size", {}), ("office_size",), _SIZE_KEYS)
-        default_length = self.number(size.get("length", 0.5), ("office_size", "length"), positive=True)
-        default_width = self.number(size.get("width", 0.4), ("office_size", "width"), positive=True)
+        default_length = self.number(size.get("length", 0.5), ("office_size", "length"), POSITIVE)
+        default_width = self.number(size.get("width", 0.4), ("office_size", "width"), POSITIVE)
         doors = top.get("doors", "inside")
         if doors not in ("inside", "outside"):
             raise self.fail(("doors",), f"expected 'inside' or 'outside'; got {_show(doors)}")
         offices = self.offices(top["offices"], palette, loop, width, default_length, default_width)
+        cols, rows = floor_size(vertices, max(o.width for o in offices), resolution)
+        if cols * rows > MAX_PIXELS:
+            raise self.fail(
+                ("resolution",),
+                f"the floor would be {cols} x {rows} pixels at {resolution:g} m per pixel; "
+                f"expected at most {MAX_PIXELS // 1_000_000} million: use a coarser resolution",
+            )
         defaults = self.defaults(top.get("defaults", {}))
-        return MapSpec(
+        spec = MapSpec(
             name=name,
             description=description,
             source=self.doc.name,
@@ -232,6 +256,8 @@ class _Validator:
             defaults=defaults,
             loop=loop,
         )
+        spec.config()  # the defaults' map-dependent values, e.g. start.at, checked with their lines
+        return spec
 
     def palette(self, value: Any) -> dict[str, RGB]:
         path: KeyPath = ("palette",)
@@ -288,6 +314,11 @@ class _Validator:
             ipath: KeyPath = (*path, i)
             entry = self.mapping(item, ipath, _OFFICE_KEYS, ("colour", "at"))
             colour = entry["colour"]
+            if not isinstance(colour, str):
+                raise self.fail(
+                    (*ipath, "colour"),
+                    f"expected a palette colour name, one of {', '.join(palette)}; got {_show(colour)}",
+                )
             if colour not in palette:
                 hint = did_you_mean(str(colour), palette) or f" Palette colours: {', '.join(palette)}."
                 raise self.fail((*ipath, "colour"), f"unknown colour {colour!r}.{hint}")
@@ -297,8 +328,8 @@ class _Validator:
                 raise self.fail(
                     (*ipath, "at"), f"[{x:g}, {y:g}] is {dist:.3g} m from the line; expected a point on the line"
                 )
-            office_length = self.number(entry.get("length", length), (*ipath, "length"), positive=True)
-            office_width = self.number(entry.get("width", width), (*ipath, "width"), positive=True)
+            office_length = self.number(entry.get("length", length), (*ipath, "length"), POSITIVE)
+            office_width = self.number(entry.get("width", width), (*ipath, "width"), POSITIVE)
             offices.append(Office(i, colour, s, office_length, office_width))
         self.check_order(offices, loop)
         return tuple(offices)
@@ -332,6 +363,16 @@ class _Validator:
             settings.append(Setting(key, raw, self.doc.where(key_path), format_path(key_path)))
         apply_settings(Config(), settings)  # every key and value is checked now, with its line
         return tuple(settings)
+
+
+def floor_size(path: Sequence[tuple[float, float]], office_width: float, resolution: float) -> tuple[int, int]:
+    """(columns, rows) of the floor raster around ``path`` with :data:`FLOOR_MARGIN` beyond the offices."""
+    reach = office_width / 2 + FLOOR_MARGIN
+    xs, ys = [p[0] for p in path], [p[1] for p in path]
+    return (
+        math.ceil((max(xs) - min(xs) + 2 * reach) / resolution) + 1,
+        math.ceil((max(ys) - min(ys) + 2 * reach) / resolution) + 1,
+    )
 
 
 def _show(value: Any) -> str:

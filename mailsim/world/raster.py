@@ -16,7 +16,7 @@ from functools import cached_property
 import numpy as np
 from PIL import Image, ImageDraw
 
-from mailsim.world.mapspec import MapSpec
+from mailsim.world.mapspec import FLOOR_MARGIN, MapSpec
 
 __all__ = ["COVER_SCALE", "Floor", "rasterise"]
 
@@ -25,9 +25,6 @@ SUPERSAMPLE = 3
 
 COVER_SCALE = 255
 """Line coverage in the camera's table: 0 (none) to this (the whole pixel)."""
-
-MARGIN = 0.75
-"""Floor drawn around the loop's outline, metres: room for the robot and its camera to stray."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,7 +90,7 @@ def rasterise(spec: MapSpec, resolution: float | None = None) -> Floor:
     res = spec.resolution if resolution is None else resolution
     xs = [p[0] for p in spec.path]
     ys = [p[1] for p in spec.path]
-    reach = max(o.width for o in spec.offices) / 2 + MARGIN
+    reach = max(o.width for o in spec.offices) / 2 + FLOOR_MARGIN
     x0 = math.floor((min(xs) - reach) / res) * res
     y1 = math.ceil((max(ys) + reach) / res) * res
     size = (math.ceil((max(xs) + reach - x0) / res), math.ceil((y1 - (min(ys) - reach)) / res))
