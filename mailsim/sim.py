@@ -53,6 +53,40 @@ class World:
         """The defaults, the map's ``defaults:``, then ``settings`` (see :meth:`MapSpec.config`)."""
         return self.spec.config(settings)
 
+    def phantom_offices(self, config: Config | None = None, step: float = 0.01) -> list[tuple[float, float, float]]:
+        """Places on the line where a robot exactly on it would read an office that is not there.
+
+        The noise-free camera of ``config`` (default: this map's) slides along the line, facing along it,
+        every ``step`` metres. Wherever no office patch is near its view but some channel is at or below
+        ``controller.office_threshold``, it has found a phantom; each stretch of them is reported once,
+        as (x, y, darkest channel) at its darkest point. Sharp or tight corners do this: the view crosses
+        the line obliquely and reads darker. An empty list does not promise that a real robot, which
+        strays from the line, never sees one; a non-empty one says that it will.
+        """
+        config = config or self.config()
+        camera, loop, spec = Camera(self.floor, config.camera), self.spec.loop, self.spec
+        threshold, ahead, reach = config.controller.office_threshold, config.camera.ahead, config.camera.length
+        stretches: list[list[tuple[float, float, float]]] = []
+        last, first_starts_at_0 = -2, False
+        n = math.ceil(loop.length / step)
+        for k in range(n):
+            s = k * step
+            near = (abs((s - o.s + loop.length / 2) % loop.length - loop.length / 2) for o in spec.offices)
+            if any(d < o.length / 2 + reach for d, o in zip(near, spec.offices, strict=True)):
+                continue  # the view may touch a patch: reading an office there is right
+            x, y, h = loop.at(s - ahead)  # the axle, so that the view is centred on the line at s
+            r, g, b, _ = camera.sample(x, y, h)
+            if min(r, g, b) <= threshold:
+                if k != last + 1:
+                    stretches.append([])
+                    first_starts_at_0 = first_starts_at_0 or k == 0
+                cx, cy, _ = loop.at(s)
+                stretches[-1].append((cx, cy, min(r, g, b)))
+                last = k
+        if len(stretches) > 1 and first_starts_at_0 and last == n - 1:  # one stretch across s = 0
+            stretches[0] += stretches.pop()
+        return [min(stretch, key=lambda p: p[2]) for stretch in stretches]
+
     def office_under(self, x: float, y: float) -> int | None:
         """Ground truth: the id of the office whose patch holds point (x, y), or None."""
         s, lateral, _ = self.spec.loop.project(x, y)

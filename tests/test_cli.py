@@ -427,3 +427,17 @@ def test_every_outcome_has_a_verdict() -> None:
     from mailsim.episode import OUTCOMES
 
     assert set(VERDICTS) == set(OUTCOMES)
+
+
+def test_maps_check_warns_where_the_line_would_read_as_an_office(cli: Cli, write_map: Callable[..., Path]) -> None:
+    path = write_map(SMALL_MAP.replace("corner_radius: 0.3", "corner_radius: 0"), "sharp.yaml")
+    result = cli("maps", "check", path)
+    assert result.code == 0  # a valid map, with a warning
+    warnings = result.err.splitlines()
+    assert len(warnings) == 4
+    assert warnings[0].startswith(f"mailsim: warning: {path}: at [0.00, 0.00] the line reads ")
+    assert warnings[0].endswith(
+        "at or below controller.office_threshold 210: the seed controller would see an office there; "
+        "a larger line.corner_radius (or a thinner line) avoids it"
+    )
+    assert cli("maps", "check", GALBRAITH).err == ""

@@ -12,7 +12,6 @@ from mailsim.errors import MailsimError
 from mailsim.files import check_output, save_atomic
 from mailsim.render.mapimage import draw_map
 from mailsim.sim import World
-from mailsim.world.mapspec import load_map
 
 maps_app = typer.Typer(help="Work with map files.", no_args_is_help=True, add_completion=False)
 
@@ -21,15 +20,24 @@ maps_app = typer.Typer(help="Work with map files.", no_args_is_help=True, add_co
 def check(
     paths: Annotated[list[Path], typer.Argument(metavar="PATH...", help="Map files to validate.", show_default=False)],
 ) -> int:
-    """Validate map files: one line per file; exit 2 if any is invalid."""
+    """Validate map files: one line per file (and a warning where the line would read as an office);
+    exit 2 if any is invalid."""
     bad = 0
     for path in paths:
         try:
-            spec = load_map(path)
+            world = World.load(path)
         except MailsimError as exc:
             err(f"mailsim: error: {exc}")
             bad += 1
             continue
+        spec = world.spec
+        threshold = world.config().controller.office_threshold
+        for x, y, darkest in world.phantom_offices():
+            err(
+                f"mailsim: warning: {path}: at [{x:.2f}, {y:.2f}] the line reads {darkest:.0f} in one channel, "
+                f"at or below controller.office_threshold {threshold:g}: the seed controller would see an office "
+                "there; a larger line.corner_radius (or a thinner line) avoids it"
+            )
         print(
             f"ok  {path}: {spec.name}, {len(spec.offices)} offices, {spec.loop.length:.2f} m loop, "
             f"{len(spec.palette)} colours, doors {spec.doors}"

@@ -1,0 +1,48 @@
+"""The simulation core: worlds, phantom offices, the floor's edge."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from support import SMALL_MAP
+
+from mailsim.config import apply_settings, parse_setting
+from mailsim.errors import ConfigError
+from mailsim.robot import Command
+from mailsim.sim import Simulation, World
+
+
+def test_the_galbraith_line_never_reads_as_an_office(galbraith: World) -> None:
+    assert galbraith.phantom_offices() == []
+
+
+def test_sharp_corners_read_as_phantom_offices(write_map: Callable[..., Path]) -> None:
+    world = World.load(write_map(SMALL_MAP.replace("corner_radius: 0.3", "corner_radius: 0")))
+    phantoms = world.phantom_offices()
+    assert [(round(x, 2), round(y, 2)) for x, y, _ in phantoms] == [(0, 0), (3, 0), (3, 2), (0, 2)]
+    assert all(darkest <= 210 for _, _, darkest in phantoms)
+    # The same map with the threshold lowered below what the corners read has none.
+    lenient = world.config([parse_setting("controller.office_threshold=150")])
+    assert world.phantom_offices(lenient) == []
+
+
+def test_a_camera_reaching_past_the_floor_is_refused(galbraith: World) -> None:
+    config = apply_settings(galbraith.config(), [parse_setting("camera.width=3")])
+    with pytest.raises(ConfigError, match=r"^camera: the view reaches 1\.65 m from the axle"):
+        Simulation(galbraith, config)
+
+
+def test_driving_past_the_floor_marks_the_simulation_off_the_map(galbraith: World) -> None:
+    sim = Simulation(galbraith, galbraith.config())
+    reading = sim.reset(0)
+    assert not sim.off_map
+    assert reading.line_idx != 0
+    for _ in range(2000):  # 0.26 m/s straight out from the bottom edge, towards -y
+        reading = sim.step(Command(0.26, -1.82) if sim.steps < 43 else Command(0.26, 0.0))
+        if sim.off_map:
+            break
+    assert sim.off_map
+    assert reading.rgb == (255.0, 255.0, 255.0)
+    assert reading.line_idx == 0
