@@ -418,8 +418,9 @@ def test_missing_optional_extras_are_refused_before_any_episode(
     monkeypatch.setitem(sys.modules, "pyarrow", None)
     result = cli("sweep", *DEMO, "--episodes", "1", "--out", tmp_path / "t.parquet")
     assert (result.code, result.err) == (
-        2, f"mailsim: error: --out {tmp_path}/t.parquet: Parquet output needs pyarrow (pip install pyarrow); "
-        "or use .csv or .jsonl\n",
+        2,
+        f"mailsim: error: --out {tmp_path}/t.parquet: Parquet output needs pyarrow "
+        "(pip install 'mailsim[parquet]'); or use .csv or .jsonl\n",
     )  # fmt: skip
     assert list(tmp_path.iterdir()) == []
 

@@ -133,7 +133,7 @@ def prepare(
     check_output(out_path, SUFFIXES, "--out")
     if out_path.suffix.lower() == ".parquet" and not pyarrow_available():
         raise OutputError(
-            f"--out {out_path}: Parquet output needs pyarrow (pip install pyarrow); or use .csv or .jsonl"
+            f"--out {out_path}: Parquet output needs pyarrow (pip install 'mailsim[parquet]'); or use .csv or .jsonl"
         )
     table = TableFile(out_path, grid)
     if table.exists() and not resume:
