@@ -123,9 +123,7 @@ def _key(default: Any, kind: Kind, doc: str, unit: str = "") -> Any:
 class SimConfig:
     """The clock."""
 
-    dt: float = _key(
-        0.02, Number(lo=0.0, hi=0.1, lo_open=True), "simulation and control step; the seed ran at rospy.Rate(50)", "s"
-    )
+    dt: float = _key(0.02, Number(lo=0.001, hi=0.1), "simulation and control step; the seed ran at rospy.Rate(50)", "s")
     max_time: float = _key(
         900.0, Number(lo=0.0, lo_open=True), "an episode that has not finished by then times out", "s"
     )

@@ -101,7 +101,7 @@ def test_later_settings_win_and_others_are_kept() -> None:
         ("camera.rgb_noise=true", "--set: camera.rgb_noise: expected a number >= 0; got True"),
         ("camera.rgb_noise=.inf", "--set: camera.rgb_noise: expected a number >= 0; got inf"),
         ("camera.line_dropout=1.5", "--set: camera.line_dropout: expected a number >= 0 and <= 1; got 1.5"),
-        ("sim.dt=0", "--set: sim.dt: expected a number > 0 and <= 0.1; got 0"),
+        ("sim.dt=0", "--set: sim.dt: expected a number >= 0.001 and <= 0.1; got 0"),
         (
             "localizer.forward=0.5,0.5",
             "--set: localizer.forward: expected three probabilities (previous, same, next) "

@@ -65,6 +65,8 @@ class Document:
     name: str
     data: Any
     lines: Mapping[KeyPath, int] = field(default_factory=dict)
+    text: str = ""
+    """the YAML text it was parsed from"""
 
     def line(self, path: KeyPath) -> int | None:
         """The 1-based line of ``path``, or of its nearest ancestor that has one."""
@@ -120,7 +122,7 @@ def parse_yaml(text: str, name: str = "<string>") -> Document:
         raise MapError(f"{name}: malformed YAML: {exc}") from None
     finally:
         loader.dispose()
-    return Document(name, data, lines)
+    return Document(name, data, lines, text)
 
 
 class _Builder:
