@@ -295,6 +295,21 @@ def test_mp4_needs_the_video_extra(
     assert not path.exists()
 
 
+def test_mp4_replay_has_the_frames_and_rate_asked_for(demo: EpisodeResult, galbraith: World, tmp_path: Path) -> None:
+    imageio = pytest.importorskip("imageio.v2", reason="the video extra is not installed")
+    path = tmp_path / "replay.mp4"
+    frames = render_gif(demo, galbraith, path, fps=5, speedup=60)
+    reader = imageio.get_reader(path)
+    try:
+        assert reader.count_frames() == frames == math.ceil(demo.sim_time_s * 5 / 60) + 1
+        assert reader.get_meta_data()["fps"] == 5
+        first = reader.get_data(0)
+    finally:
+        reader.close()
+    width, height = Replay(demo, galbraith).size
+    assert first.shape[:2] == (height + -height % 16, width + -width % 16)  # padded to whole 16-pixel blocks
+
+
 @pytest.mark.parametrize(
     ("render", "name", "expected"),
     [(render_gif, "x.png", ".gif, .mp4"), (render_png, "x.gif", ".png"), (render_png, "x", ".png")],
