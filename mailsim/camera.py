@@ -35,6 +35,11 @@ ROWS, COLS = 8, 48
 LINE_MIN = 0.5
 """Least line coverage, in samples' worth, for the line to count as seen."""
 
+_GRID_Q = 1024.0
+"""Sample offsets are multiples of 1 / _GRID_Q pixel (see Camera.__init__)."""
+_ROT_Q = float(2**30)
+"""cos and sin of the heading are multiples of 1 / _ROT_Q."""
+
 _COL_SCALE = 2 * ROWS
 """Columns are shifted row by row in steps of 1 / (2 ROWS) of a column: scaled by this, they are integers."""
 
@@ -76,11 +81,15 @@ class Camera:
         col = np.arange(COLS)[None, :] + shift[:, None]  # (ROWS, COLS) column coordinate of each sample
         across = cfg.width / 2 - (col + 0.5) / COLS * cfg.width  # left positive
         a = np.broadcast_to(along[:, None], col.shape)
-        # Each sample's offset in pixels for heading 0: world (a, b) is pixel (a, -b) / res.
-        self._dcol = np.ascontiguousarray((a / res).ravel())
-        self._drow = np.ascontiguousarray((-across / res).ravel())
+        # Each sample's offset in pixels for heading 0, as a complex number col + 1j*row: world (a, b)
+        # is pixel (a, -b) / res. Rotating the footprint by the heading is then one complex multiply.
+        # The offsets are rounded to 1/1024 pixel and the rotation to 2**-30, so that every product in
+        # that multiply is exact: with or without fused multiply-adds (numpy uses them on some CPUs) the
+        # result is the same to the bit.
+        grid = (np.round(a / res * _GRID_Q) + 1j * np.round(-across / res * _GRID_Q)) / _GRID_Q
+        self._grid = np.ascontiguousarray(grid.ravel())
+        self._z = np.empty_like(self._grid)
         n = ROWS * COLS
-        self._t1, self._t2 = np.empty(n), np.empty(n)
         # Every table entry is an integer (see Floor.table) and so is every weight: 1, and the column
         # coordinate in sixteenths. The sums are then exact integers in double precision, whatever order
         # the matrix product adds them in, so readings are the same to the bit on any BLAS and CPU.
@@ -103,22 +112,13 @@ class Camera:
 
     def _gather(self, x: float, y: float, theta: float) -> list[list[float]]:
         """[[r, g, b, line, office, office_id] sums over the samples, [.., line column moment, ..]]."""
-        c, s = math.cos(theta), math.sin(theta)
-        dcol, drow, t1, t2 = self._dcol, self._drow, self._t1, self._t2
-        # The footprint rotated by the heading, in separate multiplies and adds: a fused multiply-add
-        # (which numpy's complex multiply uses on some CPUs) could move a sample across a pixel edge.
-        np.multiply(dcol, c, out=t1)
-        np.multiply(drow, s, out=t2)
-        np.add(t1, t2, out=t1)
-        np.add(t1, (x - self.floor.x0) * self._inv_res, out=t1)
-        cols = t1.astype(np.intp)
-        np.multiply(drow, c, out=t1)
-        np.multiply(dcol, s, out=t2)
-        np.subtract(t1, t2, out=t1)
-        np.add(t1, (self.floor.y1 - y) * self._inv_res, out=t1)
-        flat = t1.astype(np.intp)
+        rotation = complex(round(math.cos(theta) * _ROT_Q), -round(math.sin(theta) * _ROT_Q)) / _ROT_Q
+        z = self._z
+        np.multiply(self._grid, rotation, out=z)
+        np.add(z, complex((x - self.floor.x0) * self._inv_res, (self.floor.y1 - y) * self._inv_res), out=z)
+        flat = z.imag.astype(np.intp)
         flat *= self._width_px
-        flat += cols
+        flat += z.real.astype(np.intp)
         sums: list[list[float]] = (self._weights @ self._table.take(flat, axis=0)).tolist()
         return sums
 

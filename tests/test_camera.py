@@ -291,3 +291,20 @@ def test_the_cameras_sums_are_exact_integers_so_readings_do_not_depend_on_blas(g
         x, y, heading = galbraith.spec.loop.at(s)
         sums = camera._gather(x + rng.normal(0, 0.03), y + rng.normal(0, 0.03), heading + rng.normal(0, 0.3))
         assert all(float(v).is_integer() for row in sums for v in row)
+
+
+def test_rotating_the_footprint_is_exact_so_no_cpu_can_round_it_differently(galbraith: World) -> None:
+    # Offsets in 1/1024 pixel and a rotation in 2**-30 make every product of the complex multiply an
+    # exact double, so fused and unfused multiply-adds agree to the bit.
+    camera = Camera(galbraith.floor, CameraConfig())
+    grid = camera._grid
+    assert np.all(np.abs(grid.real * 1024) < 2**22)
+    assert np.all(np.abs(grid.imag * 1024) < 2**22)
+    assert np.array_equal(np.round(grid.real * 1024), grid.real * 1024)
+    assert np.array_equal(np.round(grid.imag * 1024), grid.imag * 1024)
+    q = 2.0**30
+    for theta in np.linspace(-4, 4, 97):
+        c, s = round(math.cos(theta) * q) / q, round(math.sin(theta) * q) / q
+        z = grid * complex(c, -s)
+        assert np.array_equal(z.real, grid.real * c + grid.imag * s)
+        assert np.array_equal(z.imag, grid.imag * c - grid.real * s)
