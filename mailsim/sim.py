@@ -20,11 +20,14 @@ from mailsim.robot import Pose, Robot, Velocity
 from mailsim.world.mapspec import MapSpec, load_map
 from mailsim.world.raster import Floor, rasterise
 
-__all__ = ["Simulation", "World", "check_start"]
+__all__ = ["Simulation", "World"]
 
 
-def check_start(at: float | str, n_offices: int, u: float = 0.0) -> float:
-    """The start position in office units: ``at`` itself, or ``u * n_offices`` for ``'random'``."""
+def _start_position(at: float | str, n_offices: int, u: float) -> float:
+    """The start position in office units: ``at`` itself, or ``u * n_offices`` for ``'random'``.
+
+    :meth:`MapSpec.config` has checked ``at`` where it was set; this guards configs built by hand.
+    """
     if at == "random":
         return u * n_offices
     value = float(at)
@@ -161,7 +164,7 @@ class Simulation:
 
     def _start_pose(self, u: float, offset: float, heading: float) -> tuple[float, Pose]:
         spec = self.world.spec
-        at = check_start(self.config.start.at, len(spec.offices), u)
+        at = _start_position(self.config.start.at, len(spec.offices), u)
         x, y, h = spec.loop.at(spec.position_s(at))
         return at, Pose(x - offset * math.sin(h), y + offset * math.cos(h), h + heading)
 

@@ -354,7 +354,7 @@ def test_a_failure_while_drawing_leaves_the_log_and_json(
     def broken(*args: object, **kwargs: object) -> int:
         raise OutputError(f"--render {tmp_path / 'demo.gif'}: cannot write: No space left on device")
 
-    monkeypatch.setattr("mailsim.cli.run.render_gif", broken)
+    monkeypatch.setattr("mailsim.render.replay.render_gif", broken)
     result = cli(*DEMO, "--seed", "1", "--json", "--render", tmp_path / "demo.gif")
     assert result.code == 2
     assert json.loads(result.out)["success"] is True

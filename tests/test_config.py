@@ -38,12 +38,28 @@ def test_defaults_are_the_seed_reports_constants() -> None:
     assert c.sim.dt == 0.02
 
 
-def test_every_key_has_a_description_and_its_default() -> None:
+CANDIDATES: tuple[Any, ...] = (0.5, 0.25, 0.002, 1.0, 3.0, "random", (0.1, 0.2, 0.7))
+
+
+def test_every_key_can_be_set_and_read_back_alone() -> None:
     keys = config_keys()
     assert len(keys) > 30
     for key, info in keys.items():
         assert info.doc, key
-        assert get_value(Config(), key) == info.default
+        # A valid value other than the default, found from the key's own kind.
+        value = next(v for v in CANDIDATES if _valid(info.kind, v) and info.kind.parse(v) != info.default)
+        config = apply_settings(Config(), [Setting(key, value, "test")])
+        assert get_value(config, key) == info.kind.parse(value), key
+        others = [k for k in keys if k != key]
+        assert [get_value(config, k) for k in others] == [get_value(Config(), k) for k in others], key
+
+
+def _valid(kind: Any, value: Any) -> bool:
+    try:
+        kind.parse(value)
+    except (ValueError, TypeError):
+        return False
+    return True
 
 
 @pytest.mark.parametrize(

@@ -24,10 +24,6 @@ def test_every_preset_sets_every_noise_key() -> None:
     assert all(get_value(default, key) == config_keys()[key].default for key in NOISE_KEYS)
 
 
-def test_noise_keys_are_config_keys() -> None:
-    assert set(NOISE_KEYS) <= set(config_keys())
-
-
 def test_a_noise_file_is_a_config_fragment(write_map: Callable[..., Path]) -> None:
     path = write_map("camera:\n  rgb_noise: 7\ncontroller: {confidence: 0.8}\n", "noise.yaml")
     config = apply_settings(Config(), noise_settings(str(path)))

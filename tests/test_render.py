@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import subprocess
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -404,3 +406,13 @@ def test_render_command_still_draws_the_map(cli: Callable[..., CliResult], galbr
         drawn = np.asarray(png.convert("RGB"))
     assert drawn.shape[:2] == galbraith.floor.shape
     assert np.array_equal(drawn, np.asarray(draw_map(galbraith, start_at=0.5)))
+
+
+def test_a_run_without_render_never_loads_the_drawing_code() -> None:
+    code = (
+        "import sys; from mailsim.cli import main; "
+        f"code = main(['run', '--map', {str(GALBRAITH)!r}, '--deliver', '7', '--seed', '1', '-q', '--max-time', '5']); "
+        "print(code, 'mailsim.render' in sys.modules)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.splitlines()[-1] == "1 False"

@@ -6,6 +6,7 @@ import contextlib
 import csv
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -139,7 +140,12 @@ def test_table_summary_on_stdout(cli: Cli, tmp_path: Path) -> None:
                                 "t", "p95", "(s)"]  # fmt: skip
     assert lines[1].split()[:4] == ["0", "2", "0", "0.0%"]
     assert "2 episodes in 1 cells, complete: 2 run now" in result.out
-    assert "sweep" in result.err  # the progress bar
+    bar, *_ = result.err.splitlines()  # the progress bar: count, rate, ETA and errors
+    assert re.fullmatch(r"sweep \S+ 2/2 [0-9.]+ ep/s \S+ ETA \S+ 0 errors", bar), bar
+    quiet = cli(
+        "sweep", *DEMO, *QUICK, "--episodes", "2", "--seed", "1", "--workers", "1", "--out", tmp_path / "q.csv", "-q"
+    )
+    assert "ep/s" not in quiet.err
 
 
 # --- nothing lost -----------------------------------------------------------------------------------------

@@ -10,7 +10,6 @@ import typer
 from mailsim.cli.common import MapOption, err
 from mailsim.errors import MailsimError
 from mailsim.files import check_output, save_atomic
-from mailsim.render.mapimage import draw_map
 from mailsim.sim import World
 
 maps_app = typer.Typer(help="Work with map files.", no_args_is_help=True, add_completion=False)
@@ -51,6 +50,8 @@ def render(
     scale: Annotated[float, typer.Option("--scale", min=0.1, max=8.0, help="Image pixels per floor pixel.")] = 1.0,
 ) -> int:
     """Draw the rasterised map with its office ids and default start."""
+    from mailsim.render.mapimage import draw_map  # drawing code loads only for this command
+
     check_output(out, (".png",), "--out")
     world = World.load(map_path)
     start = world.config().start.at

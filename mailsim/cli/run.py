@@ -24,8 +24,6 @@ from mailsim.config import Setting
 from mailsim.control.registry import load_controller, make_controller
 from mailsim.episode import check_targets, run_episode
 from mailsim.files import check_output
-from mailsim.render.replay import render_gif, require_video_writer
-from mailsim.render.summary import render_png
 from mailsim.rng import fresh_seed
 from mailsim.sim import World
 from mailsim.world.source import parse_value
@@ -68,8 +66,10 @@ def run(
 ) -> int:
     """Run one episode: follow the line, localize, deliver; exit 0 if every delivery was right, else 1."""
     if render is not None:  # refused before the episode runs, not after
+        from mailsim.render import replay  # drawing code loads only when a picture is asked for
+
         check_output(render, RENDER_SUFFIXES, "--render")
-        require_video_writer(render, "--render")
+        replay.require_video_writer(render, "--render")
     robot_controller = make_controller(load_controller(controller), controller)
     world = World.load(map_path)
     targets = check_targets(world, deliver)
@@ -94,11 +94,13 @@ def run(
     else:
         print("\n".join(summary_lines(result)), flush=True)
     if render is not None:  # after the log and JSON, so a failure here loses neither
+        from mailsim.render import replay, summary
+
         if render.suffix.lower() == ".png":
-            render_png(result, world, render)
+            summary.render_png(result, world, render)
             err(f"mailsim: wrote {render}")
         else:
-            frames = render_gif(result, world, render, fps=fps, speedup=speedup)
+            frames = replay.render_gif(result, world, render, fps=fps, speedup=speedup)
             err(f"mailsim: wrote {render} ({frames} frames at {fps:g} fps, {speedup:g}x)")
     return 0 if result.success else 1
 
