@@ -8,8 +8,7 @@ offices. The library's layers, bottom up: :mod:`mailsim.world` (maps, geometry, 
 line over them.
 """
 
-__version__ = "0.1.0"
-
+from mailsim._version import __version__
 from mailsim.camera import CameraReading
 from mailsim.config import Config, apply_settings, parse_setting
 from mailsim.control.base import Action, Controller, ControllerContext, Delivery

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mailsim.errors import ConfigError, closest
-from mailsim.world.source import parse_value
+from mailsim.source import parse_value
 
 __all__ = [
     "CameraConfig",

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from mailsim import __version__
+from mailsim._version import __version__
 from mailsim.config import Config, to_dict
 from mailsim.control.base import Controller, ControllerContext
 from mailsim.errors import UsageError

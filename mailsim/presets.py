@@ -17,7 +17,7 @@ from pathlib import Path
 
 from mailsim.config import Config, Setting, apply_settings, config_keys, flatten
 from mailsim.errors import ConfigError, did_you_mean
-from mailsim.world.source import KeyPath, format_path, load_yaml
+from mailsim.source import KeyPath, format_path, load_yaml
 
 __all__ = ["NOISE_KEYS", "PRESETS", "noise_settings"]
 

@@ -12,8 +12,8 @@ from support import SMALL_MAP
 
 from mailsim.errors import ConfigError, MailsimError, MapError
 from mailsim.sim import World
+from mailsim.source import parse_yaml
 from mailsim.world.mapspec import MapSpec, load_map, map_from_document
-from mailsim.world.source import parse_yaml
 
 # --- the shipped map ----------------------------------------------------------------------------------
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from mailsim.errors import ConfigError, MapError
-from mailsim.world.source import Document, format_path, load_yaml, parse_yaml
+from mailsim.source import Document, format_path, load_yaml, parse_yaml
 
 # --- format_path ------------------------------------------------------------------------------------
 

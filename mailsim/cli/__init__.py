@@ -13,7 +13,7 @@ from typing import Annotated
 
 import typer
 
-from mailsim import __version__
+from mailsim._version import __version__
 from mailsim.cli import config_cmd, localize, maps, run, sweep
 from mailsim.errors import MailsimError
 

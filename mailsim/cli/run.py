@@ -26,7 +26,7 @@ from mailsim.episode import check_targets, run_episode
 from mailsim.files import check_output
 from mailsim.rng import fresh_seed
 from mailsim.sim import World
-from mailsim.world.source import parse_value
+from mailsim.source import parse_value
 
 RENDER_SUFFIXES = (".png", ".gif", ".mp4")
 

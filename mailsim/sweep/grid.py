@@ -24,7 +24,7 @@ from typing import Any
 
 from mailsim.config import Setting, check_value, lookup
 from mailsim.errors import ConfigError
-from mailsim.world.source import parse_value
+from mailsim.source import parse_value
 
 __all__ = ["Axis", "Grid", "format_value", "json_value", "parse_vary"]
 

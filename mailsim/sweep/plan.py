@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from mailsim import __version__
+from mailsim._version import __version__
 from mailsim.config import Config, Setting, check_value, lookup, parse_setting
 from mailsim.control.registry import load_controller, make_controller
 from mailsim.episode import check_targets
@@ -28,13 +28,13 @@ from mailsim.errors import ConfigError, OutputError, UsageError
 from mailsim.files import check_output
 from mailsim.presets import noise_settings
 from mailsim.sim import World
+from mailsim.source import load_yaml
 from mailsim.sweep.backends import BACKENDS, check_dask
 from mailsim.sweep.grid import Grid, format_value, json_value, parse_vary
 from mailsim.sweep.plot import check_plot
 from mailsim.sweep.table import SUFFIXES, TableFile, pyarrow_available
 from mailsim.sweep.worker import Job
 from mailsim.world.mapspec import map_from_document
-from mailsim.world.source import load_yaml
 
 __all__ = ["Plan", "prepare"]
 

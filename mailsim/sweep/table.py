@@ -27,8 +27,8 @@ from typing import IO, Any, Protocol
 
 from mailsim.errors import OutputError
 from mailsim.files import save_atomic
+from mailsim.source import parse_value
 from mailsim.sweep.grid import Grid, format_value, json_value
-from mailsim.world.source import parse_value
 
 __all__ = ["COLUMNS", "SUFFIXES", "RowWriter", "TableFile", "pyarrow_available"]
 

@@ -24,8 +24,8 @@ from mailsim.control.base import Controller
 from mailsim.control.registry import load_controller
 from mailsim.episode import EpisodeResult, run_episode
 from mailsim.sim import World
+from mailsim.source import parse_yaml
 from mailsim.world.mapspec import map_from_document
-from mailsim.world.source import parse_yaml
 
 __all__ = ["Job", "Task", "episode_row", "error_row", "init_worker", "run_chunk", "run_tasks"]
 

@@ -16,8 +16,8 @@ from typing import Any
 
 from mailsim.config import Config, Number, Setting, apply_settings, flatten
 from mailsim.errors import ConfigError, did_you_mean
+from mailsim.source import Document, KeyPath, format_path, load_yaml
 from mailsim.world.geometry import Loop, build_loop
-from mailsim.world.source import Document, KeyPath, format_path, load_yaml
 
 __all__ = ["RGB", "MapSpec", "Office", "load_map", "map_from_document"]
 
