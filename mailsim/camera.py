@@ -16,11 +16,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
 from mailsim.config import CameraConfig
+from mailsim.messages import CameraReading
 from mailsim.rng import Gaussian, Uniform
 from mailsim.world.raster import COVER_SCALE, Floor
 
@@ -42,15 +42,6 @@ _ROT_Q = float(2**30)
 
 _COL_SCALE = 2 * ROWS
 """Columns are shifted row by row in steps of 1 / (2 ROWS) of a column: scaled by this, they are integers."""
-
-
-class CameraReading(NamedTuple):
-    """One frame of the two camera topics."""
-
-    rgb: tuple[float, float, float]
-    """Mean colour of the footprint, RGB units 0-255."""
-    line_idx: int
-    """Column of the line's centre, 1-640 from the robot's left; 0 = no line seen."""
 
 
 @dataclass

@@ -18,7 +18,7 @@ from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from mailsim.errors import ConfigError, closest
+from mailsim.errors import ConfigError, closest, param
 from mailsim.source import parse_value
 
 __all__ = [
@@ -290,8 +290,10 @@ def config_keys() -> Mapping[str, KeyInfo]:
 class Setting:
     """One ``key = value`` to apply.
 
-    ``where`` says where it was written (``"--set"``, ``"galbraith.yaml:52"``) and ``label`` how the key
-    was spelled there (``"defaults.camera.rgb_noise"``); both only shape error messages.
+    ``where`` says where it was written (``"galbraith.yaml:52"``, or the parameter it was passed as,
+    written with :func:`~mailsim.errors.param` so that a front end can name it its own way) and
+    ``label`` how the key was spelled there (``"defaults.camera.rgb_noise"``); both only shape error
+    messages.
     """
 
     key: str
@@ -304,8 +306,12 @@ class Setting:
         return f"{self.where}: {self.label or self.key}"
 
 
-def parse_setting(text: str, where: str = "--set") -> Setting:
-    """``"camera.rgb_noise=5"`` -> ``Setting("camera.rgb_noise", 5, "--set")``; the value is read as YAML."""
+def parse_setting(text: str, where: str = param("settings")) -> Setting:
+    """``"camera.rgb_noise=5"`` -> ``Setting("camera.rgb_noise", 5, where)``; the value is read as YAML.
+
+    Raises:
+        ConfigError: ``text`` is not ``KEY=VALUE``.
+    """
     key, sep, raw = text.partition("=")
     if not sep or not key.strip():
         raise ConfigError(f"{where} {text}: expected KEY=VALUE, e.g. camera.rgb_noise=5")

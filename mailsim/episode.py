@@ -1,9 +1,12 @@
-"""One episode: a controller in the simulation's loop, scored against ground truth.
+"""One episode: the simulation, the delivery task and a controller, stepped together.
 
-:func:`run_episode` steps the :class:`~mailsim.sim.Simulation` with a controller until it reports
-done, the robot leaves the map, or ``sim.max_time`` runs out, and returns an :class:`EpisodeResult`:
-the deliveries (each with the office truly under the robot at that moment), the events the controller
-reported (with ground truth added), the trajectory and the outcome.
+An :class:`Episode` pairs a :class:`~mailsim.sim.Simulation` (the physics and the camera) with a
+:class:`~mailsim.task.DeliveryTask` (what the episode is for) and, optionally, a controller. It is
+stepped one :class:`~mailsim.messages.Action` at a time, from a controller or from outside (a
+Gymnasium environment, a test), and scored at the end as an :class:`EpisodeResult`: the deliveries
+(each with the office truly under the robot at that moment), the events the controller reported (with
+ground truth added), the trajectory and the outcome. :func:`run_episode` is the loop of a controller
+over it.
 """
 
 from __future__ import annotations
@@ -11,64 +14,24 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
+from types import TracebackType
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from mailsim._version import __version__
 from mailsim.config import Config, to_dict
 from mailsim.control.base import Controller, ControllerContext
-from mailsim.errors import UsageError
 from mailsim.localize import most_likely
+from mailsim.messages import Action, CameraReading, Event, EventKind, OfficeSpot, Outcome
 from mailsim.rng import SeedLike
 from mailsim.robot import Pose
 from mailsim.sim import Simulation, World
+from mailsim.task import OUTCOMES, DeliveryRecord, DeliveryTask
+from mailsim.task import check_targets as _check_targets
 
-__all__ = ["DeliveryRecord", "EpisodeResult", "Event", "check_targets", "run_episode"]
-
-OUTCOMES = ("success", "wrong_delivery", "missed", "timeout", "left_map")
-"""How an episode can end: all delivered right; something delivered at the wrong office; the
-controller finished with mail left; time ran out with mail left; the robot drove off the map."""
-
-
-@dataclass(frozen=True)
-class Event:
-    """Something that happened at simulated time ``t``; ``data`` is JSON-ready."""
-
-    t: float
-    kind: str
-    data: dict[str, Any] = field(default_factory=dict)
-
-    def to_json(self) -> dict[str, Any]:
-        return {"t": round(self.t, 6), "kind": self.kind, **self.data}
-
-
-@dataclass(frozen=True)
-class DeliveryRecord:
-    """A delivery as scored: what the controller claimed, and where the robot truly was."""
-
-    target: int
-    office: int | None
-    """office truly under the robot's axle at that moment, or None"""
-    believed: int
-    confidence: float
-    t: float
-    correct: bool
-    """at the target's office, and the first delivery of that target"""
-
-    def fields(self) -> dict[str, Any]:
-        """Everything but the time, as a ``delivered`` event carries it."""
-        return {
-            "target": self.target,
-            "office": self.office,
-            "believed": self.believed,
-            "confidence": self.confidence,
-            "correct": self.correct,
-        }
-
-    def to_json(self) -> dict[str, Any]:
-        return {**self.fields(), "t": round(self.t, 6)}
+__all__ = ["OUTCOMES", "DeliveryRecord", "Episode", "EpisodeResult", "Event", "Step", "check_targets", "run_episode"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -82,7 +45,7 @@ class EpisodeResult:
     """start position in office units"""
     controller: str
     config: Config
-    outcome: str
+    outcome: Outcome
     deliveries: tuple[DeliveryRecord, ...]
     events: tuple[Event, ...]
     sim_time_s: float
@@ -94,7 +57,7 @@ class EpisodeResult:
 
     @property
     def success(self) -> bool:
-        return self.outcome == "success"
+        return self.outcome == Outcome.SUCCESS
 
     @property
     def correct(self) -> int:
@@ -112,7 +75,7 @@ class EpisodeResult:
     @property
     def measurements(self) -> tuple[Event, ...]:
         """The ``measured`` events: every colour the controller measured."""
-        return tuple(e for e in self.events if e.kind == "measured")
+        return tuple(e for e in self.events if e.kind is EventKind.MEASURED)
 
     @property
     def measurements_correct(self) -> int:
@@ -134,7 +97,7 @@ class EpisodeResult:
             "start": self.start_at,
             "controller": self.controller,
             "success": self.success,
-            "outcome": self.outcome,
+            "outcome": str(self.outcome),
             "deliveries": [d.to_json() for d in self.deliveries],
             "delivered_correct": self.correct,
             "delivered_wrong": self.wrong,
@@ -150,20 +113,8 @@ class EpisodeResult:
 
 
 def check_targets(world: World, targets: Sequence[int]) -> tuple[int, ...]:
-    """``targets`` as a tuple, or a :class:`UsageError` naming an id the map does not have."""
-    n = len(world.spec.offices)
-    if not targets:
-        raise UsageError("--deliver: expected at least one office id")
-    seen: set[int] = set()
-    for target in targets:
-        if not 0 <= target < n:
-            raise UsageError(
-                f"--deliver {target}: office {target} is not in {world.spec.source} (its offices are 0-{n - 1})"
-            )
-        if target in seen:
-            raise UsageError(f"--deliver: office {target} is listed twice")
-        seen.add(target)
-    return tuple(targets)
+    """``targets`` as a tuple, or a :class:`~mailsim.errors.UsageError` naming an id ``world`` lacks."""
+    return _check_targets(targets, len(world.spec.offices), world.spec.source)
 
 
 class _Log:
@@ -172,11 +123,10 @@ class _Log:
     def __init__(self, sim: Simulation) -> None:
         self.sim = sim
         self.events: list[Event] = []
-        spec = sim.world.spec
-        self._colour_of = [o.colour for o in spec.offices]
+        self._colour_of = [o.colour for o in sim.world.spec.offices]
 
     def detected(self, t: float) -> None:
-        self.events.append(Event(t, "detected", {"true_office": self.sim.camera_office()}))
+        self.events.append(Event(t, EventKind.DETECTED, {"true_office": self.sim.camera_office()}))
 
     def measured(self, t: float, colour: str, rgb: Sequence[float], belief: np.ndarray) -> None:
         true = self.sim.camera_office()
@@ -185,7 +135,7 @@ class _Log:
         self.events.append(
             Event(
                 t,
-                "measured",
+                EventKind.MEASURED,
                 {
                     "colour": colour,
                     "rgb": [round(float(c), 3) for c in rgb],
@@ -200,7 +150,172 @@ class _Log:
         )
 
     def state(self, t: float, name: str) -> None:
-        self.events.append(Event(t, "state", {"state": name}))
+        self.events.append(Event(t, EventKind.STATE, {"state": name}))
+
+
+def controller_context(sim: Simulation, targets: tuple[int, ...], recorder: _Log) -> ControllerContext:
+    """What a controller is told about ``sim``'s map and task at the start of an episode."""
+    spec = sim.world.spec
+    colours = spec.office_colours
+    return ControllerContext(
+        colour_names=spec.colour_names,
+        colour_codes=tuple(spec.palette.values()),
+        office_colours=colours,
+        inward=spec.inward,
+        targets=targets,
+        config=sim.config,
+        rng=sim.controller_rng,
+        recorder=recorder,
+        offices=tuple(OfficeSpot(o.s, o.length, c) for o, c in zip(spec.offices, colours, strict=True)),
+        loop_length=spec.loop.length,
+    )
+
+
+class Step(NamedTuple):
+    """What one :meth:`Episode.step` gives back, as a Gymnasium step does."""
+
+    reading: CameraReading
+    """the camera's reading after the step (the last one, unchanged, when the episode ended before moving)"""
+    reward: float
+    """the task's reward for this step: +1 a right delivery, -1 a wrong one"""
+    terminated: bool
+    """the episode ended: the controller finished or the robot left the map"""
+    truncated: bool
+    """the episode was cut off by ``sim.max_time``"""
+
+
+class Episode:
+    """One episode, stepped one action at a time; a context manager that closes its controller.
+
+    Args:
+        world: the map and its floor.
+        config: the whole config (``sim.max_time`` is the task's time limit).
+        targets: office ids to deliver to.
+        seed: the episode's seed (an int, a :class:`numpy.random.SeedSequence` or a Generator).
+        controller: reset with this episode's :class:`~mailsim.control.base.ControllerContext` now,
+            and closed when the episode is (its ``close()``, if it has one). None when the actions come
+            from outside; :attr:`context` is then what a controller would have been told.
+        controller_name: how the result names the controller.
+        record_trajectory: keep every pose for pictures (off in sweeps).
+
+    Raises:
+        UsageError: a target the map lacks; ConfigError: a config the map cannot carry (a camera that
+            sees past the drawn floor).
+
+    :attr:`reading` is the latest camera reading and :attr:`t` the simulated time of the next step.
+    :meth:`step` applies one action; once :attr:`done`, :meth:`result` scores the episode.
+    """
+
+    def __init__(
+        self,
+        world: World,
+        config: Config,
+        targets: Sequence[int],
+        seed: SeedLike,
+        controller: Controller | None = None,
+        *,
+        controller_name: str = "seed",
+        record_trajectory: bool = True,
+    ) -> None:
+        self.task = DeliveryTask(check_targets(world, targets), config.sim.max_time, config.sim.dt)
+        self._wall0 = time.perf_counter()
+        self.world, self.config, self.seed, self.controller_name = world, config, seed, controller_name
+        self.sim = sim = Simulation(world, config)
+        self.reading = sim.reset(seed)
+        self._log = _Log(sim)
+        self.context = controller_context(sim, self.task.targets, self._log)
+        self._poses: list[Pose] | None = [sim.pose] if record_trajectory else None
+        self.terminated = sim.off_map  # a start past the floor's edge ends the episode before it begins
+        self.truncated = False
+        self.done = self.terminated
+        """terminated or truncated: no more steps"""
+        self._finished = False
+        self._result: EpisodeResult | None = None
+        self.controller = controller
+        if controller is not None:
+            try:
+                controller.reset(self.context)
+            except BaseException:
+                self.close()
+                raise
+
+    @property
+    def t(self) -> float:
+        """Simulated time of the next step, seconds."""
+        return self.sim.t
+
+    def step(self, action: Action) -> Step:
+        """Apply ``action`` at time :attr:`t`: score its delivery, then drive one step unless it says done.
+
+        Raises:
+            RuntimeError: the episode is already over.
+        """
+        if self.done:
+            raise RuntimeError("the episode is over; its result() is ready")
+        sim, task = self.sim, self.task
+        reward = 0.0
+        claim = action.deliver
+        if claim is not None:
+            t = sim.t
+            record = task.score(claim, sim.true_office(), t)
+            self._log.events.append(Event(t, EventKind.DELIVERED, record.fields()))
+            reward = task.reward(record)
+        if action.done:
+            self._finished = self.terminated = self.done = True
+            return Step(self.reading, reward, True, False)
+        self.reading = reading = sim.step(action)
+        if self._poses is not None:
+            self._poses.append(sim.pose)
+        if sim.off_map:
+            self.terminated = self.done = True
+        elif task.truncated(sim.steps):
+            self.truncated = self.done = True
+        return Step(reading, reward, self.terminated, self.truncated)
+
+    def result(self) -> EpisodeResult:
+        """The scored episode.
+
+        Raises:
+            RuntimeError: the episode is not over yet.
+        """
+        if self._result is not None:
+            return self._result
+        if not self.done:
+            raise RuntimeError("the episode is still running; step it until done")
+        sim, task = self.sim, self.task
+        outcome = task.outcome(finished=self._finished, off_map=sim.off_map)
+        self._log.events.append(Event(sim.t, EventKind.END, {"outcome": str(outcome)}))
+        poses = self._poses if self._poses is not None else []
+        self._result = EpisodeResult(
+            seed=self.seed if isinstance(self.seed, int) else None,
+            map_name=self.world.spec.name,
+            targets=task.targets,
+            start_at=sim.start_at,
+            controller=self.controller_name,
+            config=self.config,
+            outcome=outcome,
+            deliveries=tuple(task.deliveries),
+            events=tuple(self._log.events),
+            sim_time_s=sim.t,
+            wall_time_s=time.perf_counter() - self._wall0,
+            steps=sim.steps,
+            trajectory=np.asarray(poses, dtype=float).reshape(-1, 3),
+            dt=sim.dt,
+        )
+        return self._result
+
+    def close(self) -> None:
+        """Close the controller (its ``close()``, if it has one); once, however the episode ended."""
+        controller, self.controller = self.controller, None
+        close = getattr(controller, "close", None)
+        if callable(close):
+            close()
+
+    def __enter__(self) -> Episode:
+        return self
+
+    def __exit__(self, kind: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None) -> None:
+        self.close()
 
 
 def run_episode(
@@ -213,76 +328,33 @@ def run_episode(
     controller_name: str = "seed",
     record_trajectory: bool = True,
 ) -> EpisodeResult:
-    """Run one episode of ``controller`` delivering to ``targets`` on ``world``."""
-    targets = check_targets(world, targets)
-    wall0 = time.perf_counter()
-    sim = Simulation(world, config)
-    reading = sim.reset(seed)
-    log = _Log(sim)
-    spec = world.spec
-    ctx = ControllerContext(
-        colour_names=spec.colour_names,
-        colour_codes=tuple(spec.palette.values()),
-        office_colours=spec.office_colours,
-        inward=spec.inward,
-        targets=targets,
-        config=config,
-        rng=sim.controller_rng,
-        recorder=log,
-    )
-    controller.reset(ctx)
-    deliveries: list[DeliveryRecord] = []
-    delivered: set[int] = set()
-    poses: list[Pose] = [sim.pose] if record_trajectory else []
-    max_steps = math.ceil(config.sim.max_time / config.sim.dt - 1e-9)
-    act, step, dt = controller.act, sim.step, sim.dt
-    finished = False
-    for k in range(max_steps if not sim.off_map else 0):
-        t = k * dt
-        action = act(reading, t)
-        claim = action.deliver
-        if claim is not None:
-            office = sim.true_office()
-            correct = office == claim.target and claim.target in targets and claim.target not in delivered
-            if correct:
-                delivered.add(claim.target)
-            deliveries.append(DeliveryRecord(claim.target, office, claim.believed, claim.confidence, t, correct))
-            log.events.append(Event(t, "delivered", deliveries[-1].fields()))
-        if action.done:
-            finished = True
-            break
-        reading = step(action)
-        if record_trajectory:
-            poses.append(sim.pose)
-        if sim.off_map:
-            break
-    outcome = _outcome(deliveries, delivered, targets, finished, sim.off_map)
-    log.events.append(Event(sim.t, "end", {"outcome": outcome}))
-    return EpisodeResult(
-        seed=seed if isinstance(seed, int) else None,
-        map_name=spec.name,
-        targets=targets,
-        start_at=sim.start_at,
-        controller=controller_name,
-        config=config,
-        outcome=outcome,
-        deliveries=tuple(deliveries),
-        events=tuple(log.events),
-        sim_time_s=sim.t,
-        wall_time_s=time.perf_counter() - wall0,
-        steps=sim.steps,
-        trajectory=np.asarray(poses, dtype=float).reshape(-1, 3),
-        dt=dt,
-    )
+    """Run one episode of ``controller`` delivering to ``targets`` on ``world``.
 
+    Args:
+        world: the map and its floor, shared by any number of episodes.
+        config: the whole config, e.g. ``world.config()`` with settings applied.
+        targets: office ids to deliver to.
+        seed: the episode's seed; the same seed gives the same result, to the bit.
+        controller: reset at the start, asked to act at every step, closed at the end.
+        controller_name: how the result names the controller.
+        record_trajectory: keep every pose (for pictures).
 
-def _outcome(
-    deliveries: list[DeliveryRecord], delivered: set[int], targets: tuple[int, ...], finished: bool, off_map: bool
-) -> str:
-    if any(not d.correct for d in deliveries):
-        return "wrong_delivery"
-    if delivered == set(targets):
-        return "success"
-    if off_map:
-        return "left_map"
-    return "missed" if finished else "timeout"
+    Returns:
+        The scored :class:`EpisodeResult`.
+
+    Raises:
+        UsageError: a target the map lacks. Whatever the controller raises is passed on.
+
+    >>> from mailsim import SeedController, World
+    >>> world = World.load("maps/galbraith.yaml")
+    >>> result = run_episode(world, world.config(), [7, 9, 0], seed=1, controller=SeedController())
+    >>> result.outcome, [d.office for d in result.deliveries]
+    (<Outcome.SUCCESS: 'success'>, [7, 9, 0])
+    """
+    with Episode(
+        world, config, targets, seed, controller, controller_name=controller_name, record_trajectory=record_trajectory
+    ) as episode:
+        act, step = controller.act, episode.step
+        while not episode.done:
+            step(act(episode.reading, episode.t))
+        return episode.result()

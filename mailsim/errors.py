@@ -1,8 +1,21 @@
 """The exceptions mailsim raises for input a user can fix.
 
 Every one of them carries a single line that names where the problem is (file and line, key path or
-command-line option), what is wrong and what was expected. The command line prints that line and exits
-with status 2; anything that is not a :class:`MailsimError` is a bug and keeps its traceback.
+the parameter that was given), what is wrong and what was expected. The command line prints that line and
+exits with status 2; anything that is not a :class:`MailsimError` is a bug and keeps its traceback.
+
+An error about a value passed in (rather than read from a file) names the library parameter it came
+from, ``param``, and the value as given; ``str(error)`` speaks in those names, and a front end renders it
+in its own (the command line names its flags)::
+
+    >>> error = UsageError("office 12 is not in galbraith.yaml", param="targets", value=12)
+    >>> str(error)
+    'targets 12: office 12 is not in galbraith.yaml'
+    >>> error.render({"targets": "--deliver"})
+    '--deliver 12: office 12 is not in galbraith.yaml'
+
+A hint inside the message that names another parameter is written with :func:`param`, so that it is
+rendered the same way: ``f"exists; pass {param('resume')} to continue it"``.
 
 ::
 
@@ -17,7 +30,8 @@ with status 2; anything that is not a :class:`MailsimError` is a bug and keeps i
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable
+import re
+from collections.abc import Iterable, Mapping
 
 __all__ = [
     "ConfigError",
@@ -28,11 +42,52 @@ __all__ = [
     "UsageError",
     "closest",
     "did_you_mean",
+    "param",
 ]
 
 
+_PARAM = re.compile("\x1f([A-Za-z_][A-Za-z0-9_]*)\x1f")
+
+
+def param(name: str) -> str:
+    """A reference to parameter ``name`` inside an error message, rendered by :meth:`MailsimError.render`."""
+    return f"\x1f{name}\x1f"
+
+
 class MailsimError(Exception):
-    """Input a user can fix; ``str(error)`` is one line that says where, what and what was expected."""
+    """Input a user can fix; ``str(error)`` is one line that says where, what and what was expected.
+
+    Args:
+        message: what is wrong and what was expected, after the place it is about.
+        param: the library parameter the bad value was passed as (``"targets"``, ``"controller"``), when
+            the problem is about a value given rather than a file's content.
+        value: that value as given, shown after the parameter's name.
+    """
+
+    def __init__(self, message: str, *, param: str | None = None, value: object = None) -> None:
+        super().__init__(message)
+        self.message, self.param, self.value = message, param, value
+
+    def render(self, names: Mapping[str, str] | None = None) -> str:
+        """The one-line message, each parameter spelt as ``names`` has it (default: its own name)."""
+        names = names or {}
+        message = _PARAM.sub(lambda m: names.get(m[1], m[1]), self.message)
+        if self.param is None:
+            return message
+        head = names.get(self.param, self.param)
+        if self.value is not None and self.value != "":
+            head = f"{head} {self.value}"
+        return f"{head}: {message}"
+
+    def __str__(self) -> str:
+        return self.render()
+
+    def __reduce__(self) -> tuple[object, ...]:  # keep param and value across processes (Dask, pools)
+        return _rebuild, (type(self), self.message, self.param, self.value)
+
+
+def _rebuild(cls: type[MailsimError], message: str, param: str | None, value: object) -> MailsimError:
+    return cls(message, param=param, value=value)
 
 
 class MapError(MailsimError):
@@ -44,7 +99,7 @@ class ConfigError(MailsimError):
 
 
 class UsageError(MailsimError):
-    """Command-line input that the chosen map or config cannot satisfy."""
+    """Input that the chosen map or config cannot satisfy (office ids, starts, sweep options)."""
 
 
 class ControllerError(MailsimError):

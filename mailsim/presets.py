@@ -16,7 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from mailsim.config import Config, Setting, apply_settings, config_keys, flatten
-from mailsim.errors import ConfigError, did_you_mean
+from mailsim.errors import ConfigError, did_you_mean, param
 from mailsim.source import KeyPath, format_path, load_yaml
 
 __all__ = ["NOISE_KEYS", "PRESETS", "noise_settings"]
@@ -60,12 +60,14 @@ PRESETS: dict[str, dict[str, float]] = {
 def noise_settings(spec: str) -> list[Setting]:
     """The settings of preset ``spec``, or of the YAML config fragment at path ``spec``."""
     if spec in PRESETS:
-        return [Setting(key, value, f"--noise {spec}") for key, value in PRESETS[spec].items()]
+        return [Setting(key, value, f"{param('noise')} {spec}") for key, value in PRESETS[spec].items()]
     path = Path(spec)
     if path.suffix.lower() not in (".yaml", ".yml"):
         hint = did_you_mean(spec, PRESETS) or ""
         raise ConfigError(
-            f"--noise {spec}: unknown preset {spec!r}; expected one of {', '.join(PRESETS)} or a YAML file.{hint}"
+            f"unknown preset {spec!r}; expected one of {', '.join(PRESETS)} or a YAML file.{hint}",
+            param="noise",
+            value=spec,
         )
     doc = load_yaml(path)
     if not isinstance(doc.data, dict):

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from typing import NamedTuple, Protocol
+from typing import Protocol
 
 import pymunk
 
 from mailsim.config import MotionConfig, RobotConfig
+from mailsim.messages import Command, Pose
 
 __all__ = ["AXLE_TO_CENTRE", "FOOTPRINT", "Command", "Pose", "Robot", "Velocity", "chord_length", "unicycle_step"]
 
@@ -25,17 +26,6 @@ AXLE_TO_CENTRE = -0.064
 """The footprint's centre lies this far ahead of the wheel axle, metres (turtlebot3 URDF: -0.064)."""
 
 
-class Pose(NamedTuple):
-    """Where the wheel axle's midpoint is, and which way the robot faces."""
-
-    x: float
-    """metres"""
-    y: float
-    """metres"""
-    theta: float
-    """heading, radians, CCW from +x"""
-
-
 class Velocity(Protocol):
     """Anything with ``v`` and ``w``: a :class:`Command`, or a controller's action."""
 
@@ -44,15 +34,6 @@ class Velocity(Protocol):
 
     @property
     def w(self) -> float: ...
-
-
-class Command(NamedTuple):
-    """A velocity command, as on the seed's ``cmd_vel`` topic."""
-
-    v: float
-    """linear speed, m/s, positive forward"""
-    w: float
-    """angular speed, rad/s, positive turns left"""
 
 
 def unicycle_step(pose: Pose, v: float, w: float, dt: float) -> Pose:

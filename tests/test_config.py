@@ -7,6 +7,7 @@ from typing import Any
 
 import pytest
 
+from mailsim.cli.common import cli_message
 from mailsim.config import (
     Config,
     Setting,
@@ -136,7 +137,7 @@ def test_later_settings_win_and_others_are_kept() -> None:
 def test_bad_settings_say_what_was_expected(text: str, message: str) -> None:
     with pytest.raises(ConfigError) as info:
         apply_settings(Config(), [parse_setting(text)])
-    assert str(info.value) == message
+    assert cli_message(info.value) == message
 
 
 def test_errors_name_where_a_setting_was_written() -> None:

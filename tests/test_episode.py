@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from mailsim.camera import CameraReading
+from mailsim.cli.common import cli_message
 from mailsim.config import Config, apply_settings, parse_setting
 from mailsim.control.base import Action, ControllerContext, Delivery
 from mailsim.control.seed import SeedController
@@ -180,7 +181,7 @@ def test_driving_off_the_map_ends_the_episode(galbraith: World) -> None:
 def test_targets_must_be_offices_of_the_map(galbraith: World, targets: list[int], message: str) -> None:
     with pytest.raises(UsageError) as info:
         check_targets(galbraith, targets)
-    assert str(info.value) == message.format(src=galbraith.spec.source)
+    assert cli_message(info.value) == message.format(src=galbraith.spec.source)
 
 
 def test_start_offset_and_heading(galbraith: World) -> None:

@@ -12,6 +12,8 @@ from support import GALBRAITH, ROOT, CliResult
 
 from mailsim.config import Config
 from mailsim.control.seed import SeedController
+from mailsim.messages import Decision, Direction
+from mailsim.plan import Situation
 
 EXAMPLES = ROOT / "examples"
 
@@ -45,8 +47,9 @@ def test_eager_planner_delivers_where_the_seeds_rule_waits() -> None:
     module = runpy.run_path(str(EXAMPLES / "eager_planner.py"))
     belief = np.full(11, 0.15 / 10)
     belief[7] = 0.85  # between the example's 0.8 and the seed's 0.92
-    assert module["EagerController"]().make_planner(None).decide(belief, {7}) == 7
-    assert SeedController().make_planner(_context()).decide(belief, {7}) is None
+    situation = Situation(belief, {7}, Direction.FORWARD, t=0.0, colour=0)
+    assert module["EagerController"]().make_planner(None).decide(situation) == Decision.deliver(7)
+    assert SeedController().make_planner(_context()).decide(situation) == Decision.drive_on()
 
 
 def _context() -> Any:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from mailsim.cli.common import cli_message
 from mailsim.config import Config, apply_settings, config_keys, get_value, parse_setting
 from mailsim.control.seed import SeedController
 from mailsim.episode import run_episode
@@ -46,7 +47,7 @@ def test_bad_noise_files(write_map: Callable[..., Path], text: str, message: str
     path = write_map(text, "noise.yaml")
     with pytest.raises(ConfigError) as info:
         noise_settings(str(path))
-    assert str(info.value) == message.format(p=path)
+    assert cli_message(info.value) == message.format(p=path)
 
 
 def _measured_right(world: World, preset: str, episodes: int) -> tuple[float, float]:

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from mailsim.cli.common import cli_message
 from mailsim.control import registry
 from mailsim.control.seed import SeedController
 from mailsim.errors import ControllerError
@@ -74,7 +75,7 @@ def test_entry_point_group(monkeypatch: pytest.MonkeyPatch) -> None:
 def test_errors_say_what_was_wrong(spec: str, message: str) -> None:
     with pytest.raises(ControllerError) as info:
         registry.load_controller(spec)
-    assert str(info.value) == message
+    assert cli_message(info.value) == message
 
 
 @pytest.mark.parametrize(
@@ -89,7 +90,7 @@ def test_a_controller_file_that_fails_to_load_is_one_line(tmp_path: Path, source
     path.write_text(source)
     with pytest.raises(ControllerError) as info:
         registry.load_controller(f"{path}:{attr}")
-    assert str(info.value) == message.format(p=path)
+    assert cli_message(info.value) == message.format(p=path)
 
 
 def test_make_controller_checks_what_the_factory_made(tmp_path: Path) -> None:
@@ -97,10 +98,10 @@ def test_make_controller_checks_what_the_factory_made(tmp_path: Path) -> None:
     path.write_text("class Boom:\n    def __init__(self):\n        raise RuntimeError('boom')\n")
     with pytest.raises(ControllerError) as info:
         registry.make_controller(registry.load_controller(f"{path}:Boom"), "odd")
-    assert str(info.value) == f"--controller odd: making the controller failed at {path}:3: RuntimeError: boom"
+    assert cli_message(info.value) == f"--controller odd: making the controller failed at {path}:3: RuntimeError: boom"
     with pytest.raises(ControllerError) as info:
         registry.make_controller(registry.load_controller("os:getcwd"), "os:getcwd")
-    assert str(info.value) == (
+    assert cli_message(info.value) == (
         "--controller os:getcwd: made a str, not a controller; expected an object with reset(ctx) and act(reading, t)"
     )
     assert isinstance(registry.make_controller(SeedController, "seed"), SeedController)

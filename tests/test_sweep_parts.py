@@ -11,6 +11,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from mailsim.cli.common import cli_message
 from mailsim.config import check_value, lookup, parse_setting
 from mailsim.errors import ConfigError, OutputError
 from mailsim.sweep.grid import Grid, format_value, parse_vary
@@ -82,7 +83,7 @@ def test_vary_values_are_typed_by_the_config_module() -> None:
 def test_bad_vary_is_one_clear_line(texts: list[str], message: str) -> None:
     with pytest.raises(ConfigError) as info:
         parse_vary(texts)
-    assert str(info.value) == message
+    assert cli_message(info.value) == message
 
 
 @given(st.lists(st.integers(1, 4), min_size=0, max_size=4))

@@ -15,6 +15,7 @@ import typer
 
 from mailsim._version import __version__
 from mailsim.cli import config_cmd, localize, maps, run, sweep
+from mailsim.cli.common import cli_message
 from mailsim.errors import MailsimError
 
 __all__ = ["app", "main"]
@@ -106,7 +107,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
     except MailsimError as exc:
-        print(f"mailsim: error: {exc}", file=sys.stderr)
+        print(f"mailsim: error: {cli_message(exc)}", file=sys.stderr)
         return 2
     except typer.Abort:
         print("mailsim: interrupted", file=sys.stderr)

@@ -4,15 +4,12 @@ from __future__ import annotations
 
 import json
 import sys
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, TextIO
 
 import typer
 
-from mailsim.config import Config, Setting, parse_setting
-from mailsim.presets import noise_settings
-from mailsim.sim import World
+from mailsim.errors import MailsimError
 
 MapOption = Annotated[
     Path, typer.Option("--map", help="Map file (YAML), e.g. maps/galbraith.yaml.", show_default=False)
@@ -45,13 +42,35 @@ MaxTimeOption = Annotated[
 JsonOption = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout; logs go to stderr.")]
 
 
-def layered_config(
-    world: World, sets: Sequence[str] | None, extra: Sequence[Setting] = (), noise: str | None = None
-) -> Config:
-    """Defaults, the map's ``defaults:``, the ``--noise`` preset, each ``--set`` in order, then ``extra``."""
-    settings = noise_settings(noise) if noise else []
-    settings += [parse_setting(text) for text in sets or ()]
-    return world.config([*settings, *extra])
+FLAGS = {
+    "targets": "--deliver",
+    "controller": "--controller",
+    "settings": "--set",
+    "noise": "--noise",
+    "vary": "--vary",
+    "start": "--start",
+    "max_time": "--max-time",
+    "episodes": "--episodes",
+    "backend": "--backend",
+    "address": "--address",
+    "workers": "--workers",
+    "out": "--out",
+    "plot": "--plot",
+    "resume": "--resume",
+    "seed": "--seed",
+    "render": "--render",
+}
+"""The command line's flag for each library parameter an error can name (see :class:`MailsimError`)."""
+
+
+def cli_message(error: MailsimError) -> str:
+    """``error``'s one line, naming the command line's flags where the library names its parameters.
+
+    >>> from mailsim.errors import UsageError
+    >>> cli_message(UsageError("expected at least one office id", param="targets"))
+    '--deliver: expected at least one office id'
+    """
+    return error.render(FLAGS)
 
 
 def err(line: str) -> None:

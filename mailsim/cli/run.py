@@ -16,14 +16,14 @@ from mailsim.cli.common import (
     NoiseOption,
     SetOption,
     err,
-    layered_config,
     print_json,
 )
 from mailsim.cli.logs import event_line, summary_lines
-from mailsim.config import Setting
-from mailsim.control.registry import load_controller, make_controller
+from mailsim.control.registry import ControllerSpec
 from mailsim.episode import check_targets, run_episode
+from mailsim.errors import param
 from mailsim.files import check_output
+from mailsim.layers import layered_settings
 from mailsim.rng import fresh_seed
 from mailsim.sim import World
 from mailsim.source import parse_value
@@ -68,17 +68,18 @@ def run(
     if render is not None:  # refused before the episode runs, not after
         from mailsim.render import replay  # drawing code loads only when a picture is asked for
 
-        check_output(render, RENDER_SUFFIXES, "--render")
-        replay.require_video_writer(render, "--render")
-    robot_controller = make_controller(load_controller(controller), controller)
+        check_output(render, RENDER_SUFFIXES, param("render"))
+        replay.require_video_writer(render, param("render"))
+    robot_controller = ControllerSpec.parse(controller).make()
     world = World.load(map_path)
     targets = check_targets(world, deliver)
-    extra = []
-    if start is not None:
-        extra.append(Setting("start.at", parse_value(start), "--start", "start.at"))
-    if max_time is not None:
-        extra.append(Setting("sim.max_time", max_time, "--max-time", "sim.max_time"))
-    config = layered_config(world, sets, extra, noise)
+    settings = layered_settings(
+        noise=noise,
+        settings=sets or (),
+        start=None if start is None else parse_value(start),
+        max_time=max_time,
+    )
+    config = world.config(settings)
     if seed is None:
         seed = fresh_seed()
         err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")

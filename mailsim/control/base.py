@@ -1,47 +1,29 @@
 """The controller interface: what a controller is given, what it sees and what it answers.
 
 Each episode a controller is :meth:`~Controller.reset` with a :class:`ControllerContext` (the map's
-offices and colours, the delivery targets, the config, its own random stream and a :class:`Recorder`
-for the events it wants in the log), then asked to :meth:`~Controller.act` on every camera reading.
-It answers an :class:`Action`: the velocity command for the next step, a delivery if it makes one
-now, and ``done`` when it has finished.
+offices, their colours and places along the loop, the delivery targets, the config, its own random
+stream and a :class:`Recorder` for the events it wants in the log), then asked to
+:meth:`~Controller.act` on every camera reading. It answers an :class:`~mailsim.messages.Action`: the
+velocity command for the next step, a delivery if it makes one now, and ``done`` when it has finished.
+A controller that holds resources (a child process, a file) releases them in an optional ``close()``,
+which the episode calls however it ends.
+
+This module imports no numpy, pymunk or Pillow at run time: a light process can implement the protocol.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import NamedTuple, Protocol
+from typing import TYPE_CHECKING, Protocol
 
-import numpy as np
+from mailsim.config import Config, ControllerConfig
+from mailsim.messages import RGB, Action, CameraReading, Delivery, Direction, OfficeSpot
 
-from mailsim.camera import CameraReading
-from mailsim.config import Config
-from mailsim.world.mapspec import RGB
+if TYPE_CHECKING:
+    import numpy as np
 
-__all__ = ["Action", "Controller", "ControllerContext", "Delivery", "Recorder"]
-
-
-class Delivery(NamedTuple):
-    """A controller's claim that it is delivering ``target``'s mail here and now."""
-
-    target: int
-    """office id of the mail being delivered"""
-    believed: int
-    """office the controller believes it is at"""
-    confidence: float
-    """its belief in that office, 0-1"""
-
-
-class Action(NamedTuple):
-    """A controller's answer to one reading; ``v`` and ``w`` make it usable as a velocity command."""
-
-    v: float
-    """linear speed, m/s"""
-    w: float
-    """angular speed, rad/s, positive turns left"""
-    deliver: Delivery | None = None
-    done: bool = False
+__all__ = ["Action", "Controller", "ControllerContext", "Delivery", "Recorder", "Timings"]
 
 
 class Recorder(Protocol):
@@ -58,6 +40,33 @@ class Recorder(Protocol):
 
 
 @dataclass(frozen=True)
+class Timings:
+    """What the seed controller's moves cost in simulated time, as a planner prices a plan.
+
+    >>> Timings.from_config(ControllerConfig()).deliver
+    12.0
+    """
+
+    speed: float
+    """cruising speed along the line and through offices, m/s"""
+    stop: float
+    """standing still at each detected office before its colour is measured, s"""
+    roll: float
+    """driving on into an office after detecting it, before the stop, s"""
+    deliver: float
+    """the delivery manoeuvre: turn towards the doors, pause, turn back, s"""
+
+    @classmethod
+    def from_config(cls, cfg: ControllerConfig) -> Timings:
+        return cls(
+            speed=cfg.speed,
+            stop=cfg.measure_time,
+            roll=cfg.roll_time,
+            deliver=2 * cfg.turn_time + cfg.deliver_pause,
+        )
+
+
+@dataclass(frozen=True)
 class ControllerContext:
     """Everything a controller may know at the start of an episode. Ground truth is not in it."""
 
@@ -68,17 +77,35 @@ class ControllerContext:
     office_colours: tuple[int, ...]
     """palette index of each office's colour, in travel order (the seed's color_maps)"""
     inward: float
-    """+1 if the doors are to the robot's left, -1 if to its right"""
+    """the doors' side while travelling :attr:`~Direction.FORWARD`: +1 to the robot's left, -1 to its right"""
     targets: tuple[int, ...]
     """offices to deliver to"""
     config: Config
     rng: np.random.Generator
     """the controller's own random stream"""
     recorder: Recorder
+    offices: tuple[OfficeSpot, ...] = ()
+    """each office's place along the loop, in map order (empty only in hand-made contexts)"""
+    loop_length: float = 0.0
+    """the loop's length along the line, metres"""
+
+    def inward_for(self, direction: Direction) -> float:
+        """The doors' side while travelling ``direction``: +1 left, -1 right (it flips on a U-turn)."""
+        return self.inward * direction.sign
+
+    @property
+    def timings(self) -> Timings:
+        """The seed controller's timings under this context's config."""
+        return Timings.from_config(self.config.controller)
 
 
 class Controller(Protocol):
-    """Anything with ``reset`` and ``act``; register it by name or pass ``module:Class``."""
+    """Anything with ``reset`` and ``act``; register it by name or pass ``module:Class``.
+
+    Optional, found by name: ``close()``, called when an episode ends however it ends (release what
+    ``reset`` acquired); and a class attribute ``reusable = True``, saying that ``reset`` starts a
+    new episode from scratch, so that a sweep worker may keep one instance for all its episodes.
+    """
 
     def reset(self, ctx: ControllerContext) -> None:
         """Prepare for a new episode."""

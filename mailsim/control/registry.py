@@ -1,23 +1,43 @@
-"""Finding controllers by name: built-ins, the ``mailsim.controllers`` entry-point group, and
-``module:Class`` or ``path/to/file.py:Class`` specs for user code.
+"""Finding controllers: built-in names, the ``mailsim.controllers`` entry-point group, ``module:Class``
+or ``path/to/file.py:Class`` for user code, and schemes (``scheme:argument``) for controllers that are
+made from an argument, such as a ROS node file.
 
 A controller factory is anything that, called with no arguments, returns a
 :class:`~mailsim.control.base.Controller` (a class with a no-argument constructor, or a function).
+A :class:`ControllerSpec` is the one parsed form of a controller's name that ``run``, ``sweep`` (local
+and Dask) and the library share::
+
+    >>> ControllerSpec.parse("seed").kind, ControllerSpec.parse("pkg.mod:Cls").kind
+    ('name', 'module')
+    >>> spec = ControllerSpec.parse("nodes/my_node.py:Node")
+    >>> spec.kind, spec.module, spec.attr
+    ('file', 'nodes/my_node.py', 'Node')
 """
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import importlib.util
 import sys
 from collections.abc import Callable
+from dataclasses import dataclass
 from importlib.metadata import entry_points
 from pathlib import Path
+from typing import Literal
 
 from mailsim.control.base import Controller
 from mailsim.errors import ControllerError, did_you_mean
 
-__all__ = ["ENTRY_POINT_GROUP", "available", "load_controller", "make_controller", "register"]
+__all__ = [
+    "ENTRY_POINT_GROUP",
+    "ControllerSpec",
+    "available",
+    "load_controller",
+    "make_controller",
+    "register",
+    "register_scheme",
+]
 
 ENTRY_POINT_GROUP = "mailsim.controllers"
 
@@ -25,10 +45,87 @@ Factory = Callable[[], Controller]
 
 _REGISTRY: dict[str, str | Factory] = {"seed": "mailsim.control.seed:SeedController"}
 
+_SCHEMES: dict[str, Callable[[str], Factory]] = {}
+
 
 def register(name: str, factory: str | Factory) -> None:
     """Make ``factory`` (or a ``module:Class`` string) available as ``--controller name``."""
     _REGISTRY[name] = factory
+
+
+def register_scheme(scheme: str, make: Callable[[str], Factory]) -> None:
+    """Make ``scheme:ARGUMENT`` name the controller factory ``make(ARGUMENT)`` returns.
+
+    ``make`` raises :class:`~mailsim.errors.ControllerError` (``param="controller"``) for an argument
+    it cannot use. A scheme wins over a module of the same name.
+    """
+    _SCHEMES[scheme] = make
+
+
+Kind = Literal["name", "module", "file", "scheme"]
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """A controller's name as given, parsed once: what it names and how to load it."""
+
+    text: str
+    """as given, e.g. ``seed``, ``pkg.mod:Cls``, ``path/to/file.py:Cls``, ``ros:node.py``"""
+    kind: Kind
+    module: str
+    """the registered name, the module, the file's path, or the scheme"""
+    attr: str
+    """the class or function in the module or file; the argument after a scheme; empty for a name"""
+
+    @classmethod
+    def parse(cls, text: str) -> ControllerSpec:
+        """Parse ``text``; whether a name exists is checked by :meth:`load`, not here.
+
+        Raises:
+            ControllerError: ``module:`` or ``:Class`` with a part missing.
+        """
+        head, sep, rest = text.partition(":")
+        if sep and head in _SCHEMES:
+            return cls(text, "scheme", head, rest)
+        if ":" not in text:
+            return cls(text, "name", text, "")
+        module, _, attr = text.rpartition(":")
+        if not module or not attr:
+            raise ControllerError("expected a name or module:Class", param="controller", value=text)
+        kind: Kind = "file" if module.endswith(".py") or "/" in module else "module"
+        return cls(text, kind, module, attr)
+
+    def portable(self) -> ControllerSpec:
+        """The same spec with a file's path made absolute, so that other processes find the same file."""
+        if self.kind != "file":
+            return self
+        path = str(Path(self.module).resolve())
+        return ControllerSpec(f"{path}:{self.attr}", "file", path, self.attr)
+
+    def sha256(self) -> str | None:
+        """The hash of a controller file's bytes (None for other kinds): a sweep's spec records it."""
+        return hashlib.sha256(Path(self.module).read_bytes()).hexdigest() if self.kind == "file" else None
+
+    def load(self) -> Factory:
+        """The factory this spec names.
+
+        Raises:
+            ControllerError: (``param="controller"``) an unknown name, a module or file that cannot
+                be imported, or no such attribute in it.
+        """
+        if self.kind == "scheme":
+            return _SCHEMES[self.module](self.attr)
+        if self.kind == "name":
+            return _load_name(self.text)
+        return _import(self.text, self.text)
+
+    def make(self) -> Controller:
+        """A new controller from :meth:`load`'s factory, checked to be one."""
+        return make_controller(self.load(), self.text)
+
+    def reusable(self, controller: Controller) -> bool:
+        """Whether one ``controller`` made from this spec may run many episodes (``reusable = True``)."""
+        return getattr(controller, "reusable", False) is True
 
 
 def available() -> dict[str, str]:
@@ -40,7 +137,12 @@ def available() -> dict[str, str]:
 
 
 def load_controller(spec: str) -> Factory:
-    """The factory named by ``spec``: a registered name, an entry point, or ``module:Class``."""
+    """The factory named by ``spec``: a registered name, an entry point, ``module:Class``,
+    ``file.py:Class`` or ``scheme:argument`` (see :class:`ControllerSpec`)."""
+    return ControllerSpec.parse(spec).load()
+
+
+def _load_name(spec: str) -> Factory:
     if spec in _REGISTRY:
         target = _REGISTRY[spec]
         return target if not isinstance(target, str) else _import(target, spec)
@@ -50,37 +152,41 @@ def load_controller(spec: str) -> Factory:
                 return ep.load()  # type: ignore[no-any-return]
             except Exception as exc:  # a broken plug-in is the user's input, not a mailsim bug
                 raise ControllerError(
-                    f"--controller {spec}: entry point {ep.value} failed to load at {_where(exc)}: {_describe(exc)}"
+                    f"entry point {ep.value} failed to load at {_where(exc)}: {_describe(exc)}",
+                    param="controller",
+                    value=spec,
                 ) from None
-    if ":" in spec:
-        return _import(spec, spec)
     hint = did_you_mean(spec, available()) or f" Known: {', '.join(sorted(available()))}; or give module:Class."
-    raise ControllerError(f"--controller {spec}: unknown controller {spec!r}.{hint}")
+    raise ControllerError(f"unknown controller {spec!r}.{hint}", param="controller", value=spec)
 
 
 def _import(target: str, spec: str) -> Factory:
-    module_name, _, attr = target.rpartition(":")
-    if not module_name or not attr:
-        raise ControllerError(f"--controller {spec}: expected a name or module:Class")
+    """The attribute ``target`` (``module:Class`` or ``file.py:Class``) names; ``spec`` as the user gave it."""
+    parsed = ControllerSpec.parse(target)
+    if parsed.kind not in ("module", "file"):
+        raise ControllerError("expected a name or module:Class", param="controller", value=spec)
+    module_name, attr = parsed.module, parsed.attr
     try:
-        if module_name.endswith(".py") or "/" in module_name:
+        if parsed.kind == "file":
             module = _import_file(Path(module_name), spec)
         else:
             module = importlib.import_module(module_name)
     except ControllerError:
         raise
     except ImportError as exc:
-        raise ControllerError(f"--controller {spec}: cannot import {module_name!r}: {exc}") from None
+        raise ControllerError(f"cannot import {module_name!r}: {exc}", param="controller", value=spec) from None
     except SyntaxError as exc:
-        raise ControllerError(f"--controller {spec}: {exc.filename}:{exc.lineno}: syntax error: {exc.msg}") from None
+        raise ControllerError(
+            f"{exc.filename}:{exc.lineno}: syntax error: {exc.msg}", param="controller", value=spec
+        ) from None
     except Exception as exc:  # the user's module failed while loading: say where, in one line
         raise ControllerError(
-            f"--controller {spec}: loading {module_name} failed at {_where(exc)}: {_describe(exc)}"
+            f"loading {module_name} failed at {_where(exc)}: {_describe(exc)}", param="controller", value=spec
         ) from None
     factory = getattr(module, attr, None)
     if not callable(factory):
         hint = did_you_mean(attr, [n for n in dir(module) if not n.startswith("_")])
-        raise ControllerError(f"--controller {spec}: {module_name} has no controller {attr!r}.{hint}")
+        raise ControllerError(f"{module_name} has no controller {attr!r}.{hint}", param="controller", value=spec)
     return factory  # type: ignore[no-any-return]
 
 
@@ -90,12 +196,14 @@ def make_controller(factory: Factory, spec: str) -> Controller:
         controller = factory()
     except Exception as exc:
         raise ControllerError(
-            f"--controller {spec}: making the controller failed at {_where(exc)}: {_describe(exc)}"
+            f"making the controller failed at {_where(exc)}: {_describe(exc)}", param="controller", value=spec
         ) from None
     if not (callable(getattr(controller, "reset", None)) and callable(getattr(controller, "act", None))):
         raise ControllerError(
-            f"--controller {spec}: made a {type(controller).__name__}, not a controller; "
-            "expected an object with reset(ctx) and act(reading, t)"
+            f"made a {type(controller).__name__}, not a controller; "
+            "expected an object with reset(ctx) and act(reading, t)",
+            param="controller",
+            value=spec,
         )
     return controller
 
@@ -114,11 +222,11 @@ def _describe(exc: BaseException) -> str:
 
 def _import_file(path: Path, spec: str) -> object:
     if not path.is_file():
-        raise ControllerError(f"--controller {spec}: no such file {str(path)!r}")
+        raise ControllerError(f"no such file {str(path)!r}", param="controller", value=spec)
     name = f"mailsim_user_{path.stem}"
     module_spec = importlib.util.spec_from_file_location(name, path)
     if module_spec is None or module_spec.loader is None:
-        raise ControllerError(f"--controller {spec}: cannot load {str(path)!r} as Python")
+        raise ControllerError(f"cannot load {str(path)!r} as Python", param="controller", value=spec)
     module = importlib.util.module_from_spec(module_spec)
     sys.modules[name] = module  # so dataclasses and pickling inside it work
     module_spec.loader.exec_module(module)

@@ -17,25 +17,59 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from enum import Enum
 
-from mailsim.camera import CameraReading
-from mailsim.control.base import Action, ControllerContext, Delivery
+from mailsim.control.base import ControllerContext
 from mailsim.control.follow import LineFollower, PIDFollower
 from mailsim.control.perception import is_office, nearest_colour
-from mailsim.localize import BayesLocalizer, Localizer, most_likely
-from mailsim.plan import LoopPlanner, Planner
+from mailsim.localize import BayesLocalizer, Localizer, Move, most_likely
+from mailsim.messages import Action, CameraReading, Decision, DecisionKind, Delivery, Direction
+from mailsim.plan import LoopPlanner, Planner, Situation
 
-__all__ = ["SeedController"]
+__all__ = ["Phase", "SeedController"]
 
 _EPS = 1e-9  # durations are compared with this slack: 300 steps of 0.02 s are 6 s, not 5.999...
 
-# Phases of the state machine; the names are what the recorder sees.
-FOLLOWING, CROSSING, ROLLING, MEASURING, TURNING_IN, PAUSING, TURNING_BACK, DONE = range(8)
-_STATE_NAMES = ("following", "crossing", "crossing", "measuring", "delivering", "delivering", "delivering", "done")
+
+class Phase(Enum):
+    """The state machine's phases. Several share the state name the recorder sees (:attr:`state`)."""
+
+    FOLLOWING = "following"
+    CROSSING = "crossing"
+    """driving straight through an office or just past one, no steering"""
+    ROLLING = "rolling"
+    """driving on into a detected office before stopping"""
+    MEASURING = "measuring"
+    TURNING_IN = "turning_in"
+    PAUSING = "pausing"
+    TURNING_BACK = "turning_back"
+    DONE = "done"
+
+    @property
+    def state(self) -> str:
+        """The name recorded in ``state`` events: following, crossing, measuring, delivering or done."""
+        return _STATE_NAMES[self]
+
+
+FOLLOWING, CROSSING, ROLLING, MEASURING, TURNING_IN, PAUSING, TURNING_BACK, DONE = Phase
+_STATE_NAMES = {
+    FOLLOWING: "following",
+    CROSSING: "crossing",
+    ROLLING: "crossing",
+    MEASURING: "measuring",
+    TURNING_IN: "delivering",
+    PAUSING: "delivering",
+    TURNING_BACK: "delivering",
+    DONE: "done",
+}
+_MOVES: dict[Direction, Move] = {Direction.FORWARD: "forward", Direction.BACK: "back"}
 
 
 class SeedController:
     """Line following, office detection, colour measurement, Bayes localization and delivery."""
+
+    reusable = True
+    """:meth:`reset` rebuilds every part, so one instance can run any number of episodes."""
 
     def __init__(
         self,
@@ -71,6 +105,7 @@ class SeedController:
         self.follower.reset()
         self.localizer.reset()
         self.pending = set(ctx.targets)
+        self.direction = Direction.FORWARD
         self.last_detection = -math.inf  # the seed's coolDown: detection is possible at once
         self.w = 0.0
         self._state_name = ""
@@ -79,30 +114,30 @@ class SeedController:
     def act(self, reading: CameraReading, t: float) -> Action:
         cfg = self.cfg
         phase = self.phase
-        if phase <= CROSSING:
+        if phase is FOLLOWING or phase is CROSSING:
             return self._follow(reading, t)
         elapsed = t - self.phase_start + _EPS
-        if phase == ROLLING:
+        if phase is ROLLING:
             if elapsed < cfg.roll_time:
                 return Action(cfg.speed, 0.0)
             self._enter(MEASURING, t)
             phase, elapsed = MEASURING, _EPS
-        if phase == MEASURING:
+        if phase is MEASURING:
             if elapsed < cfg.measure_time:
                 return Action(0.0, 0.0)
             return self._measure(reading, t)
-        turn = self.ctx.inward * cfg.turn_rate
-        if phase == TURNING_IN:
+        turn = self.ctx.inward_for(self.direction) * cfg.turn_rate
+        if phase is TURNING_IN:
             if elapsed < cfg.turn_time:
                 return Action(0.0, turn)
             self._enter(PAUSING, t)
             phase, elapsed = PAUSING, _EPS
-        if phase == PAUSING:
+        if phase is PAUSING:
             if elapsed < cfg.deliver_pause:
                 return Action(0.0, 0.0)
             self._enter(TURNING_BACK, t)
             phase, elapsed = TURNING_BACK, _EPS
-        if phase == TURNING_BACK:
+        if phase is TURNING_BACK:
             if elapsed < cfg.turn_time:
                 return Action(0.0, -turn)
             if not self.pending:
@@ -114,7 +149,7 @@ class SeedController:
 
     # --- states ---
 
-    def _enter(self, phase: int, t: float) -> None:
+    def _enter(self, phase: Phase, t: float) -> None:
         self.phase, self.phase_start = phase, t
         name = _STATE_NAMES[phase]
         if name != self._state_name:
@@ -147,15 +182,32 @@ class SeedController:
         """Classify the colour, update the belief and ask the planner whether to deliver here."""
         ctx, cfg = self.ctx, self.cfg
         colour = nearest_colour(reading.rgb, ctx.colour_codes)
-        belief = self.localizer.step("forward", colour)
+        belief = self.localizer.step(_MOVES[self.direction], colour)
         ctx.recorder.measured(t, ctx.colour_names[colour], reading.rgb, belief)
-        target = self.planner.decide(belief, self.pending)
-        if target is None:
+        decision = self._checked(self.planner.decide(Situation(belief, self.pending, self.direction, t, colour)))
+        if decision.target is None:
             self._enter(CROSSING, t)
             return self._follow(reading, t)
+        target = decision.target
         self.pending.discard(target)
         # The seed adds the manoeuvre to its cool-down, so the 9 s and 13 s windows start after it.
         self.last_detection += 2 * cfg.turn_time + cfg.deliver_pause
         self._enter(TURNING_IN, t)
         office, confidence = most_likely(belief)
-        return Action(0.0, ctx.inward * cfg.turn_rate, Delivery(target, office, confidence))
+        return Action(0.0, ctx.inward_for(self.direction) * cfg.turn_rate, Delivery(target, office, confidence))
+
+    def _checked(self, decision: object) -> Decision:
+        """The planner's answer, if it is one this controller can carry out."""
+        planner = type(self.planner).__name__
+        if not isinstance(decision, Decision) or (decision.kind is DecisionKind.DELIVER) != (
+            decision.target is not None
+        ):
+            raise TypeError(
+                f"{planner}.decide returned {decision!r}; expected a Decision: "
+                "Decision.deliver(target), Decision.drive_on() or Decision.turn_around()"
+            )
+        if decision.kind is DecisionKind.TURN_AROUND:
+            raise NotImplementedError(
+                f"{planner} answered turn_around; SeedController does not turn around on the line"
+            )
+        return decision

@@ -15,8 +15,9 @@ from pathlib import Path
 
 from PIL import Image, ImageDraw
 
-from mailsim.episode import EpisodeResult, Event
+from mailsim.episode import EpisodeResult
 from mailsim.files import check_output, save_atomic
+from mailsim.messages import Event, EventKind
 from mailsim.render.mapimage import XY, MapView, font
 from mailsim.render.marks import (
     BAD,
@@ -245,7 +246,7 @@ class Summary:
 
 def _legend(draw: ImageDraw.ImageDraw, x: float, y: float, world: World) -> None:
     small = font(12)
-    sample = measured_colour(world, Event(0.0, "measured", {"colour": next(iter(world.spec.palette))}))
+    sample = measured_colour(world, Event(0.0, EventKind.MEASURED, {"colour": next(iter(world.spec.palette))}))
     draw.line([(x, y), (x + 22, y)], fill=TRAIL, width=3)
     draw.text((x + 28, y), "path driven", fill=MUTED, font=small, anchor="lm")
     disc(draw, (x + 118, y), 6, sample, True)

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from mailsim.errors import MailsimError, OutputError
+from mailsim.errors import MailsimError, OutputError, param
 from mailsim.rng import fresh_seed
 from mailsim.sweep import backends, worker
 from mailsim.sweep.backends import SweepError
@@ -193,19 +193,21 @@ def run_sweep(
         if seed is None:
             seed = stored.get("seed")
             if not isinstance(seed, int):
-                raise OutputError(f"--resume: {table.out}: its spec has no seed; pass --seed")
+                raise OutputError(f"{param('resume')}: {table.out}: its spec has no seed; pass {param('seed')}")
         check_same(stored, plan.spec(seed), table.out)
     elif seed is None:
         seed, drawn = fresh_seed(), True
     if isinstance(seed, bool) or seed < 0:
-        raise MailsimError(f"--seed {seed}: expected a non-negative integer")
+        raise MailsimError(f"{param('seed')} {seed}: expected a non-negative integer")
     spec = plan.spec(seed)
 
     done = np.zeros((plan.cells, plan.episodes), dtype=bool)
     if existing:
         for cell, episode in table.scan():
             if not (0 <= cell < plan.cells and 0 <= episode < plan.episodes):
-                raise OutputError(f"--resume: {table.out}: row (cell {cell}, episode {episode}) is not in this sweep")
+                raise OutputError(
+                    f"{param('resume')}: {table.out}: row (cell {cell}, episode {episode}) is not in this sweep"
+                )
             done[cell, episode] = True
     resumed = int(done.sum())
 

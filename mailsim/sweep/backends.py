@@ -25,7 +25,7 @@ from concurrent.futures.process import BrokenProcessPool
 from contextlib import ExitStack, contextmanager, suppress
 from typing import Any
 
-from mailsim.errors import MailsimError, UsageError
+from mailsim.errors import MailsimError, UsageError, param
 from mailsim.sweep import worker
 from mailsim.sweep.worker import Job, Row, Task
 
@@ -125,7 +125,9 @@ def _describe(chunk: Chunk) -> str:
 def check_dask() -> None:
     """Refuse ``--backend dask`` early when dask.distributed is not installed."""
     if importlib.util.find_spec("distributed") is None:
-        raise UsageError("--backend dask: needs dask.distributed, which is not installed; pip install 'mailsim[dask]'")
+        raise UsageError(
+            f"{param('backend')} dask: needs dask.distributed, which is not installed; pip install 'mailsim[dask]'"
+        )
 
 
 CONNECT_TIMEOUT_S = 10.0
@@ -152,7 +154,7 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
             try:
                 client = distributed.Client(address, timeout=CONNECT_TIMEOUT_S)
             except (OSError, TimeoutError) as exc:
-                raise SweepError(f"--address {address}: cannot reach a Dask scheduler there: {exc}") from None
+                raise SweepError(f"{param('address')} {address}: cannot reach a Dask scheduler there: {exc}") from None
         stack.callback(client.close)
         limit = 2 * (len(client.scheduler_info().get("workers", {})) or workers)
         shipped = client.scatter(job, broadcast=True)

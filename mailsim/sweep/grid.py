@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from mailsim.config import Setting, check_value, lookup
-from mailsim.errors import ConfigError
+from mailsim.errors import ConfigError, param
 from mailsim.source import parse_value
 
 __all__ = ["Axis", "Grid", "format_value", "json_value", "parse_vary"]
@@ -62,7 +62,7 @@ class Grid:
 
     def settings(self, cell: int) -> list[Setting]:
         """The settings that make ``cell``, as ``--vary`` would apply them."""
-        return [Setting(key, value, "--vary") for key, value in zip(self.keys, self.values(cell), strict=True)]
+        return [Setting(key, value, param("vary")) for key, value in zip(self.keys, self.values(cell), strict=True)]
 
     def to_json(self) -> dict[str, list[Any]]:
         """``{key: [values]}`` in axis order, JSON-ready."""
@@ -75,7 +75,9 @@ def parse_vary(texts: Sequence[str]) -> Grid:
     for text in texts:
         axis = _parse_axis(text)
         if any(a.key == axis.key for a in axes):
-            raise ConfigError(f"--vary {axis.key}: key given twice; list all its values in one --vary")
+            raise ConfigError(
+                f"{param('vary')} {axis.key}: key given twice; list all its values in one {param('vary')}"
+            )
         axes.append(axis)
     return Grid(tuple(axes))
 
@@ -84,21 +86,21 @@ def _parse_axis(text: str) -> Axis:
     key, sep, raw = text.partition("=")
     key = key.strip()
     if not sep or not key:
-        raise ConfigError(f"--vary {text}: expected KEY=V1,V2,..., e.g. camera.rgb_noise=2,4,8")
-    info = lookup(key, f"--vary {text}")
+        raise ConfigError(f"{param('vary')} {text}: expected KEY=V1,V2,..., e.g. camera.rgb_noise=2,4,8")
+    info = lookup(key, f"{param('vary')} {text}")
     example = f"e.g. {key}={_example(info.default)}"
     if not raw.strip():
-        raise ConfigError(f"--vary {text}: expected at least one value after '=', {example}")
+        raise ConfigError(f"{param('vary')} {text}: expected at least one value after '=', {example}")
     items = parse_value(f"[{raw}]")
     if not isinstance(items, list):
-        raise ConfigError(f"--vary {text}: cannot read {raw!r} as a comma-separated list of values, {example}")
+        raise ConfigError(f"{param('vary')} {text}: cannot read {raw!r} as a comma-separated list of values, {example}")
     if not items:
-        raise ConfigError(f"--vary {text}: expected at least one value after '=', {example}")
+        raise ConfigError(f"{param('vary')} {text}: expected at least one value after '=', {example}")
     values: list[Any] = []
     for item in items:
-        value = check_value(info, item, f"--vary {key}")
+        value = check_value(info, item, f"{param('vary')} {key}")
         if value in values:
-            raise ConfigError(f"--vary {key}: value {format_value(value)} is listed twice")
+            raise ConfigError(f"{param('vary')} {key}: value {format_value(value)} is listed twice")
         values.append(value)
     return Axis(key, tuple(values))
 

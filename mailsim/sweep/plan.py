@@ -22,11 +22,11 @@ from typing import Any
 
 from mailsim._version import __version__
 from mailsim.config import Config, Setting, check_value, lookup, parse_setting
-from mailsim.control.registry import load_controller, make_controller
+from mailsim.control.registry import ControllerSpec
 from mailsim.episode import check_targets
-from mailsim.errors import ConfigError, OutputError, UsageError
+from mailsim.errors import ConfigError, OutputError, UsageError, param
 from mailsim.files import check_output
-from mailsim.presets import noise_settings
+from mailsim.layers import layered_settings
 from mailsim.sim import World
 from mailsim.source import load_yaml
 from mailsim.sweep.backends import BACKENDS, check_dask
@@ -99,16 +99,17 @@ def prepare(
 ) -> Plan:
     """Check every input of a sweep and build its :class:`Plan`; writes nothing."""
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
-        raise UsageError(f"--episodes {episodes}: expected at least 1 episode per cell")
+        raise UsageError(f"{param('episodes')} {episodes}: expected at least 1 episode per cell")
     if backend not in BACKENDS:
-        raise UsageError(f"--backend {backend}: expected one of {', '.join(BACKENDS)}")
+        raise UsageError(f"{param('backend')} {backend}: expected one of {', '.join(BACKENDS)}")
     if address is not None and backend != "dask":
-        raise UsageError(f"--address {address}: only used with --backend dask")
+        raise UsageError(f"{param('address')} {address}: only used with {param('backend')} dask")
     n_workers = (os.cpu_count() or 1) if workers is None else workers
     if n_workers < 1:
-        raise UsageError(f"--workers {workers}: expected at least 1")
+        raise UsageError(f"{param('workers')} {workers}: expected at least 1")
 
-    make_controller(load_controller(controller), controller)  # fails here, not in every episode
+    spec = ControllerSpec.parse(controller)
+    spec.make()  # fails here, not in every episode
     document = load_yaml(map_path)  # read once: the world and the spec's hash come from the same bytes
     map_text = document.text
     world = World.from_spec(map_from_document(document))
@@ -116,34 +117,36 @@ def prepare(
     targets = check_targets(world, targets)
     grid = parse_vary(vary)
 
-    base: list[Setting] = noise_settings(noise) if noise else []
-    noise_keys = {s.key for s in base}
     user_sets = [parse_setting(text) for text in sets]
     for setting in user_sets:
         if setting.key in grid.keys:
-            raise ConfigError(f"--set {setting.key}: also varied by --vary {setting.key}; give it in one place")
+            raise ConfigError(
+                f"{param('settings')} {setting.key}: also varied by {param('vary')} {setting.key}; give it in one place"
+            )
     if max_time is not None and "sim.max_time" in grid.keys:
-        raise ConfigError("--max-time: sim.max_time is also varied by --vary sim.max_time; give it in one place")
-    start_given = "start.at" in {*noise_keys, *(s.key for s in user_sets), *grid.keys}
-    if not start_given:
-        base.append(START_DEFAULT)
-    base += user_sets
-    if max_time is not None:
-        base.append(Setting("sim.max_time", max_time, "--max-time", "sim.max_time"))
+        raise ConfigError(
+            f"{param('max_time')}: sim.max_time is also varied by {param('vary')} sim.max_time; give it in one place"
+        )
+    base = layered_settings(
+        noise=noise, settings=user_sets, max_time=max_time, fallbacks=[START_DEFAULT], given=grid.keys
+    )
+    start_given = START_DEFAULT not in base
     configs = tuple(_cell_config(world, base, grid, cell) for cell in range(len(grid)))
 
     out_path = Path(out)
-    check_output(out_path, SUFFIXES, "--out")
+    check_output(out_path, SUFFIXES, param("out"))
     if out_path.suffix.lower() == ".parquet" and not pyarrow_available():
         raise OutputError(
-            f"--out {out_path}: Parquet output needs pyarrow (pip install 'mailsim[parquet]'); or use .csv or .jsonl"
+            "Parquet output needs pyarrow (pip install 'mailsim[parquet]'); or use .csv or .jsonl",
+            param="out",
+            value=out_path,
         )
     table = TableFile(out_path, grid)
     if table.exists() and not resume:
-        raise OutputError(f"--out {out_path}: exists; pass --resume to continue it or remove it")
+        raise OutputError(f"{param('out')} {out_path}: exists; pass {param('resume')} to continue it or remove it")
     plot_path = None if plot is None else Path(plot)
     if plot_path is not None:
-        check_output(plot_path, (".png",), "--plot")
+        check_output(plot_path, (".png",), param("plot"))
         check_plot()
     if backend == "dask":
         check_dask()
@@ -153,7 +156,7 @@ def prepare(
         map_name=str(map_path),
         map_sha256=map_hash,
         targets=targets,
-        controller=_portable(controller),
+        controller=spec.portable().text,
         configs=configs,
     )
     spec_base = {
@@ -163,7 +166,7 @@ def prepare(
         "episodes": episodes,
         "vary": grid.to_json(),
         "settings": [[s.key, json_value(_checked(s))] for s in base],
-        "controller": {"spec": controller, "sha256": _controller_hash(controller)},
+        "controller": {"spec": controller, "sha256": spec.sha256()},
     }
     run_args = ["--map", str(map_path), "--deliver", *map(str, targets)]
     if noise:
@@ -197,23 +200,3 @@ def _cell_config(world: World, base: list[Setting], grid: Grid, cell: int) -> Co
 
 def _checked(setting: Setting) -> Any:
     return check_value(lookup(setting.key, setting.origin), setting.value, setting.origin)
-
-
-def _file_part(controller: str) -> str | None:
-    module, sep, _ = controller.rpartition(":")
-    if sep and (module.endswith(".py") or "/" in module):
-        return module
-    return None
-
-
-def _portable(controller: str) -> str:
-    """``path/to/file.py:Class`` with an absolute path, so other processes find the same file."""
-    module = _file_part(controller)
-    if module is None:
-        return controller
-    return f"{Path(module).resolve()}:{controller.rpartition(':')[2]}"
-
-
-def _controller_hash(controller: str) -> str | None:
-    module = _file_part(controller)
-    return None if module is None else hashlib.sha256(Path(module).read_bytes()).hexdigest()

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from mailsim.errors import OutputError
+from mailsim.errors import OutputError, param
 from mailsim.files import save_atomic
 from mailsim.sweep.grid import Grid, format_value
 from mailsim.sweep.stats import CellStats, wilson
@@ -31,7 +31,9 @@ def check_plot() -> None:
     try:
         import matplotlib  # noqa: F401
     except ImportError:
-        raise OutputError("--plot: needs matplotlib, which is not installed; pip install 'mailsim[plot]'") from None
+        raise OutputError(
+            f"{param('plot')}: needs matplotlib, which is not installed; pip install 'mailsim[plot]'"
+        ) from None
 
 
 def marginal(grid: Grid, stats: Sequence[CellStats], axis: int, where: dict[int, Any] | None = None) -> Points:
@@ -110,7 +112,7 @@ def plot_sweep(path: Path, grid: Grid, stats: Sequence[CellStats], title: str = 
         if title:
             fig.suptitle(title, fontsize=10)
         fig.tight_layout()
-        save_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100), "--plot")
+        save_atomic(path, lambda tmp: fig.savefig(tmp, format="png", dpi=100), param("plot"))
     finally:
         plt.close(fig)
     return titles

@@ -15,7 +15,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from mailsim.errors import OutputError
+from mailsim.errors import OutputError, param
 from mailsim.files import save_atomic
 
 __all__ = ["FORMAT", "check_same", "read_sidecar", "sidecar_path", "write_sidecar"]
@@ -35,7 +35,7 @@ def write_sidecar(out: Path, spec: dict[str, Any], *, complete: bool) -> None:
     path = sidecar_path(out)
     doc = {"format": FORMAT, "complete": complete, "spec": spec}
     text = json.dumps(doc, indent=2, allow_nan=False) + "\n"
-    save_atomic(path, lambda tmp: tmp.write_text(text, encoding="utf-8"), "--out")
+    save_atomic(path, lambda tmp: tmp.write_text(text, encoding="utf-8"), param("out"))
 
 
 def read_sidecar(out: Path) -> tuple[dict[str, Any], bool]:
@@ -45,13 +45,13 @@ def read_sidecar(out: Path) -> tuple[dict[str, Any], bool]:
         doc = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise OutputError(
-            f"--resume: {out} has no {path.name} beside it, so it cannot be matched to this sweep; "
+            f"{param('resume')}: {out} has no {path.name} beside it, so it cannot be matched to this sweep; "
             f"remove {out} to start over"
         ) from None
     except (OSError, ValueError) as exc:
-        raise OutputError(f"--resume: {path}: unreadable ({exc}); remove it and {out} to start over") from None
+        raise OutputError(f"{param('resume')}: {path}: unreadable ({exc}); remove it and {out} to start over") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT or not isinstance(doc.get("spec"), dict):
-        raise OutputError(f"--resume: {path}: not a {FORMAT} spec; remove it and {out} to start over")
+        raise OutputError(f"{param('resume')}: {path}: not a {FORMAT} spec; remove it and {out} to start over")
     return doc["spec"], bool(doc.get("complete"))
 
 
@@ -61,14 +61,14 @@ def check_same(stored: dict[str, Any], now: dict[str, Any], out: Path) -> None:
     >>> check_same({"episodes": 4, "seed": 1}, {"episodes": 8, "seed": 1}, Path("t.csv"))
     Traceback (most recent call last):
     ...
-    mailsim.errors.OutputError: --resume: t.csv was started by a different sweep: episodes was 4, now 8; \
+    mailsim.errors.OutputError: resume: t.csv was started by a different sweep: episodes was 4, now 8; \
 rerun with the options it was started with, or remove t.csv and t.csv.spec.json to start over
     """
     diff = _first_difference(stored, now, ())
     if diff is not None:
         field, old, new = diff
         raise OutputError(
-            f"--resume: {out} was started by a different sweep: {field} was {_show(old)}, now {_show(new)}; "
+            f"{param('resume')}: {out} was started by a different sweep: {field} was {_show(old)}, now {_show(new)}; "
             f"rerun with the options it was started with, or remove {out} and {sidecar_path(out).name} to start over"
         )
 

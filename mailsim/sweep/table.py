@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any, Protocol
 
-from mailsim.errors import OutputError
+from mailsim.errors import OutputError, param
 from mailsim.files import save_atomic
 from mailsim.source import parse_value
 from mailsim.sweep.grid import Grid, format_value, json_value
@@ -228,7 +228,7 @@ class TableFile:
                 if number == 1 and header is not None:
                     if line != header:
                         raise OutputError(
-                            f"--resume: {self.stream}:1: expected the header {header!r}; "
+                            f"{param('resume')}: {self.stream}:1: expected the header {header!r}; "
                             f"is this the table of this sweep?"
                         )
                     continue
@@ -237,7 +237,7 @@ class TableFile:
                     key = int(row["cell"]), int(row["episode"])
                 except (ValueError, TypeError, KeyError) as exc:
                     raise OutputError(
-                        f"--resume: {self.stream}:{number}: not a row of this sweep's table: {exc}"
+                        f"{param('resume')}: {self.stream}:{number}: not a row of this sweep's table: {exc}"
                     ) from None
                 yield key
             else:
@@ -294,7 +294,7 @@ class TableFile:
         string_keys = {f.name for f in fields if f.type == pa.string()}
         columns = {c: [format_value(r[c]) if c in string_keys else r[c] for r in rows] for c in self.columns}
         table = pa.table(columns, schema=schema)
-        save_atomic(self.out, lambda tmp: pq.write_table(table, tmp), "--out")
+        save_atomic(self.out, lambda tmp: pq.write_table(table, tmp), param("out"))
 
     def _unpack_parquet(self) -> None:
         fmt = self.fmt
@@ -311,4 +311,4 @@ def _write_lines(path: Path, lines: Sequence[str]) -> None:
         with tmp.open("w", encoding="utf-8", newline="") as f:
             f.writelines(line + "\n" for line in lines)
 
-    save_atomic(path, write, "--out")
+    save_atomic(path, write, param("out"))

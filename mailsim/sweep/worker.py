@@ -3,7 +3,8 @@
 A job carries everything an episode needs, so it can be shipped to another process or machine: the
 map's YAML text (the very bytes that were hashed for the sweep's spec), the targets, the controller
 spec, one :class:`~mailsim.config.Config` per cell. A worker builds the :class:`~mailsim.sim.World`
-and resolves the controller once per job and keeps them for every chunk it runs.
+and resolves the controller once per job and keeps them for every chunk it runs; a controller that says
+it is ``reusable`` is made once and reset for each episode, any other is made anew for each.
 
 An exception from the controller or the simulation ends only its own episode: the row records it in
 ``error`` and the worker goes on with the next.
@@ -21,7 +22,7 @@ from typing import Any
 
 from mailsim.config import Config
 from mailsim.control.base import Controller
-from mailsim.control.registry import load_controller
+from mailsim.control.registry import ControllerSpec, make_controller
 from mailsim.episode import EpisodeResult, run_episode
 from mailsim.sim import World
 from mailsim.source import parse_yaml
@@ -65,9 +66,15 @@ def _world(job: Job) -> World:
 
 
 def _factory(job: Job) -> Callable[[], Controller]:
+    """A factory of controllers for ``job``: one kept instance if it is reusable, else a new one each call."""
     factory = _factories.get(job.controller)
     if factory is None:
-        factory = _factories[job.controller] = load_controller(job.controller)
+        spec = ControllerSpec.parse(job.controller)
+        load = spec.load()
+        first = make_controller(load, spec.text)
+        factory = (lambda: first) if spec.reusable(first) else load
+        _factories.clear()  # one job's controller at a time, like the world
+        _factories[job.controller] = factory
     return factory
 
 

@@ -1,0 +1,118 @@
+"""What an episode is for: delivering mail to targets, scored against ground truth.
+
+A :class:`DeliveryTask` knows the targets, scores every delivery a controller claims against the office
+truly under the robot, says when an episode is cut off by its time limit, and names the outcome. It
+knows nothing of how the robot is driven: the :class:`~mailsim.episode.Episode` asks it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from mailsim.errors import UsageError
+from mailsim.messages import Delivery, Outcome
+
+__all__ = ["OUTCOMES", "DeliveryRecord", "DeliveryTask", "check_targets"]
+
+OUTCOMES = tuple(str(o) for o in Outcome)
+"""How an episode can end, as the strings of :class:`~mailsim.messages.Outcome`."""
+
+
+@dataclass(frozen=True)
+class DeliveryRecord:
+    """A delivery as scored: what the controller claimed, and where the robot truly was."""
+
+    target: int
+    office: int | None
+    """office truly under the robot's axle at that moment, or None"""
+    believed: int
+    confidence: float
+    t: float
+    correct: bool
+    """at the target's office, and the first delivery of that target"""
+
+    def fields(self) -> dict[str, Any]:
+        """Everything but the time, as a ``delivered`` event carries it."""
+        return {
+            "target": self.target,
+            "office": self.office,
+            "believed": self.believed,
+            "confidence": self.confidence,
+            "correct": self.correct,
+        }
+
+    def to_json(self) -> dict[str, Any]:
+        return {**self.fields(), "t": round(self.t, 6)}
+
+
+def check_targets(targets: Sequence[int], n_offices: int, source: str) -> tuple[int, ...]:
+    """``targets`` as a tuple of distinct office ids of a map with ``n_offices`` offices.
+
+    Raises:
+        UsageError: (``param="targets"``) no target, an id the map (named ``source``) lacks, or one
+            listed twice.
+    """
+    if not targets:
+        raise UsageError("expected at least one office id", param="targets")
+    seen: set[int] = set()
+    for target in targets:
+        if not 0 <= target < n_offices:
+            raise UsageError(
+                f"office {target} is not in {source} (its offices are 0-{n_offices - 1})", param="targets", value=target
+            )
+        if target in seen:
+            raise UsageError(f"office {target} is listed twice", param="targets")
+        seen.add(target)
+    return tuple(targets)
+
+
+class DeliveryTask:
+    """Deliver one item of mail to each of ``targets``, each at its own office, within ``max_time``.
+
+    Args:
+        targets: office ids, already checked (see :func:`check_targets`).
+        max_time: simulated seconds before the episode is cut off (truncated).
+        dt: the simulation step, seconds; the limit is a whole number of steps.
+
+    The reward of a step is +1 for each right delivery and -1 for each wrong one made in it.
+    """
+
+    def __init__(self, targets: Sequence[int], max_time: float, dt: float) -> None:
+        self.targets = tuple(targets)
+        self.max_steps = math.ceil(max_time / dt - 1e-9)
+        """the episode is truncated once the simulation has made this many steps"""
+        self.deliveries: list[DeliveryRecord] = []
+        self.delivered: set[int] = set()
+
+    def score(self, claim: Delivery, office: int | None, t: float) -> DeliveryRecord:
+        """Score ``claim``, made at time ``t`` with the robot's axle on ``office`` (ground truth)."""
+        target = claim.target
+        correct = office == target and target in self.targets and target not in self.delivered
+        if correct:
+            self.delivered.add(target)
+        record = DeliveryRecord(target, office, claim.believed, claim.confidence, t, correct)
+        self.deliveries.append(record)
+        return record
+
+    @staticmethod
+    def reward(record: DeliveryRecord) -> float:
+        """+1 for a right delivery, -1 for a wrong one."""
+        return 1.0 if record.correct else -1.0
+
+    def truncated(self, steps: int) -> bool:
+        """The time limit has been reached after ``steps`` steps."""
+        return steps >= self.max_steps
+
+    def outcome(self, *, finished: bool, off_map: bool) -> Outcome:
+        """How the episode ended: ``finished`` says the controller reported done, ``off_map`` that the
+        robot left the floor; otherwise it was cut off by the time limit."""
+        if any(not d.correct for d in self.deliveries):
+            return Outcome.WRONG_DELIVERY
+        if self.delivered == set(self.targets):
+            return Outcome.SUCCESS
+        if off_map:
+            return Outcome.LEFT_MAP
+        return Outcome.MISSED if finished else Outcome.TIMEOUT
