@@ -38,14 +38,23 @@ def _start_position(at: float | str, n_offices: int, u: float) -> float:
 
 @dataclass(frozen=True, eq=False)
 class World:
-    """A map and its rasterised floor: built once, shared by every episode on that map."""
+    """A map and its rasterised floor: built once, shared by every episode on that map.
+
+    >>> world = World.load("maps/galbraith.yaml")
+    >>> len(world.spec.offices), round(world.spec.loop.length, 2), world.office_under(1.2, 0.0)
+    (11, 17.54, 0)
+    """
 
     spec: MapSpec
     floor: Floor
 
     @classmethod
     def load(cls, path: str | Path) -> World:
-        """Load, validate and rasterise the map at ``path``."""
+        """Load, validate and rasterise the map at ``path``.
+
+        Raises:
+            MapError: a file that cannot be read, is not YAML, or is not a valid map (file, line, key).
+        """
         return cls.from_spec(load_map(path))
 
     @classmethod
@@ -97,7 +106,24 @@ class World:
 
 
 class Simulation:
-    """One robot on one world, stepped at ``config.sim.dt``."""
+    """One robot on one world, stepped at ``config.sim.dt``: the physics and the camera, no task.
+
+    Args:
+        world: the map and its floor.
+        config: the robot's limits, the camera, the noise, the start and the clock.
+
+    Raises:
+        ConfigError: a camera whose view would reach past the floor drawn around the line.
+
+    >>> from mailsim.messages import Command
+    >>> world = World.load("maps/galbraith.yaml")
+    >>> sim = Simulation(world, world.config())
+    >>> sim.reset(seed=1).line_idx > 0, sim.true_office()
+    (True, None)
+    >>> reading = sim.step(Command(0.1, 0.0))
+    >>> sim.steps, round(sim.t, 2)
+    (1, 0.02)
+    """
 
     def __init__(self, world: World, config: Config) -> None:
         self.world, self.config = world, config
@@ -130,7 +156,11 @@ class Simulation:
         return self._pose
 
     def reset(self, seed: SeedLike) -> CameraReading:
-        """Start a new episode from ``seed``; returns the first reading."""
+        """Start a new episode from ``seed`` (an int, a SeedSequence or a Generator); returns the first reading.
+
+        Raises:
+            UsageError: ``start.at`` outside the map's offices (in a config built by hand).
+        """
         rngs = streams(seed)
         cfg = self.config
         self.camera.reset(

@@ -14,8 +14,9 @@ from mailsim.config import Config, ControllerConfig
 from mailsim.control.base import Action, ControllerContext
 from mailsim.control.follow import PIDFollower
 from mailsim.control.perception import is_office, nearest_colour
-from mailsim.control.seed import SeedController
-from mailsim.plan import LoopPlanner
+from mailsim.control.seed import Phase, SeedController
+from mailsim.messages import Decision, DecisionKind, Direction
+from mailsim.plan import LoopPlanner, Situation
 
 CODES = ((72, 255, 72), (255, 174, 0), (145, 145, 255), (255, 255, 0))
 NAMES = ("green", "orange", "purple", "yellow")
@@ -240,3 +241,67 @@ def test_a_delivery_pause_holds_still_between_the_turns() -> None:
     back = drive.feed(office(3), 6.0)
     assert sum(a.w for a in back) * DT == pytest.approx(-math.pi / 2)
     assert drive.feed(office(3), DT)[0].done
+
+
+# --- the widened contracts: directions, decisions, phases ---------------------------------------------
+
+
+def test_the_doors_side_flips_with_the_direction_of_travel() -> None:
+    ctx = context((1,), Log())
+    assert (ctx.inward_for(Direction.FORWARD), ctx.inward_for(Direction.BACK)) == (1.0, -1.0)
+    right = ControllerContext(**{**ctx.__dict__, "inward": -1.0})
+    assert (right.inward_for(Direction.FORWARD), right.inward_for(Direction.BACK)) == (-1.0, 1.0)
+
+
+class _Answer:
+    def __init__(self, answer: object) -> None:
+        self.answer = answer
+
+    def decide(self, situation: Situation) -> object:
+        return self.answer
+
+
+@pytest.mark.parametrize(
+    ("answer", "error", "message"),
+    [
+        (7, TypeError, r"_Answer.decide returned 7; expected a Decision: Decision.deliver\(target\)"),
+        (None, TypeError, "_Answer.decide returned None; expected a Decision"),
+        (Decision(DecisionKind.DELIVER), TypeError, "expected a Decision"),
+        (Decision.turn_around(), NotImplementedError, "_Answer answered turn_around; SeedController does not"),
+    ],
+)
+def test_a_planner_answer_the_seed_cannot_carry_out_is_refused(
+    answer: object, error: type[Exception], message: str
+) -> None:
+    controller = SeedController(planner=lambda ctx: _Answer(answer))  # type: ignore[arg-type,return-value]
+    controller.reset(context((10,), Log()))
+    drive = Driver(controller)
+    drive.feed(office(3), 6.0)
+    with pytest.raises(error, match=message):
+        drive.feed(office(3), DT)
+
+
+def test_the_planner_is_told_the_situation_at_each_measured_office() -> None:
+    seen: list[Situation] = []
+
+    class Watch:
+        def decide(self, situation: Situation) -> Decision:
+            seen.append(situation)
+            return Decision.drive_on()
+
+    controller = SeedController(planner=lambda ctx: Watch())
+    controller.reset(context((10, 9), Log()))
+    drive = Driver(controller)
+    drive.feed(office(3), 6.0 + DT)
+    (situation,) = seen
+    assert situation.direction is Direction.FORWARD
+    assert situation.pending == {10, 9}
+    assert situation.colour == 3
+    assert situation.t == pytest.approx(6.0)
+    assert situation.belief.sum() == pytest.approx(1.0)
+
+
+def test_phases_share_the_state_names_the_log_has_always_shown() -> None:
+    assert [p.state for p in Phase] == [
+        "following", "crossing", "crossing", "measuring", "delivering", "delivering", "delivering", "done"
+    ]  # fmt: skip

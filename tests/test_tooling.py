@@ -35,6 +35,7 @@ def test_public_api_is_importable() -> None:
 
     missing = [name for name in mailsim.__all__ if not hasattr(mailsim, name)]
     assert missing == []
+    assert set(mailsim.__all__) == {*mailsim._WHERE, "__version__"}  # every lazily loaded name is public
 
 
 def test_the_installed_version_is_the_packages() -> None:

@@ -158,15 +158,36 @@ def run_sweep(
 ) -> SweepResult:
     """Run ``episodes`` seeded episodes in every cell of the ``vary`` grid and summarise them.
 
-    ``vary`` and ``sets`` are ``KEY=V1,V2,...`` and ``KEY=VALUE`` texts, as on the command line.
-    Rows stream to ``out`` (``.csv``, ``.jsonl``, or ``.parquet`` with pyarrow); with ``resume`` an
-    existing table made by the same spec is continued, else an existing ``out`` is refused. With
-    ``workers=1`` episodes run in this process; else on a local process pool (``backend="local"``) or
-    on Dask (``backend="dask"``, the cluster at ``address`` or a new local one). ``chunk_size`` fixes
-    the episodes per task (by default it adapts so that a task takes about a quarter of a second).
+    Every input is checked before the first episode runs; rows stream to ``out`` as episodes finish.
 
-    Every input is checked before the first episode runs. Raises :class:`SweepInterrupted` on Ctrl-C
-    (the table stays resumable) and :class:`~mailsim.errors.MailsimError` on bad input.
+    Args:
+        map_path: the map file.
+        targets: office ids to deliver to in every episode.
+        episodes: episodes per cell; each one's seed derives from ``seed`` and its (cell, episode).
+        out: the table, ``.csv``, ``.jsonl`` or ``.parquet`` (with pyarrow); its spec is kept beside it.
+        vary: ``KEY=V1,V2,...`` texts; the grid is their product.
+        sets: ``KEY=VALUE`` texts applied to every cell.
+        noise: a noise preset or YAML file.
+        max_time: ``sim.max_time`` of every episode, seconds.
+        controller: a controller spec (see :class:`~mailsim.control.registry.ControllerSpec`).
+        seed: the root seed; drawn (and reported through ``progress``) when None.
+        resume: continue an existing table made by the same spec; without it an existing ``out`` is
+            refused.
+        backend: ``"local"`` (this process for ``workers=1``, else a process pool) or ``"dask"`` (the
+            cluster at ``address``, or a new local one).
+        workers: worker processes; default one per core.
+        address: a Dask scheduler's address.
+        plot: a PNG of success against each varied key (needs matplotlib).
+        progress: called once before the first episode and after every finished one.
+        chunk_size: episodes per task; by default it adapts so that a task takes about 0.25 s.
+
+    Returns:
+        The per-cell summary; the table on disk is sorted and complete.
+
+    Raises:
+        MailsimError: bad input (naming the parameter), before any episode runs.
+        SweepInterrupted: Ctrl-C; every finished episode is in the table, which ``resume`` continues.
+        SweepError: a worker process died or the cluster could not be reached.
     """
     wall0 = time.perf_counter()
     plan = prepare(
