@@ -24,7 +24,7 @@ from mailsim._version import __version__
 from mailsim.config import Config, to_dict
 from mailsim.control.base import Controller, ControllerContext
 from mailsim.localize import most_likely
-from mailsim.messages import Action, CameraReading, Event, EventKind, OfficeSpot, Outcome
+from mailsim.messages import Action, CameraReading, Delivery, Event, EventKind, OfficeSpot, Outcome
 from mailsim.rng import SeedLike
 from mailsim.robot import Pose
 from mailsim.sim import Simulation, World
@@ -217,7 +217,8 @@ class Episode:
         controller_name: str = "seed",
         record_trajectory: bool = True,
     ) -> None:
-        self.task = DeliveryTask(check_targets(world, targets), config.sim.max_time, config.sim.dt)
+        self.task = task = DeliveryTask(check_targets(world, targets), config.sim.max_time, config.sim.dt)
+        self._max_steps = task.max_steps
         self._wall0 = time.perf_counter()
         self.world, self.config, self.seed, self.controller_name = world, config, seed, controller_name
         self.sim = sim = Simulation(world, config)
@@ -252,25 +253,29 @@ class Episode:
         """
         if self.done:
             raise RuntimeError("the episode is over; its result() is ready")
-        sim, task = self.sim, self.task
-        reward = 0.0
-        claim = action.deliver
-        if claim is not None:
-            t = sim.t
-            record = task.score(claim, sim.true_office(), t)
-            self._log.events.append(Event(t, EventKind.DELIVERED, record.fields()))
-            reward = task.reward(record)
+        reward = 0.0 if action.deliver is None else self._score(action.deliver)
         if action.done:
             self._finished = self.terminated = self.done = True
             return Step(self.reading, reward, True, False)
+        sim = self.sim
         self.reading = reading = sim.step(action)
         if self._poses is not None:
             self._poses.append(sim.pose)
         if sim.off_map:
             self.terminated = self.done = True
-        elif task.truncated(sim.steps):
+            return Step(reading, reward, True, False)
+        if sim.steps >= self._max_steps:
             self.truncated = self.done = True
-        return Step(reading, reward, self.terminated, self.truncated)
+            return Step(reading, reward, False, True)
+        return Step(reading, reward, False, False)
+
+    def _score(self, claim: Delivery) -> float:
+        """Score a delivery claimed now; its reward."""
+        sim, task = self.sim, self.task
+        t = sim.t
+        record = task.score(claim, sim.true_office(), t)
+        self._log.events.append(Event(t, EventKind.DELIVERED, record.fields()))
+        return task.reward(record)
 
     def result(self) -> EpisodeResult:
         """The scored episode.

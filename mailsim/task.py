@@ -102,10 +102,6 @@ class DeliveryTask:
         """+1 for a right delivery, -1 for a wrong one."""
         return 1.0 if record.correct else -1.0
 
-    def truncated(self, steps: int) -> bool:
-        """The time limit has been reached after ``steps`` steps."""
-        return steps >= self.max_steps
-
     def outcome(self, *, finished: bool, off_map: bool) -> Outcome:
         """How the episode ended: ``finished`` says the controller reported done, ``off_map`` that the
         robot left the floor; otherwise it was cut off by the time limit."""
