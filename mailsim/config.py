@@ -31,6 +31,7 @@ __all__ = [
     "Setting",
     "SimConfig",
     "StartConfig",
+    "Timings",
     "apply_settings",
     "config_keys",
     "get_value",
@@ -105,7 +106,19 @@ class Moves:
         return probs  # type: ignore[return-value]
 
 
-Kind = Number | Position | Moves
+@dataclass(frozen=True)
+class Name:
+    """A name or ``module:Class`` spec (a planner); whether it names something is checked where it is used."""
+
+    expect = "a name such as 'loop', or module:Class"
+
+    def parse(self, raw: Any) -> str:
+        if not isinstance(raw, str) or not raw.strip() or raw != raw.strip():
+            raise ValueError
+        return raw
+
+
+Kind = Number | Position | Moves | Name
 
 
 def _fmt(x: float) -> str:
@@ -242,6 +255,48 @@ class ControllerConfig:
     confidence: float = _key(
         0.92, Number(lo=0.0, hi=1.0), "deliver at a pending target when the belief in it is at least this"
     )
+    uturn_rate: float = _key(
+        math.pi / 4,
+        Number(lo=0.0, lo_open=True),
+        "angular speed of a U-turn in place on the line (pi/4: 4 s, well inside the Waffle Pi's 1.82 rad/s)",
+        "rad/s",
+    )
+    planner: str = _key(
+        "loop",
+        Name(),
+        "what to do at each measured office: loop (the report's rule), nearest, expected, or module:Class",
+    )
+
+
+@dataclass(frozen=True)
+class Timings:
+    """What the seed controller's moves cost in simulated time, as a planner prices a plan.
+
+    >>> t = Timings.from_config(ControllerConfig())
+    >>> t.deliver, t.uturn
+    (12.0, 4.0)
+    """
+
+    speed: float
+    """cruising speed along the line and through offices, m/s"""
+    stop: float
+    """standing still at each detected office before its colour is measured, s"""
+    roll: float
+    """driving on into an office after detecting it, before the stop, s"""
+    deliver: float
+    """the delivery manoeuvre: turn towards the doors, pause, turn back, s"""
+    uturn: float
+    """turning around in place on the line, s"""
+
+    @classmethod
+    def from_config(cls, cfg: ControllerConfig) -> Timings:
+        return cls(
+            speed=cfg.speed,
+            stop=cfg.measure_time,
+            roll=cfg.roll_time,
+            deliver=2 * cfg.turn_time + cfg.deliver_pause,
+            uturn=math.pi / cfg.uturn_rate,
+        )
 
 
 @dataclass(frozen=True)

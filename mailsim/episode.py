@@ -24,11 +24,11 @@ from mailsim._version import __version__
 from mailsim.config import Config, to_dict
 from mailsim.control.base import Controller, ControllerContext
 from mailsim.localize import most_likely
-from mailsim.messages import Action, CameraReading, Delivery, Event, EventKind, OfficeSpot, Outcome
-from mailsim.rng import SeedLike
+from mailsim.messages import Action, CameraReading, Delivery, Direction, Event, EventKind, OfficeSpot, Outcome
+from mailsim.rng import SeedLike, stream
 from mailsim.robot import Pose
 from mailsim.sim import Simulation, World
-from mailsim.task import OUTCOMES, DeliveryRecord, DeliveryTask
+from mailsim.task import OUTCOMES, DeliveryRecord, DeliveryTask, RandomTargets, Targets
 from mailsim.task import check_targets as _check_targets
 
 __all__ = ["OUTCOMES", "DeliveryRecord", "Episode", "EpisodeResult", "Event", "Step", "check_targets", "run_episode"]
@@ -112,9 +112,21 @@ class EpisodeResult:
         }
 
 
-def check_targets(world: World, targets: Sequence[int]) -> tuple[int, ...]:
-    """``targets`` as a tuple, or a :class:`~mailsim.errors.UsageError` naming an id ``world`` lacks."""
-    return _check_targets(targets, len(world.spec.offices), world.spec.source)
+def check_targets(world: World, targets: Targets) -> tuple[int, ...] | RandomTargets:
+    """``targets`` as a tuple, or a :class:`~mailsim.errors.UsageError` naming an id ``world`` lacks;
+    :class:`~mailsim.task.RandomTargets` as they are, once the map is known to have that many offices."""
+    n = len(world.spec.offices)
+    if isinstance(targets, RandomTargets):
+        return targets.check(n)
+    return _check_targets(targets, n, world.spec.source)
+
+
+def draw_targets(world: World, targets: Targets, seed: SeedLike) -> tuple[int, ...]:
+    """The episode's targets: ``targets`` checked, or drawn from ``seed``'s ``targets`` stream."""
+    checked = check_targets(world, targets)
+    if isinstance(checked, RandomTargets):
+        return checked.draw(stream(seed, "targets"), len(world.spec.offices))
+    return checked
 
 
 class _Log:
@@ -151,6 +163,9 @@ class _Log:
 
     def state(self, t: float, name: str) -> None:
         self.events.append(Event(t, EventKind.STATE, {"state": name}))
+
+    def turned(self, t: float, direction: Direction) -> None:
+        self.events.append(Event(t, EventKind.TURNED, {"direction": str(direction)}))
 
 
 def controller_context(sim: Simulation, targets: tuple[int, ...], recorder: _Log) -> ControllerContext:
@@ -190,7 +205,7 @@ class Episode:
     Args:
         world: the map and its floor.
         config: the whole config (``sim.max_time`` is the task's time limit).
-        targets: office ids to deliver to.
+        targets: office ids to deliver to, or :class:`~mailsim.task.RandomTargets` drawn from ``seed``.
         seed: the episode's seed (an int, a :class:`numpy.random.SeedSequence` or a Generator).
         controller: reset with this episode's :class:`~mailsim.control.base.ControllerContext` now,
             and closed when the episode is (its ``close()``, if it has one). None when the actions come
@@ -210,14 +225,14 @@ class Episode:
         self,
         world: World,
         config: Config,
-        targets: Sequence[int],
+        targets: Targets,
         seed: SeedLike,
         controller: Controller | None = None,
         *,
         controller_name: str = "seed",
         record_trajectory: bool = True,
     ) -> None:
-        self.task = task = DeliveryTask(check_targets(world, targets), config.sim.max_time, config.sim.dt)
+        self.task = task = DeliveryTask(draw_targets(world, targets, seed), config.sim.max_time, config.sim.dt)
         self._max_steps = task.max_steps
         self._wall0 = time.perf_counter()
         self.world, self.config, self.seed, self.controller_name = world, config, seed, controller_name
@@ -326,7 +341,7 @@ class Episode:
 def run_episode(
     world: World,
     config: Config,
-    targets: Sequence[int],
+    targets: Targets,
     seed: SeedLike,
     controller: Controller,
     *,
@@ -338,7 +353,7 @@ def run_episode(
     Args:
         world: the map and its floor, shared by any number of episodes.
         config: the whole config, e.g. ``world.config()`` with settings applied.
-        targets: office ids to deliver to.
+        targets: office ids to deliver to, or ``RandomTargets(k)``: k drawn from the seed.
         seed: the episode's seed; the same seed gives the same result, to the bit.
         controller: reset at the start, asked to act at every step, closed at the end.
         controller_name: how the result names the controller.

@@ -18,7 +18,12 @@ from mailsim.config import Setting, parse_setting
 from mailsim.errors import param
 from mailsim.presets import noise_settings
 
-__all__ = ["layered_settings"]
+__all__ = ["layered_settings", "planner_setting"]
+
+
+def planner_setting(planner: str | None) -> list[Setting]:
+    """``controller.planner`` set to ``planner`` (given as the ``planner`` parameter), or nothing."""
+    return [] if planner is None else [Setting("controller.planner", planner, param("planner"), "controller.planner")]
 
 
 def layered_settings(

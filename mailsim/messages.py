@@ -175,6 +175,7 @@ class EventKind(StrEnum):
       ``true_colour``, ``correct``
     - ``state``: ``state``, the controller's state name
     - ``delivered``: ``target``, ``office``, ``believed``, ``confidence``, ``correct``
+    - ``turned``: ``direction``, the direction of travel after a U-turn
     - ``end``: ``outcome``
     """
 
@@ -182,6 +183,7 @@ class EventKind(StrEnum):
     MEASURED = "measured"
     STATE = "state"
     DELIVERED = "delivered"
+    TURNED = "turned"
     END = "end"
 
 

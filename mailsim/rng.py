@@ -11,7 +11,7 @@ import secrets
 
 import numpy as np
 
-__all__ = ["STREAMS", "Gaussian", "Uniform", "fresh_seed", "seed_sequence", "streams"]
+__all__ = ["STREAMS", "Gaussian", "Uniform", "fresh_seed", "seed_sequence", "stream", "streams"]
 
 STREAMS = (
     "start",
@@ -25,6 +25,7 @@ STREAMS = (
     "camera_gain",
     "camera_patch",
     "controller",
+    "targets",
 )
 """Stream names in spawn order. Append only: reordering would change every seeded result."""
 
@@ -43,12 +44,16 @@ def seed_sequence(seed: SeedLike) -> np.random.SeedSequence:
 def streams(seed: SeedLike) -> dict[str, np.random.Generator]:
     """One Generator per name of :data:`STREAMS`, derived from ``seed`` without mutating it."""
     ss = seed_sequence(seed)
-    return {
-        name: np.random.Generator(
-            np.random.PCG64(np.random.SeedSequence(ss.entropy, spawn_key=(*ss.spawn_key, i), pool_size=ss.pool_size))
-        )
-        for i, name in enumerate(STREAMS)
-    }
+    return {name: stream(ss, name) for name in STREAMS}
+
+
+def stream(seed: SeedLike, name: str) -> np.random.Generator:
+    """The one stream ``name`` of :data:`STREAMS` that :func:`streams` would give for ``seed``."""
+    ss = seed_sequence(seed)
+    i = STREAMS.index(name)
+    return np.random.Generator(
+        np.random.PCG64(np.random.SeedSequence(ss.entropy, spawn_key=(*ss.spawn_key, i), pool_size=ss.pool_size))
+    )
 
 
 def fresh_seed() -> int:

@@ -10,12 +10,15 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from mailsim.errors import UsageError
 from mailsim.messages import Delivery, Outcome
 
-__all__ = ["OUTCOMES", "DeliveryRecord", "DeliveryTask", "check_targets"]
+if TYPE_CHECKING:
+    import numpy as np
+
+__all__ = ["OUTCOMES", "DeliveryRecord", "DeliveryTask", "RandomTargets", "Targets", "check_targets", "parse_targets"]
 
 OUTCOMES = tuple(str(o) for o in Outcome)
 """How an episode can end, as the strings of :class:`~mailsim.messages.Outcome`."""
@@ -46,6 +49,55 @@ class DeliveryRecord:
 
     def to_json(self) -> dict[str, Any]:
         return {**self.fields(), "t": round(self.t, 6)}
+
+
+@dataclass(frozen=True)
+class RandomTargets:
+    """``count`` distinct targets drawn from each episode's seed (its ``targets`` stream), in drawn order.
+
+    >>> import numpy as np
+    >>> RandomTargets(3).draw(np.random.default_rng(0), 11)
+    (9, 6, 0)
+    """
+
+    count: int
+
+    def check(self, n_offices: int) -> RandomTargets:
+        """Itself, or a :class:`UsageError` (``param="targets"``) when the map has fewer offices."""
+        if self.count > n_offices:
+            raise UsageError(f"expected at most {n_offices} targets, one per office", param="targets", value=self)
+        return self
+
+    def draw(self, rng: np.random.Generator, n_offices: int) -> tuple[int, ...]:
+        self.check(n_offices)
+        return tuple(int(i) for i in rng.choice(n_offices, size=self.count, replace=False))
+
+    def __str__(self) -> str:
+        return f"random:{self.count}"
+
+
+Targets = Sequence[int] | RandomTargets
+"""Office ids, or a number of targets to draw per episode."""
+
+
+def parse_targets(values: Sequence[str]) -> tuple[int, ...] | RandomTargets:
+    """Office ids as text (``["7", "9", "0"]``), or one ``random:K``.
+
+    Raises:
+        UsageError: (``param="targets"``) a value that is neither.
+    """
+    if len(values) == 1 and values[0].startswith("random:"):
+        count = values[0].removeprefix("random:")
+        if not count.isdigit() or int(count) < 1:
+            raise UsageError("expected random:K with K a whole number >= 1", param="targets", value=values[0])
+        return RandomTargets(int(count))
+    ids = []
+    for value in values:
+        try:
+            ids.append(int(value))
+        except ValueError:
+            raise UsageError("expected office ids (e.g. 7 9 0) or random:K", param="targets", value=value) from None
+    return tuple(ids)
 
 
 def check_targets(targets: Sequence[int], n_offices: int, source: str) -> tuple[int, ...]:

@@ -251,9 +251,15 @@ def test_bad_maps_get_one_clear_line_and_exit_2(cli: Cli, tmp_path: Path, case: 
             ("--deliver", "7", "--controller", "sed"),
             "mailsim: error: --controller sed: unknown controller 'sed'. Did you mean 'seed'?",
         ),
+        (("--deliver", "seven"), "mailsim: error: --deliver seven: expected office ids (e.g. 7 9 0) or random:K"),
+        (("--deliver", "random:0"), "mailsim: error: --deliver random:0: expected random:K with K a whole number >= 1"),
         (
-            ("--deliver", "x"),
-            "mailsim run: error: Invalid value for '--deliver': {int_error}. See 'mailsim run --help'.",
+            ("--deliver", "random:12"),
+            "mailsim: error: --deliver random:12: expected at most 11 targets, one per office",
+        ),
+        (
+            ("--deliver", "7", "--planner", "expectd"),
+            "mailsim: error: --planner expectd: unknown planner 'expectd'. Did you mean 'expected'?",
         ),
         ((), "mailsim run: error: Missing option '--deliver'. See 'mailsim run --help'."),
     ],
@@ -262,11 +268,7 @@ def test_bad_arguments_get_one_clear_line_and_exit_2(cli: Cli, args: tuple[str, 
     result = cli("run", "--map", GALBRAITH, "--seed", "0", *args)
     assert (result.code, result.out) == (2, "")
     assert result.err.count("\n") == 1
-    if "{int_error}" in message:
-        head, _ = message.split("{int_error}")
-        assert result.err.startswith(head)
-    else:
-        assert result.err == message.format(m=GALBRAITH) + "\n"
+    assert result.err == message.format(m=GALBRAITH) + "\n"
 
 
 def test_missing_and_unreadable_map_files(cli: Cli, tmp_path: Path) -> None:

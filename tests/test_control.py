@@ -15,6 +15,7 @@ from mailsim.control.base import Action, ControllerContext
 from mailsim.control.follow import PIDFollower
 from mailsim.control.perception import is_office, nearest_colour
 from mailsim.control.seed import Phase, SeedController
+from mailsim.localize import likelihood, predict, update
 from mailsim.messages import Decision, DecisionKind, Direction
 from mailsim.plan import LoopPlanner, Situation
 
@@ -35,6 +36,7 @@ class Log:
     detected: list[float] = field(default_factory=list)
     measured: list[tuple[float, str]] = field(default_factory=list)
     states: list[tuple[float, str]] = field(default_factory=list)
+    turns: list[tuple[float, Direction]] = field(default_factory=list)
 
     def on_detected(self, t: float) -> None:
         self.detected.append(t)
@@ -56,6 +58,9 @@ class Recorder:
 
     def measured(self, t: float, colour: str, rgb: Sequence[float], belief: np.ndarray) -> None:
         self.log.on_measured(t, colour, rgb, belief)
+
+    def turned(self, t: float, direction: Direction) -> None:
+        self.log.turns.append((t, direction))
 
     def state(self, t: float, name: str) -> None:
         self.log.on_state(t, name)
@@ -267,7 +272,6 @@ class _Answer:
         (7, TypeError, r"_Answer.decide returned 7; expected a Decision: Decision.deliver\(target\)"),
         (None, TypeError, "_Answer.decide returned None; expected a Decision"),
         (Decision(DecisionKind.DELIVER), TypeError, "expected a Decision"),
-        (Decision.turn_around(), NotImplementedError, "_Answer answered turn_around; SeedController does not"),
     ],
 )
 def test_a_planner_answer_the_seed_cannot_carry_out_is_refused(
@@ -303,5 +307,59 @@ def test_the_planner_is_told_the_situation_at_each_measured_office() -> None:
 
 def test_phases_share_the_state_names_the_log_has_always_shown() -> None:
     assert [p.state for p in Phase] == [
-        "following", "crossing", "crossing", "measuring", "delivering", "delivering", "delivering", "done"
+        "following", "crossing", "crossing", "measuring", "delivering", "delivering", "delivering", "turning", "done"
     ]  # fmt: skip
+
+
+class _Script:
+    """A planner that answers from a list, then drives on."""
+
+    def __init__(self, *answers: Decision) -> None:
+        self.answers, self.seen = list(answers), []
+
+    def decide(self, situation: Situation) -> Decision:
+        self.seen.append(situation)
+        return self.answers.pop(0) if self.answers else Decision.drive_on()
+
+
+def test_a_u_turn_rotates_pi_in_place_and_flips_the_direction() -> None:
+    log = Log()
+    script = _Script(Decision.turn_around())
+    controller = SeedController(planner=lambda ctx: script)
+    controller.reset(context((10,), log))
+    drive = Driver(controller)
+    drive.feed(office(3), 6.0)
+    turn = drive.feed(office(3), 4.0)  # from the measurement at 6 s: pi at pi/4 rad/s
+    assert all(a.v == 0.0 for a in turn)
+    assert sum(a.w for a in turn) * DT == pytest.approx(math.pi)
+    assert controller.direction is Direction.FORWARD
+    drive.feed(office(3), DT)
+    assert controller.direction is Direction.BACK
+    assert log.turns == [(pytest.approx(10.0), Direction.BACK)]
+    leaving = drive.feed(office(3), 2.9)  # still on the patch: straight on, not detected again
+    assert all(a.v == 0.10 and a.w == 0.0 for a in leaving)
+    assert len(log.detected) == 1  # the office turned on is not counted again as it is left
+    assert [name for _, name in log.states][-2:] == ["turning", "crossing"]
+
+
+def test_after_a_u_turn_the_next_office_is_measured_with_the_back_model_and_delivered_towards_the_doors() -> None:
+    log = Log()
+    script = _Script(Decision.turn_around(), Decision.deliver(10))
+    controller = SeedController(planner=lambda ctx: script)
+    controller.reset(context((10,), log))
+    drive = Driver(controller)
+    drive.feed(office(3), 6.0 + DT)  # measured yellow; turn
+    drive.feed(office(3), 4.0)
+    drive.feed(LINE, 12.0)  # off the patch, following, detection allowed again
+    drive.feed(office(2), 6.0)  # the office behind: detected, rolled into, measured purple
+    first = drive.feed(office(2), DT)[0]
+    assert first.deliver is not None
+    assert first.w == pytest.approx(-math.pi / 12)  # doors on the left going forward: on the right going back
+    second = script.seen[1]
+    assert second.direction is Direction.BACK
+    by_hand = np.full(11, 1 / 11)
+    for move, colour in (("forward", 3), ("back", 2)):
+        by_hand = update(
+            predict(by_hand, getattr(Config().localizer, move)), likelihood(np.asarray(COLOR_MAPS), colour, 0.88, 4)
+        )
+    assert second.belief == pytest.approx(by_hand)

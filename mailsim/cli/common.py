@@ -25,9 +25,21 @@ NoiseOption = Annotated[
     ),
 ]
 DeliverOption = Annotated[
-    list[int],
+    list[str],
     typer.Option(
-        "--deliver", metavar="ID...", help="Office ids to deliver to, e.g. --deliver 7 9 0.", show_default=False
+        "--deliver",
+        metavar="ID...|random:K",
+        help="Office ids to deliver to, e.g. --deliver 7 9 0; or random:K, K targets drawn from each episode's seed.",
+        show_default=False,
+    ),
+]
+PlannerOption = Annotated[
+    str | None,
+    typer.Option(
+        "--planner",
+        metavar="NAME|module:Class",
+        help="What to do at each office: loop (the report's rule), likely, expected, or module:Class "
+        "(sets controller.planner).",
     ),
 ]
 ControllerOption = Annotated[
@@ -59,6 +71,7 @@ FLAGS = {
     "resume": "--resume",
     "seed": "--seed",
     "render": "--render",
+    "planner": "--planner",
 }
 """The command line's flag for each library parameter an error can name (see :class:`MailsimError`)."""
 

@@ -19,6 +19,8 @@ def event_line(event: Event) -> str | None:
         )
     if event.kind == "delivered":
         return f"{stamp} delivering mail for office {d['target']} (believed {d['believed']}, p = {d['confidence']:.3f})"
+    if event.kind == "turned":
+        return f"{stamp} turned around: now travelling {d['direction']} along the loop"
     if event.kind == "end":
         return f"{stamp} episode ended: {d['outcome']}"
     return None

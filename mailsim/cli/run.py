@@ -14,19 +14,21 @@ from mailsim.cli.common import (
     MapOption,
     MaxTimeOption,
     NoiseOption,
+    PlannerOption,
     SetOption,
     err,
     print_json,
 )
 from mailsim.cli.logs import event_line, summary_lines
-from mailsim.control.registry import ControllerSpec
+from mailsim.control.registry import ControllerSpec, load_planner
 from mailsim.episode import check_targets, run_episode
 from mailsim.errors import param
 from mailsim.files import check_output
-from mailsim.layers import layered_settings
+from mailsim.layers import layered_settings, planner_setting
 from mailsim.rng import fresh_seed
 from mailsim.sim import World
 from mailsim.source import parse_value
+from mailsim.task import parse_targets
 
 RENDER_SUFFIXES = (".png", ".gif", ".mp4")
 
@@ -50,6 +52,7 @@ def run(
     json_out: JsonOption = False,
     max_time: MaxTimeOption = None,
     controller: ControllerOption = "seed",
+    planner: PlannerOption = None,
     render: Annotated[
         Path | None,
         typer.Option(
@@ -72,20 +75,21 @@ def run(
         replay.require_video_writer(render, param("render"))
     robot_controller = ControllerSpec.parse(controller).make()
     world = World.load(map_path)
-    targets = check_targets(world, deliver)
+    targets = check_targets(world, parse_targets(deliver))
     settings = layered_settings(
         noise=noise,
-        settings=sets or (),
+        settings=[*(sets or ()), *planner_setting(planner)],
         start=None if start is None else parse_value(start),
         max_time=max_time,
     )
     config = world.config(settings)
+    load_planner(config.controller.planner)  # refused before the episode runs
     if seed is None:
         seed = fresh_seed()
         err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")
     result = run_episode(world, config, targets, seed, robot_controller, controller_name=controller)
     if not quiet:
-        err(f"mailsim: {map_path} deliver {' '.join(map(str, targets))} from {result.start_at:g}, seed {seed}")
+        err(f"mailsim: {map_path} deliver {' '.join(map(str, result.targets))} from {result.start_at:g}, seed {seed}")
         for event in result.events:
             line = event_line(event)
             if line:

@@ -28,12 +28,14 @@ from mailsim.cli.common import (
     MapOption,
     MaxTimeOption,
     NoiseOption,
+    PlannerOption,
     SetOption,
     err,
     print_json,
 )
 from mailsim.sweep import SweepInterrupted, SweepProgress, SweepResult, run_sweep
 from mailsim.sweep.grid import format_value
+from mailsim.task import parse_targets
 
 
 class Backend(enum.StrEnum):
@@ -95,6 +97,7 @@ def sweep(
     ] = None,
     max_time: MaxTimeOption = None,
     controller: ControllerOption = "seed",
+    planner: PlannerOption = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
 ) -> int:
     """Run seeded episodes over a grid of settings; stream a row per episode to --out; summarise each cell.
@@ -106,7 +109,7 @@ def sweep(
     try:
         result = run_sweep(
             map_path=map_path,
-            targets=deliver,
+            targets=parse_targets(deliver),
             episodes=episodes,
             out=out,
             vary=vary or (),
@@ -114,6 +117,7 @@ def sweep(
             noise=noise,
             max_time=max_time,
             controller=controller,
+            planner=planner,
             seed=seed,
             resume=resume,
             backend=backend.value,

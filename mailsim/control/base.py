@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
-from mailsim.config import Config, ControllerConfig
+from mailsim.config import Config, Timings
 from mailsim.messages import RGB, Action, CameraReading, Delivery, Direction, OfficeSpot
 
 if TYPE_CHECKING:
@@ -38,32 +38,8 @@ class Recorder(Protocol):
     def state(self, t: float, name: str) -> None:
         """The controller has entered state ``name`` (e.g. following, crossing, measuring, delivering)."""
 
-
-@dataclass(frozen=True)
-class Timings:
-    """What the seed controller's moves cost in simulated time, as a planner prices a plan.
-
-    >>> Timings.from_config(ControllerConfig()).deliver
-    12.0
-    """
-
-    speed: float
-    """cruising speed along the line and through offices, m/s"""
-    stop: float
-    """standing still at each detected office before its colour is measured, s"""
-    roll: float
-    """driving on into an office after detecting it, before the stop, s"""
-    deliver: float
-    """the delivery manoeuvre: turn towards the doors, pause, turn back, s"""
-
-    @classmethod
-    def from_config(cls, cfg: ControllerConfig) -> Timings:
-        return cls(
-            speed=cfg.speed,
-            stop=cfg.measure_time,
-            roll=cfg.roll_time,
-            deliver=2 * cfg.turn_time + cfg.deliver_pause,
-        )
+    def turned(self, t: float, direction: Direction) -> None:
+        """The robot has turned around on the line and now travels ``direction``."""
 
 
 @dataclass(frozen=True)

@@ -28,12 +28,14 @@ from typing import Literal
 
 from mailsim.control.base import Controller
 from mailsim.errors import ControllerError, did_you_mean
+from mailsim.plan import PLANNERS, Planner, PlanningContext
 
 __all__ = [
     "ENTRY_POINT_GROUP",
     "ControllerSpec",
     "available",
     "load_controller",
+    "load_planner",
     "make_controller",
     "register",
     "register_scheme",
@@ -160,34 +162,50 @@ def _load_name(spec: str) -> Factory:
     raise ControllerError(f"unknown controller {spec!r}.{hint}", param="controller", value=spec)
 
 
-def _import(target: str, spec: str) -> Factory:
+def _import(target: str, spec: str, param: str = "controller") -> Factory:
     """The attribute ``target`` (``module:Class`` or ``file.py:Class``) names; ``spec`` as the user gave it."""
     parsed = ControllerSpec.parse(target)
     if parsed.kind not in ("module", "file"):
-        raise ControllerError("expected a name or module:Class", param="controller", value=spec)
+        raise ControllerError("expected a name or module:Class", param=param, value=spec)
     module_name, attr = parsed.module, parsed.attr
     try:
         if parsed.kind == "file":
-            module = _import_file(Path(module_name), spec)
+            module = _import_file(Path(module_name), spec, param)
         else:
             module = importlib.import_module(module_name)
     except ControllerError:
         raise
     except ImportError as exc:
-        raise ControllerError(f"cannot import {module_name!r}: {exc}", param="controller", value=spec) from None
+        raise ControllerError(f"cannot import {module_name!r}: {exc}", param=param, value=spec) from None
     except SyntaxError as exc:
         raise ControllerError(
-            f"{exc.filename}:{exc.lineno}: syntax error: {exc.msg}", param="controller", value=spec
+            f"{exc.filename}:{exc.lineno}: syntax error: {exc.msg}", param=param, value=spec
         ) from None
     except Exception as exc:  # the user's module failed while loading: say where, in one line
         raise ControllerError(
-            f"loading {module_name} failed at {_where(exc)}: {_describe(exc)}", param="controller", value=spec
+            f"loading {module_name} failed at {_where(exc)}: {_describe(exc)}", param=param, value=spec
         ) from None
     factory = getattr(module, attr, None)
     if not callable(factory):
         hint = did_you_mean(attr, [n for n in dir(module) if not n.startswith("_")])
-        raise ControllerError(f"{module_name} has no controller {attr!r}.{hint}", param="controller", value=spec)
+        raise ControllerError(f"{module_name} has no {param} {attr!r}.{hint}", param=param, value=spec)
     return factory  # type: ignore[no-any-return]
+
+
+def load_planner(spec: str) -> Callable[[PlanningContext], Planner]:
+    """The planner factory ``spec`` names: a shipped planner (:data:`~mailsim.plan.PLANNERS`), or
+    ``module:Class`` / ``path/to/file.py:Class`` of a class made as ``Class(ctx)``.
+
+    Raises:
+        ControllerError: (``param="planner"``) an unknown name, or a module, file or class that cannot
+            be loaded.
+    """
+    if spec in PLANNERS:
+        return PLANNERS[spec]
+    if ":" not in spec:
+        hint = did_you_mean(spec, PLANNERS) or f" Known: {', '.join(PLANNERS)}; or give module:Class."
+        raise ControllerError(f"unknown planner {spec!r}.{hint}", param="planner", value=spec)
+    return _import(spec, spec, param="planner")  # type: ignore[return-value]
 
 
 def make_controller(factory: Factory, spec: str) -> Controller:
@@ -220,13 +238,13 @@ def _describe(exc: BaseException) -> str:
     return " ".join(f"{type(exc).__name__}: {exc}".split())
 
 
-def _import_file(path: Path, spec: str) -> object:
+def _import_file(path: Path, spec: str, param: str = "controller") -> object:
     if not path.is_file():
-        raise ControllerError(f"no such file {str(path)!r}", param="controller", value=spec)
+        raise ControllerError(f"no such file {str(path)!r}", param=param, value=spec)
     name = f"mailsim_user_{path.stem}"
     module_spec = importlib.util.spec_from_file_location(name, path)
     if module_spec is None or module_spec.loader is None:
-        raise ControllerError(f"cannot load {str(path)!r} as Python", param="controller", value=spec)
+        raise ControllerError(f"cannot load {str(path)!r} as Python", param=param, value=spec)
     module = importlib.util.module_from_spec(module_spec)
     sys.modules[name] = module  # so dataclasses and pickling inside it work
     module_spec.loader.exec_module(module)

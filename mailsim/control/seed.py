@@ -6,8 +6,15 @@ The sequence at an office is the seed's, timed by the ``controller.*`` config ke
 
     following --(any channel <= 210 and 13 s since the last office)--> crossing: drive on 3 s
       --> measuring: stand still 3 s, measure, predict + update the belief, ask the planner
-      --> delivering (if the planner says so): turn inwards pi/12 rad/s for 6 s, pause, turn back
+      --> delivering (if the planner says so): turn inwards pi/12 rad/s for 6 s, pause, turn back,
+          and ask the planner again (drive on or turn around)
+      --> turning (if the planner says so): rotate pi in place at controller.uturn_rate; the office
+          just measured is not detected again as it is left: no detection for controller.roll_time
       --> following again; the PID stays off until 9 s after the detection (+ the delivery time)
+
+The direction of travel flips with every U-turn; the localizer predicts with the move of the direction
+driven (forward: 0.95 next; back: the report's back model), and deliveries turn towards the doors of
+that direction.
 
 Its three parts can be replaced on their own, by subclassing and overriding :meth:`make_follower`,
 :meth:`make_localizer` or :meth:`make_planner`, or by passing factories to the constructor.
@@ -19,9 +26,12 @@ import math
 from collections.abc import Callable
 from enum import Enum
 
+import numpy as np
+
 from mailsim.control.base import ControllerContext
 from mailsim.control.follow import LineFollower, PIDFollower
 from mailsim.control.perception import is_office, nearest_colour
+from mailsim.control.registry import load_planner
 from mailsim.localize import BayesLocalizer, Localizer, Move, most_likely
 from mailsim.messages import Action, CameraReading, Decision, DecisionKind, Delivery, Direction
 from mailsim.plan import LoopPlanner, Planner, Situation
@@ -43,6 +53,7 @@ class Phase(Enum):
     TURNING_IN = "turning_in"
     PAUSING = "pausing"
     TURNING_BACK = "turning_back"
+    UTURNING = "uturning"
     DONE = "done"
 
     @property
@@ -51,7 +62,7 @@ class Phase(Enum):
         return _STATE_NAMES[self]
 
 
-FOLLOWING, CROSSING, ROLLING, MEASURING, TURNING_IN, PAUSING, TURNING_BACK, DONE = Phase
+FOLLOWING, CROSSING, ROLLING, MEASURING, TURNING_IN, PAUSING, TURNING_BACK, UTURNING, DONE = Phase
 _STATE_NAMES = {
     FOLLOWING: "following",
     CROSSING: "crossing",
@@ -60,6 +71,7 @@ _STATE_NAMES = {
     TURNING_IN: "delivering",
     PAUSING: "delivering",
     TURNING_BACK: "delivering",
+    UTURNING: "turning",
     DONE: "done",
 }
 _MOVES: dict[Direction, Move] = {Direction.FORWARD: "forward", Direction.BACK: "back"}
@@ -90,8 +102,12 @@ class SeedController:
         return BayesLocalizer(ctx.config.localizer, ctx.office_colours, len(ctx.colour_names))
 
     def make_planner(self, ctx: ControllerContext) -> Planner:
-        """The planner: the seed's loop rule at ``controller.confidence`` by default."""
-        return LoopPlanner(ctx.config.controller.confidence)
+        """The planner ``controller.planner`` names: the seed's loop rule at ``controller.confidence``
+        by default (see :mod:`mailsim.plan`)."""
+        spec = ctx.config.controller.planner
+        if spec == "loop":
+            return LoopPlanner(ctx.config.controller.confidence)
+        return load_planner(spec)(ctx)
 
     # --- the Controller protocol ---
 
@@ -108,6 +124,9 @@ class SeedController:
         self.direction = Direction.FORWARD
         self.last_detection = -math.inf  # the seed's coolDown: detection is possible at once
         self.w = 0.0
+        self.uturn_time = math.pi / self.cfg.uturn_rate
+        self._belief: np.ndarray | None = None
+        self._colour = 0
         self._state_name = ""
         self._enter(FOLLOWING, 0.0)
 
@@ -143,8 +162,11 @@ class SeedController:
             if not self.pending:
                 self._enter(DONE, t)
                 return Action(0.0, 0.0, done=True)
-            self._enter(CROSSING, t)
-            return self._follow(reading, t)
+            return self._decide(reading, t)
+        if phase is UTURNING:
+            if elapsed < self.uturn_time:
+                return Action(0.0, self.ctx.inward_for(self.direction) * cfg.uturn_rate)
+            return self._turned(reading, t)
         return Action(0.0, 0.0, done=True)
 
     # --- states ---
@@ -180,11 +202,21 @@ class SeedController:
 
     def _measure(self, reading: CameraReading, t: float) -> Action:
         """Classify the colour, update the belief and ask the planner whether to deliver here."""
-        ctx, cfg = self.ctx, self.cfg
+        ctx = self.ctx
         colour = nearest_colour(reading.rgb, ctx.colour_codes)
         belief = self.localizer.step(_MOVES[self.direction], colour)
         ctx.recorder.measured(t, ctx.colour_names[colour], reading.rgb, belief)
-        decision = self._checked(self.planner.decide(Situation(belief, self.pending, self.direction, t, colour)))
+        self._belief, self._colour = belief, colour
+        return self._decide(reading, t)
+
+    def _decide(self, reading: CameraReading, t: float) -> Action:
+        """Ask the planner what to do at this office, and start doing it."""
+        ctx, cfg, belief = self.ctx, self.cfg, self._belief
+        assert belief is not None  # a decision follows a measurement
+        decision = self._checked(self.planner.decide(Situation(belief, self.pending, self.direction, t, self._colour)))
+        if decision.kind is DecisionKind.TURN_AROUND:
+            self._enter(UTURNING, t)
+            return Action(0.0, ctx.inward_for(self.direction) * cfg.uturn_rate)
         if decision.target is None:
             self._enter(CROSSING, t)
             return self._follow(reading, t)
@@ -206,8 +238,15 @@ class SeedController:
                 f"{planner}.decide returned {decision!r}; expected a Decision: "
                 "Decision.deliver(target), Decision.drive_on() or Decision.turn_around()"
             )
-        if decision.kind is DecisionKind.TURN_AROUND:
-            raise NotImplementedError(
-                f"{planner} answered turn_around; SeedController does not turn around on the line"
-            )
         return decision
+
+    def _turned(self, reading: CameraReading, t: float) -> Action:
+        """The U-turn is over: travel the other way, leaving the office just measured uncounted."""
+        self.direction = self.direction.reverse
+        self.ctx.recorder.turned(t, self.direction)
+        self.follower.reset()  # the line's offsets seen so far were in the other direction
+        self.w = 0.0
+        # Detection waits roll_time (the 13 s interval less that), so this office is not seen again.
+        self.last_detection = t - self.cfg.detect_interval + self.cfg.roll_time
+        self._enter(CROSSING, t)
+        return self._follow(reading, t)

@@ -35,6 +35,7 @@ from mailsim.sweep.spec import check_same, read_sidecar, write_sidecar
 from mailsim.sweep.stats import CellStats, cell_stats, wilson
 from mailsim.sweep.table import COLUMNS, TableFile
 from mailsim.sweep.worker import Row, Task
+from mailsim.task import RandomTargets, Targets
 
 __all__ = [
     "COLUMNS",
@@ -139,7 +140,7 @@ class SweepResult:
 def run_sweep(
     *,
     map_path: str | Path,
-    targets: Sequence[int],
+    targets: Targets,
     episodes: int,
     out: str | Path,
     vary: Sequence[str] = (),
@@ -147,6 +148,7 @@ def run_sweep(
     noise: str | None = None,
     max_time: float | None = None,
     controller: str = "seed",
+    planner: str | None = None,
     seed: int | None = None,
     resume: bool = False,
     backend: str = "local",
@@ -162,7 +164,8 @@ def run_sweep(
 
     Args:
         map_path: the map file.
-        targets: office ids to deliver to in every episode.
+        targets: office ids to deliver to in every episode, or ``RandomTargets(k)``: k drawn from each
+            episode's seed (the table then has a ``targets`` column).
         episodes: episodes per cell; each one's seed derives from ``seed`` and its (cell, episode).
         out: the table, ``.csv``, ``.jsonl`` or ``.parquet`` (with pyarrow); its spec is kept beside it.
         vary: ``KEY=V1,V2,...`` texts; the grid is their product.
@@ -170,6 +173,7 @@ def run_sweep(
         noise: a noise preset or YAML file.
         max_time: ``sim.max_time`` of every episode, seconds.
         controller: a controller spec (see :class:`~mailsim.control.registry.ControllerSpec`).
+        planner: the seed controller's planner (``controller.planner``): a name or ``module:Class``.
         seed: the root seed; drawn (and reported through ``progress``) when None.
         resume: continue an existing table made by the same spec; without it an existing ``out`` is
             refused.
@@ -200,6 +204,7 @@ def run_sweep(
         noise=noise,
         max_time=max_time,
         controller=controller,
+        planner=planner,
         resume=resume,
         backend=backend,
         workers=workers,
@@ -365,5 +370,6 @@ def _summaries(plan: Plan, table: TableFile, seed: int) -> list[CellSummary]:
 
 
 def _title(plan: Plan) -> str:
-    deliver = " ".join(map(str, plan.job.targets))
+    targets = plan.job.targets
+    deliver = str(targets) if isinstance(targets, RandomTargets) else " ".join(map(str, targets))
     return f"{Path(plan.job.map_name).name}: deliver {deliver}, {plan.episodes} episodes per cell"

@@ -22,11 +22,11 @@ from typing import Any
 
 from mailsim._version import __version__
 from mailsim.config import Config, Setting, check_value, lookup, parse_setting
-from mailsim.control.registry import ControllerSpec
+from mailsim.control.registry import ControllerSpec, load_planner
 from mailsim.episode import check_targets
 from mailsim.errors import ConfigError, OutputError, UsageError, param
 from mailsim.files import check_output
-from mailsim.layers import layered_settings
+from mailsim.layers import layered_settings, planner_setting
 from mailsim.sim import World
 from mailsim.source import load_yaml
 from mailsim.sweep.backends import BACKENDS, check_dask
@@ -34,6 +34,7 @@ from mailsim.sweep.grid import Grid, format_value, json_value, parse_vary
 from mailsim.sweep.plot import check_plot
 from mailsim.sweep.table import SUFFIXES, TableFile, pyarrow_available
 from mailsim.sweep.worker import Job
+from mailsim.task import RandomTargets, Targets
 from mailsim.world.mapspec import map_from_document
 
 __all__ = ["Plan", "prepare"]
@@ -83,7 +84,7 @@ class Plan:
 def prepare(
     *,
     map_path: str | Path,
-    targets: Sequence[int],
+    targets: Targets,
     episodes: int,
     out: str | Path,
     vary: Sequence[str] = (),
@@ -91,6 +92,7 @@ def prepare(
     noise: str | None = None,
     max_time: float | None = None,
     controller: str = "seed",
+    planner: str | None = None,
     resume: bool = False,
     backend: str = "local",
     workers: int | None = None,
@@ -114,10 +116,10 @@ def prepare(
     map_text = document.text
     world = World.from_spec(map_from_document(document))
     map_hash = hashlib.sha256(map_text.encode("utf-8")).hexdigest()
-    targets = check_targets(world, targets)
+    checked = check_targets(world, targets)
     grid = parse_vary(vary)
 
-    user_sets = [parse_setting(text) for text in sets]
+    user_sets = [*(parse_setting(text) for text in sets), *planner_setting(planner)]
     for setting in user_sets:
         if setting.key in grid.keys:
             raise ConfigError(
@@ -132,6 +134,8 @@ def prepare(
     )
     start_given = START_DEFAULT not in base
     configs = tuple(_cell_config(world, base, grid, cell) for cell in range(len(grid)))
+    for config in configs:
+        load_planner(config.controller.planner)  # fails here, not in every episode
 
     out_path = Path(out)
     check_output(out_path, SUFFIXES, param("out"))
@@ -141,7 +145,7 @@ def prepare(
             param="out",
             value=out_path,
         )
-    table = TableFile(out_path, grid)
+    table = TableFile(out_path, grid, ("targets",) if isinstance(checked, RandomTargets) else ())
     if table.exists() and not resume:
         raise OutputError(f"{param('out')} {out_path}: exists; pass {param('resume')} to continue it or remove it")
     plot_path = None if plot is None else Path(plot)
@@ -155,24 +159,27 @@ def prepare(
         map_text=map_text,
         map_name=str(map_path),
         map_sha256=map_hash,
-        targets=targets,
+        targets=checked,
         controller=spec.portable().text,
         configs=configs,
     )
     spec_base = {
         "version": __version__,
         "map": {"path": str(map_path), "sha256": map_hash},
-        "deliver": list(targets),
+        "deliver": str(checked) if isinstance(checked, RandomTargets) else list(checked),
         "episodes": episodes,
         "vary": grid.to_json(),
         "settings": [[s.key, json_value(_checked(s))] for s in base],
         "controller": {"spec": controller, "sha256": spec.sha256()},
     }
-    run_args = ["--map", str(map_path), "--deliver", *map(str, targets)]
+    deliver = [str(checked)] if isinstance(checked, RandomTargets) else [str(t) for t in checked]
+    run_args = ["--map", str(map_path), "--deliver", *deliver]
     if noise:
         run_args += ["--noise", noise]
     for text in sets:
         run_args += ["--set", text]
+    if planner is not None:
+        run_args += ["--planner", planner]
     if not start_given:
         run_args += ["--start", "random"]
     if max_time is not None:

@@ -98,7 +98,7 @@ class CsvRows:
     def _parse(self, column: str, text: str) -> Any:
         if column in self.varied:
             return parse_value(text)
-        if column in ("outcome", "error"):
+        if column in ("outcome", "error", "targets"):
             return text
         if text == "":
             return None
@@ -169,10 +169,12 @@ class TableFile:
 
     out: Path
     grid: Grid
+    extra: tuple[str, ...] = ()
+    """columns after :data:`COLUMNS`: ``targets`` when each episode draws its own"""
 
     @property
     def columns(self) -> tuple[str, ...]:
-        return (*self.grid.keys, *COLUMNS)
+        return (*self.grid.keys, *COLUMNS, *self.extra)
 
     @property
     def parquet(self) -> bool:
@@ -289,8 +291,8 @@ class TableFile:
             numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v in axis.values)
             fields.append(pa.field(axis.key, pa.float64() if numeric else pa.string()))
         types = {c: pa.int64() for c in INT_COLUMNS} | {c: pa.float64() for c in FLOAT_COLUMNS}
-        types |= {"success": pa.bool_(), "outcome": pa.string(), "error": pa.string()}
-        schema = pa.schema([*fields, *(pa.field(c, types[c]) for c in COLUMNS)])
+        types |= {"success": pa.bool_(), "outcome": pa.string(), "error": pa.string(), "targets": pa.string()}
+        schema = pa.schema([*fields, *(pa.field(c, types[c]) for c in (*COLUMNS, *self.extra))])
         string_keys = {f.name for f in fields if f.type == pa.string()}
         columns = {c: [format_value(r[c]) if c in string_keys else r[c] for r in rows] for c in self.columns}
         table = pa.table(columns, schema=schema)

@@ -26,6 +26,7 @@ from mailsim.control.registry import ControllerSpec, make_controller
 from mailsim.episode import EpisodeResult, run_episode
 from mailsim.sim import World
 from mailsim.source import parse_yaml
+from mailsim.task import RandomTargets
 from mailsim.world.mapspec import map_from_document
 
 __all__ = ["Job", "Task", "episode_row", "error_row", "init_worker", "run_chunk", "run_tasks"]
@@ -44,7 +45,7 @@ class Job:
     map_name: str
     """the map's path as the user gave it; only shapes error messages"""
     map_sha256: str
-    targets: tuple[int, ...]
+    targets: tuple[int, ...] | RandomTargets
     controller: str
     """a registered name, ``module:Class`` or ``/absolute/path.py:Class``"""
     configs: tuple[Config, ...]
@@ -84,9 +85,11 @@ def prime(job: Job, world: World) -> None:
     _worlds[job.map_sha256] = world
 
 
-def episode_row(result: EpisodeResult, cell: int, episode: int, seed: int) -> Row:
-    """The table's row of a finished episode (without the varied values)."""
+def episode_row(result: EpisodeResult, cell: int, episode: int, seed: int, drawn: bool = False) -> Row:
+    """The table's row of a finished episode (without the varied values); ``drawn`` targets get a
+    ``targets`` column."""
     measured = result.measurements
+    extra = {"targets": " ".join(map(str, result.targets))} if drawn else {}
     return {
         "cell": cell,
         "episode": episode,
@@ -102,12 +105,14 @@ def episode_row(result: EpisodeResult, cell: int, episode: int, seed: int) -> Ro
         "measurements_correct": result.measurements_correct,
         "wall_time_s": round(result.wall_time_s, 6),
         "error": "",
+        **extra,
     }
 
 
-def error_row(cell: int, episode: int, seed: int, exc: BaseException, wall_time_s: float) -> Row:
+def error_row(cell: int, episode: int, seed: int, exc: BaseException, wall_time_s: float, drawn: bool = False) -> Row:
     """The row of an episode that crashed: the outcome is ``error``, the message on one line."""
     message = " ".join(f"{type(exc).__name__}: {exc}".split())
+    extra = {"targets": None} if drawn else {}
     return {
         "cell": cell,
         "episode": episode,
@@ -123,12 +128,14 @@ def error_row(cell: int, episode: int, seed: int, exc: BaseException, wall_time_
         "measurements_correct": None,
         "wall_time_s": round(wall_time_s, 6),
         "error": message,
+        **extra,
     }
 
 
 def run_tasks(job: Job, tasks: Sequence[Task]) -> list[Row]:
     """Run ``tasks`` one after another; one row each, in order."""
     world, factory = _world(job), _factory(job)
+    drawn = isinstance(job.targets, RandomTargets)
     rows = []
     for cell, episode, seed in tasks:
         wall0 = time.perf_counter()
@@ -143,9 +150,9 @@ def run_tasks(job: Job, tasks: Sequence[Task]) -> list[Row]:
                 record_trajectory=False,
             )
         except (Exception, SystemExit) as exc:  # user controllers may raise anything, even exit()
-            rows.append(error_row(cell, episode, seed, exc, time.perf_counter() - wall0))
+            rows.append(error_row(cell, episode, seed, exc, time.perf_counter() - wall0, drawn))
         else:
-            rows.append(episode_row(result, cell, episode, seed))
+            rows.append(episode_row(result, cell, episode, seed, drawn))
     return rows
 
 

@@ -1,0 +1,120 @@
+"""Plan by expected time: the report's "minimise the expected length of the path" over a belief tree.
+
+At every measured office the planner looks ``depth`` moves ahead. A move is driving on, or turning
+around and then driving; its outcome is the colour measured at the office it reaches, one branch per
+colour, weighted by the probability of measuring it under the predicted belief (the localizer's own
+motion and measurement models). Delivering is allowed in the tree exactly where the controller may
+deliver: at the most likely office, when it is pending and believed with at least
+``controller.confidence``. A branch ends at the depth limit, when everything is delivered, or when its
+probability falls below ``tolerance`` (the report's "tolerance below which probabilities are ignored");
+there it is valued as the expected least time to finish of a robot that knew where it was
+(:meth:`~mailsim.plan.model.LoopModel.known`, averaged over the belief). Costs are simulated seconds:
+travel between patches at cruising speed, the stand at every office, U-turns and deliveries.
+
+The planner delivers whenever it may (delivering later costs the same manoeuvre and more travel), and
+otherwise picks the move of least expected time; a turn must beat driving on by ``margin`` seconds,
+so that near-ties do not make it turn back and forth. The leaf values know where the robot is, so they
+undervalue what new offices tell: a robot unsure between two places could shuttle between two offices
+it has seen, learning nothing. So turning is considered only once the most likely office has at least
+``turn_confidence`` (below it the robot drives on and sees new offices, as the loop rule does), and at
+most ``max_turns`` times between two deliveries. With M moves (2) and K colours a decision
+evaluates at most (M K)^depth beliefs, each O(n) for n offices: 512 at the default depth 3 with the
+report's four colours, fewer once low-probability branches are cut.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Set
+
+import numpy as np
+
+from mailsim.localize import most_likely
+from mailsim.messages import Decision, Direction
+from mailsim.plan.base import PlanningContext, Situation
+from mailsim.plan.model import LoopModel
+
+__all__ = ["ExpectedPlanner"]
+
+
+class ExpectedPlanner:
+    """Minimise the expected time to finish over a belief tree of moves and colour outcomes."""
+
+    def __init__(
+        self,
+        ctx: PlanningContext,
+        depth: int = 3,
+        tolerance: float = 1e-3,
+        margin: float = 1.0,
+        turn_confidence: float = 0.75,
+        max_turns: int = 2,
+    ) -> None:
+        self.model = LoopModel.from_context(ctx)
+        self.depth, self.tolerance, self.margin = depth, tolerance, margin
+        self.turn_confidence, self.max_turns = turn_confidence, max_turns
+        self.turns = 0
+        cfg = ctx.config
+        self.confidence = cfg.controller.confidence
+        n, k = len(ctx.office_colours), len(ctx.colour_names)
+        colours = np.asarray(ctx.office_colours)
+        wrong = (1.0 - cfg.localizer.p_correct) / (k - 1)
+        self.likelihood = np.where(colours[None, :] == np.arange(k)[:, None], cfg.localizer.p_correct, wrong)
+        """(K, n): P(measuring colour c | at office i)"""
+        self.motion = {d: _transition(n, getattr(cfg.localizer, d.value)) for d in Direction}
+        """(n, n) per direction: the localizer's prediction as a matrix, belief_next = M @ belief"""
+
+    def decide(self, situation: Situation) -> Decision:
+        belief, pending, d = np.asarray(situation.belief, dtype=float), situation.pending, situation.direction
+        office, p = most_likely(belief)
+        if office in pending and p >= self.confidence:
+            self.turns = 0
+            return Decision.deliver(office)
+        if p < self.turn_confidence or self.turns >= self.max_turns:
+            return Decision.drive_on()
+        on = self._move(belief, d, pending, self.depth, 1.0)
+        turned = self.model.timings.uturn + self._move(belief, d.reverse, pending, self.depth, 1.0)
+        if turned + self.margin < on:
+            self.turns += 1
+            return Decision.turn_around()
+        return Decision.drive_on()
+
+    def _value(self, belief: np.ndarray, d: Direction, pending: Set[int], depth: int, weight: float) -> float:
+        """Expected least time to finish, standing measured at an office with ``belief``, facing ``d``."""
+        if not pending:
+            return 0.0
+        if depth == 0 or weight < self.tolerance:
+            return float(belief @ self.model.known(pending, d))
+        office, p = most_likely(belief)
+        if office in pending and p >= self.confidence:
+            return self.model.timings.deliver + self._value(belief, d, pending - {office}, depth, weight)
+        on = self._move(belief, d, pending, depth, weight)
+        if p < self.turn_confidence:
+            return on
+        return min(on, self.model.timings.uturn + self._move(belief, d.reverse, pending, depth, weight))
+
+    def _move(self, belief: np.ndarray, d: Direction, pending: Set[int], depth: int, weight: float) -> float:
+        """Expected time of driving on in ``d`` to the next office, then finishing from there."""
+        travel = float(belief @ self.model.move_time[d])
+        joint = self.likelihood * (self.motion[d] @ belief)  # (K, n): P(colour, office)
+        chances = joint.sum(axis=1)
+        rest = 0.0
+        for colour in range(len(chances)):
+            chance = float(chances[colour])
+            if chance <= 0.0:
+                continue
+            rest += chance * self._value(joint[colour] / chance, d, pending, depth - 1, weight * chance)
+        return travel + rest
+
+
+def _transition(n: int, probs: tuple[float, float, float]) -> np.ndarray:
+    """The matrix of :func:`mailsim.localize.predict` with (previous, same, next) ``probs``."""
+    p_prev, p_same, p_next = probs
+    m = np.zeros((n, n))
+    for i in range(n):
+        m[(i - 1) % n, i] += p_prev
+        m[i, i] += p_same
+        m[(i + 1) % n, i] += p_next
+    return m
+
+
+assert math.isfinite(0.0)  # keep math imported for isinf checks below if needed
