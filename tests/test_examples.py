@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import runpy
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -66,3 +67,20 @@ def test_noise_study_prints_a_row_per_level(capsys: pytest.CaptureFixture[str]) 
     assert [row[0] for row in rows] == ["0", "30", "60", "90"]
     assert rows[0][1:] == ["100%", "100%"]  # no noise: both episodes delivered, every colour right
     assert all(row[1].endswith("%") and row[2].endswith("%") for row in rows)
+
+
+def test_a_planner_of_ones_own_races_the_shipped_ones_in_one_sweep(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    out = tmp_path / "race.csv"
+    mine = f"{EXAMPLES / 'closest_target.py'}:ClosestTarget"
+    args = ["--deliver", "random:1", "--episodes", "2", "--seed", "4", "--max-time", "400"]
+    result = cli(
+        "sweep", "--map", ROOT / "maps" / "galbraith.yaml", *args,
+        "--vary", f"controller.planner=loop,{mine}", "--workers", "1", "--out", out, "--json", "-q",
+    )  # fmt: skip
+    assert result.code == 0, result.err
+    cells = json.loads(result.out)["cells"]
+    assert [c["values"]["controller.planner"] for c in cells] == ["loop", mine]
+    assert all(c["episodes"] == 2 for c in cells)
+    assert cells[1]["success_rate"] == 1.0

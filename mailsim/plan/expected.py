@@ -46,7 +46,7 @@ class ExpectedPlanner:
         depth: int = 3,
         tolerance: float = 1e-3,
         margin: float = 1.0,
-        turn_confidence: float = 0.75,
+        turn_confidence: float = 0.9,
         max_turns: int = 2,
     ) -> None:
         self.model = LoopModel.from_context(ctx)

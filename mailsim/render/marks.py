@@ -59,6 +59,7 @@ STATE_COLOURS: dict[str, RGB] = {
     "measuring": (205, 140, 20),
     "delivering": GOOD,
     "done": INK,
+    "turning": (150, 90, 180),
 }
 """chip colour of each controller state; unknown states are drawn in MUTED"""
 

@@ -173,6 +173,7 @@ class BeliefPanel:
         t: float,
         state: str | None,
         belief: np.ndarray,
+        direction: str | None = None,
         robot_office: int | None,
         targets: Sequence[TargetStatus],
         log: Sequence[Event],
@@ -188,6 +189,9 @@ class BeliefPanel:
         colour = STATE_COLOURS.get(name, MUTED)
         draw.rounded_rectangle((left + 14, top + 76, left + 14 + w, top + 100), radius=8, fill=colour)
         draw.text((left + 24, top + 88), name, fill=WHITE, font=chip, anchor="lm")
+        if direction is not None:  # shown for episodes that turn around: which way along the map's order
+            arrow = "travelling forward (office ids rising) >>" if direction == "forward" else "<< travelling back"
+            draw.text((left + 24 + w, top + 88), arrow, fill=INK, font=chip, anchor="lm")
         small = font(11)
         best = int(np.argmax(belief))
         for bar in self.bars(belief):
@@ -236,3 +240,7 @@ class BeliefPanel:
             where = "off any office" if d["office"] is None else f"at office {d['office']}"
             line = f"delivered mail for {d['target']} {where}" + ("" if ok else " (wrong)")
             draw.text((x + 22, mid), line, fill=GOOD if ok else BAD, font=text, anchor="lm")
+        elif event.kind == "turned":
+            draw.text(
+                (x + 22, mid), f"turned around: now travelling {d['direction']}", fill=INK, font=text, anchor="lm"
+            )

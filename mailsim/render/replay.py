@@ -132,6 +132,7 @@ class Replay:
             draw,
             t=t,
             state=tl.state(t),
+            direction=tl.direction(t) if tl.turns else None,
             belief=tl.belief(t),
             robot_office=self.world.office_under(pose.x, pose.y),
             targets=targets,

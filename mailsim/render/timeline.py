@@ -71,8 +71,20 @@ class Timeline:
         self._measured_t = [e.t for e in self._measured]
         self._states = [e for e in result.events if e.kind == "state"]
         self._states_t = [e.t for e in self._states]
-        self._log = [e for e in result.events if e.kind in ("measured", "delivered")]
+        self._log = [e for e in result.events if e.kind in ("measured", "delivered", "turned")]
         self._log_t = [e.t for e in self._log]
+        self._turns = [e for e in result.events if e.kind == "turned"]
+        self._turns_t = [e.t for e in self._turns]
+
+    @property
+    def turns(self) -> bool:
+        """The robot turned around at least once in the episode."""
+        return bool(self._turns)
+
+    def direction(self, t: float) -> str:
+        """The direction of travel at ``t`` (``forward`` until the first U-turn)."""
+        k = bisect.bisect_right(self._turns_t, t + 1e-9)
+        return str(self._turns[k - 1].data["direction"]) if k else "forward"
 
     def index(self, t: float) -> int:
         """Index into the trajectory of the pose at time ``t`` (clipped to the episode)."""
@@ -102,7 +114,7 @@ class Timeline:
         return str(self._states[k - 1].data["state"]) if k else None
 
     def log(self, t: float) -> list[Event]:
-        """The ``measured`` and ``delivered`` events up to ``t``, oldest first."""
+        """The ``measured``, ``delivered`` and ``turned`` events up to ``t``, oldest first."""
         return self._log[: bisect.bisect_right(self._log_t, t + 1e-9)]
 
     def targets(self, t: float) -> list[TargetStatus]:
