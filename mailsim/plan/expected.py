@@ -17,9 +17,13 @@ so that near-ties do not make it turn back and forth. The leaf values know where
 undervalue what new offices tell: a robot unsure between two places could shuttle between two offices
 it has seen, learning nothing. So turning is considered only once the most likely office has at least
 ``turn_confidence`` (below it the robot drives on and sees new offices, as the loop rule does), and at
-most ``max_turns`` times between two deliveries. With M moves (2) and K colours a decision
-evaluates at most (M K)^depth beliefs, each O(n) for n offices: 512 at the default depth 3 with the
-report's four colours, fewer once low-probability branches are cut.
+most ``max_turns`` times between two deliveries. A robot that has become lost (no office above
+``lost_confidence``) while travelling back, where the report's back model (0.85 previous) rebuilds
+belief slowly, turns to travel forward again.
+
+With M moves (2) and K colours a decision evaluates at most (M K)^depth beliefs, each O(n) for n
+offices: 512 at the default depth 3 with the report's four colours, fewer once low-probability branches
+are cut, and none while the robot is unsure.
 """
 
 from __future__ import annotations
@@ -48,10 +52,11 @@ class ExpectedPlanner:
         margin: float = 1.0,
         turn_confidence: float = 0.9,
         max_turns: int = 2,
+        lost_confidence: float = 0.5,
     ) -> None:
         self.model = LoopModel.from_context(ctx)
         self.depth, self.tolerance, self.margin = depth, tolerance, margin
-        self.turn_confidence, self.max_turns = turn_confidence, max_turns
+        self.turn_confidence, self.max_turns, self.lost_confidence = turn_confidence, max_turns, lost_confidence
         self.turns = 0
         cfg = ctx.config
         self.confidence = cfg.controller.confidence
@@ -69,7 +74,13 @@ class ExpectedPlanner:
         if office in pending and p >= self.confidence:
             self.turns = 0
             return Decision.deliver(office)
-        if p < self.turn_confidence or self.turns >= self.max_turns:
+        if p < self.lost_confidence and d is Direction.BACK:
+            # Lost while travelling back, where the report's back model (0.85 previous) rebuilds belief
+            # slowly: travel forward again, as the loop rule does.
+            return Decision.turn_around()
+        if p < self.turn_confidence:
+            return Decision.drive_on()
+        if self.turns >= self.max_turns:
             return Decision.drive_on()
         on = self._move(belief, d, pending, self.depth, 1.0)
         turned = self.model.timings.uturn + self._move(belief, d.reverse, pending, self.depth, 1.0)

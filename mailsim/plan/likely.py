@@ -3,7 +3,9 @@
 Once the belief in one office reaches ``controller.confidence``, the robot is taken to be there: it
 delivers if that office is pending, else it compares the least time to finish driving on with the
 least time to finish after turning around (:meth:`~mailsim.plan.model.LoopModel.known`) and turns if
-that is quicker. Below the threshold it drives on to see another office. So that a mistaken belief
+that is quicker. Below the threshold it drives on to see another office (turning to travel forward
+first if it is travelling back and believes no office above 0.5: the report's back model rebuilds
+belief slowly). So that a mistaken belief
 cannot send it back and forth, it turns at most :attr:`LikelyPlanner.max_turns` times between two
 deliveries.
 """
@@ -11,7 +13,7 @@ deliveries.
 from __future__ import annotations
 
 from mailsim.localize import most_likely
-from mailsim.messages import Decision
+from mailsim.messages import Decision, Direction
 from mailsim.plan.base import PlanningContext, Situation
 from mailsim.plan.model import LoopModel
 
@@ -31,9 +33,11 @@ class LikelyPlanner:
 
     def decide(self, situation: Situation) -> Decision:
         office, p = most_likely(situation.belief)
+        pending, d = situation.pending, situation.direction
+        if p < 0.5 and d is Direction.BACK:  # lost travelling back: forward again, where belief builds fastest
+            return Decision.turn_around()
         if p < self.confidence:
             return Decision.drive_on()
-        pending, d = situation.pending, situation.direction
         if office in pending:
             self.turns = 0
             return Decision.deliver(office)
