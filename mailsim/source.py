@@ -7,7 +7,9 @@ key path, the line it was written on, so that a validator can say ``galbraith.ya
 
 from __future__ import annotations
 
+import os
 import re
+import stat
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,7 +19,7 @@ import yaml
 
 from mailsim.errors import MailsimError, MapError
 
-__all__ = ["Document", "KeyPath", "Loader", "format_path", "load_yaml", "parse_value", "parse_yaml"]
+__all__ = ["MAX_BYTES", "Document", "KeyPath", "Loader", "format_path", "load_yaml", "parse_value", "parse_yaml"]
 
 
 class Loader(yaml.SafeLoader):
@@ -88,11 +90,29 @@ class Document:
         return kind(f"{self.where(path)}: {key}: {message}" if key else f"{self.where(path)}: {message}")
 
 
+MAX_BYTES = 4 * 1024 * 1024
+"""Largest YAML file mailsim reads (a map, a noise or config file), bytes. The Galbraith map is 3 kB and
+a generated map of 200 offices about 15 kB, so 4 MiB is no sane map: it is a wrong file, refused before
+it is read to the end."""
+
+_KINDS = (
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISFIFO, "a named pipe (FIFO)"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
 def load_yaml(path: str | Path) -> Document:
-    """Read and parse ``path``; any problem is a :class:`MapError` naming the file (and line)."""
+    """Read and parse ``path``; any problem is a :class:`MapError` naming the file (and line).
+
+    Only a regular file of at most :data:`MAX_BYTES` is read: a device (``/dev/zero``), a FIFO or a
+    directory is refused before it is opened for reading, so none of them can block or read forever.
+    """
     name = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        data = _read_bounded(Path(path), name, MAX_BYTES)
+        text = data.decode("utf-8")
     except FileNotFoundError:
         raise MapError(f"{name}: no such file") from None
     except IsADirectoryError:
@@ -102,6 +122,36 @@ def load_yaml(path: str | Path) -> Document:
     except OSError as exc:
         raise MapError(f"{name}: cannot read: {exc.strerror or exc}") from None
     return parse_yaml(text, name)
+
+
+def _refuse(name: str, info: os.stat_result, limit: int) -> None:
+    """A :class:`MapError` unless ``info`` is a regular file of at most ``limit`` bytes."""
+    if stat.S_ISDIR(info.st_mode):
+        raise IsADirectoryError
+    if not stat.S_ISREG(info.st_mode):
+        kind = next((k for test, k in _KINDS if test(info.st_mode)), "not a file")
+        raise MapError(f"{name}: not a regular file; got {kind}, expected a YAML file")
+    if info.st_size > limit:
+        _too_large(name, info.st_size, limit)
+
+
+def _too_large(name: str, size: int, limit: int, more: bool = False) -> None:
+    got = f"more than {limit:,}" if more else f"{size:,}"
+    mib = f" ({limit >> 20} MiB)" if limit >= 1 << 20 else ""
+    raise MapError(f"{name}: too large for a map or config file; got {got} bytes, expected at most {limit:,}{mib}")
+
+
+def _read_bounded(path: Path, name: str, limit: int) -> bytes:
+    """The bytes of the regular file ``path``, reading at most ``limit + 1`` of them."""
+    _refuse(name, os.stat(path), limit)  # before opening: opening a FIFO blocks, a device may act
+    # O_NONBLOCK: should the path have been swapped for a FIFO since, opening it still does not block.
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+    with os.fdopen(fd, "rb") as f:
+        _refuse(name, os.fstat(f.fileno()), limit)
+        data = f.read(limit + 1)
+    if len(data) > limit:  # it grew while being read, or its size was not what stat said
+        _too_large(name, len(data), limit, more=True)
+    return data
 
 
 def parse_yaml(text: str, name: str = "<string>") -> Document:
