@@ -271,7 +271,8 @@ def test_bad_arguments_get_one_clear_line_and_exit_2(cli: Cli, args: tuple[str, 
 
 def test_missing_and_unreadable_map_files(cli: Cli, tmp_path: Path) -> None:
     missing = cli("run", "--map", tmp_path / "nope.yaml", "--deliver", "0")
-    assert (missing.code, missing.err) == (2, f"mailsim: error: {tmp_path / 'nope.yaml'}: no such file\n")
+    assert missing.code == 2
+    assert missing.err.startswith(f"mailsim: error: {tmp_path / 'nope.yaml'}: no such file, nor a bundled map")
     folder = cli("run", "--map", tmp_path, "--deliver", "0")
     assert (folder.code, folder.err) == (2, f"mailsim: error: {tmp_path}: is a directory, expected a YAML file\n")
     binary = tmp_path / "binary.yaml"

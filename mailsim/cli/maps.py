@@ -1,23 +1,28 @@
-"""``mailsim maps check`` and ``mailsim render``: validating and drawing maps."""
+"""``mailsim maps check|list`` and ``mailsim render``: validating, listing and drawing maps."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
-from mailsim.cli.common import MapOption, err
+from mailsim.cli.common import JsonOption, MapOption, err, print_json
 from mailsim.errors import MailsimError
 from mailsim.files import check_output, save_atomic
 from mailsim.sim import World
+from mailsim.world.bundled import bundled_maps
+from mailsim.world.mapspec import MapSpec, load_map
 
-maps_app = typer.Typer(help="Work with map files.", no_args_is_help=True, add_completion=False)
+maps_app = typer.Typer(help="Work with map files and the bundled maps.", no_args_is_help=True, add_completion=False)
 
 
 @maps_app.command("check")
 def check(
-    paths: Annotated[list[Path], typer.Argument(metavar="PATH...", help="Map files to validate.", show_default=False)],
+    paths: Annotated[
+        list[Path],
+        typer.Argument(metavar="PATH|NAME...", help="Map files or bundled map names to validate.", show_default=False),
+    ],
 ) -> int:
     """Validate map files: one line per file (and a warning where the line would read as an office);
     exit 2 if any is invalid."""
@@ -42,6 +47,39 @@ def check(
             f"{len(spec.palette)} colours, doors {spec.doors}"
         )
     return 2 if bad else 0
+
+
+def map_summary(spec: MapSpec, file: Path) -> dict[str, Any]:
+    """What ``maps list --json`` says about one map."""
+    return {
+        "name": spec.name,
+        "offices": len(spec.offices),
+        "colours": list(spec.colour_names),
+        "palette": {name: list(rgb) for name, rgb in spec.palette.items()},
+        "loop_m": round(spec.loop.length, 3),
+        "doors": spec.doors,
+        "description": spec.description,
+        "path": str(file),
+    }
+
+
+@maps_app.command("list")
+def list_maps(json_out: JsonOption = False) -> int:
+    """List the bundled maps: name, offices, colours, loop length, doors and description."""
+    rows = [map_summary(load_map(file), file) for file in bundled_maps().values()]
+    if json_out:
+        print_json({"maps": rows})
+        return 0
+    name_w = max([len("name"), *(len(r["name"]) for r in rows)])
+    colour_w = max([len("colours"), *(len(", ".join(r["colours"])) for r in rows)])
+    print(f"{'name':<{name_w}}  offices  {'colours':<{colour_w}}  loop (m)  doors    description")
+    for r in rows:
+        print(
+            f"{r['name']:<{name_w}}  {r['offices']:>7}  {', '.join(r['colours']):<{colour_w}}  "
+            f"{r['loop_m']:>8.2f}  {r['doors']:<7}  {r['description']}"
+        )
+    print(f"\n{len(rows)} bundled maps; use one with --map NAME, e.g. --map {rows[0]['name'] if rows else 'galbraith'}")
+    return 0
 
 
 def render(

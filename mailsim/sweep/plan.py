@@ -34,6 +34,7 @@ from mailsim.sweep.grid import Grid, format_value, json_value, parse_vary
 from mailsim.sweep.plot import check_plot
 from mailsim.sweep.table import SUFFIXES, TableFile, pyarrow_available
 from mailsim.sweep.worker import Job
+from mailsim.world.bundled import resolve_map
 from mailsim.world.mapspec import map_from_document
 
 __all__ = ["Plan", "prepare"]
@@ -109,7 +110,7 @@ def prepare(
         raise UsageError(f"--workers {workers}: expected at least 1")
 
     make_controller(load_controller(controller), controller)  # fails here, not in every episode
-    document = load_yaml(map_path)  # read once: the world and the spec's hash come from the same bytes
+    document = load_yaml(resolve_map(map_path))  # read once: the world and the spec's hash come from the same bytes
     map_text = document.text
     world = World.from_spec(map_from_document(document))
     map_hash = hashlib.sha256(map_text.encode("utf-8")).hexdigest()

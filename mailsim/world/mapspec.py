@@ -17,9 +17,10 @@ from typing import Any
 from mailsim.config import Config, Number, Setting, apply_settings, flatten
 from mailsim.errors import ConfigError, did_you_mean
 from mailsim.source import Document, KeyPath, format_path, load_yaml
+from mailsim.world.bundled import resolve_map
 from mailsim.world.geometry import Loop, build_loop
 
-__all__ = ["RGB", "MapSpec", "Office", "load_map", "map_from_document"]
+__all__ = ["RGB", "MapSpec", "Office", "load_map", "map_document", "map_from_document"]
 
 RGB = tuple[int, int, int]
 
@@ -138,8 +139,16 @@ class MapSpec:
 
 
 def load_map(path: str | Path) -> MapSpec:
-    """Read and validate the map at ``path``."""
-    return map_from_document(load_yaml(path))
+    """Read and validate the map at ``path``, or the bundled map of that name (``"galbraith"``)."""
+    return map_from_document(map_document(path))
+
+
+def map_document(path: str | Path) -> Document:
+    """The parsed YAML of the map at ``path``, or of the bundled map of that name; not yet validated.
+
+    See :func:`mailsim.world.bundled.resolve_map` for how a name is resolved.
+    """
+    return load_yaml(resolve_map(path))
 
 
 def map_from_document(doc: Document) -> MapSpec:
