@@ -79,6 +79,7 @@ def test_a_miss_names_the_bundled_maps(ref: str, tmp_path: Path, monkeypatch: py
     assert str(info.value) == MISSES[ref]
 
 
+_SWEEP_OUT = ("--set", "sim.max_time=1", "--out", "table.csv")
 COMMANDS: dict[str, tuple[tuple[str, ...], int]] = {
     "run": (("run", "--map", "{m}", "--deliver", "7", "--seed", "1", "--max-time", "1", "-q"), 1),  # times out
     "localize": (("localize", "--map", "{m}", "orange"), 0),
@@ -86,8 +87,7 @@ COMMANDS: dict[str, tuple[tuple[str, ...], int]] = {
     "config": (("config", "--map", "{m}"), 0),
     "maps check": (("maps", "check", "{m}"), 0),
     "sweep": (
-        ("sweep", "--map", "{m}", "--deliver", "7", "--episodes", "1", "--seed", "1", "--workers", "1")
-        + ("--set", "sim.max_time=1", "--out", "table.csv"),
+        ("sweep", "--map", "{m}", "--deliver", "7", "--episodes", "1", "--seed", "1", "--workers", "1", *_SWEEP_OUT),
         0,
     ),
 }
