@@ -17,7 +17,7 @@
 #   mailsim's default noise (2 units per frame) every colour is still measured right and the seed
 #   controller delivers from every start, as the tests check. Light that changes from visit to visit
 #   (camera.patch_noise, sigma per channel) is another matter: at 10, 20 and 30 the classifier names a
-#   tile right 88%, 65% and 52% of the time (galbraith's codes: 100%, 99%, 95%), and of 30 episodes
+#   tile right 88%, 66% and 54% of the time (galbraith's codes: 100%, 99%, 96%), and of 30 episodes
 #   delivering to 7 9 0 from random starts 100%, 90% and 57% succeed, a third of them at 30 delivering
 #   at a wrong office (galbraith: all succeed at every level). Measured with
 #   mailsim sweep --map lab-2022 --deliver 7 9 0 --episodes 30 --seed 1 --vary camera.patch_noise=0,10,20,30
@@ -26,9 +26,9 @@
 #   line from the tiles, since blue's darkest channel, 166, is lighter than the line. So this map keeps
 #   mailsim's white floor and black line, which read (223, 223, 223) as in galbraith.yaml. To see the
 #   real floor instead, set floor: [171, 171, 171], where the line reads about 150: maps check then warns
-#   along the whole line, and the seed controller "detects an office" at once, measures the bare line as
-#   red (the code nearest grey 150), drives straight for 9 s after each such stop and leaves the loop at
-#   the first corner (outcome left_map), as a test checks.
+#   along the whole line, and the seed controller "detects an office" at once and every 13 s after,
+#   wherever it is, measures the bare line as red (the code nearest grey 150), drives straight for 9 s
+#   after each such stop and so leaves the loop at a corner (outcome left_map), as a test checks.
 name: lab-2022
 description: a 5.7 x 3.5 m lab loop with the 2022 real-robot starter code's tile colours
 resolution: 0.005            # metres per pixel of the rasterised floor
