@@ -2,7 +2,8 @@
 
 ``tests/test_acceptance.py`` does this for the Galbraith map with ten seeds per start; here every other
 bundled map gets one seed per start (a different one at each), delivering to two offices, with the
-default noise. Where a map's comment says what the report's perception does on it, that is checked too.
+default noise (see ``every_start.failures``). Where a map's comment says what the report's perception
+does on it, that is checked too.
 """
 
 from __future__ import annotations
@@ -11,11 +12,9 @@ import re
 
 import numpy as np
 import pytest
+from every_start import episode, failures
 
-from mailsim.config import Config, apply_settings, parse_setting
 from mailsim.control.perception import nearest_colour
-from mailsim.control.seed import SeedController
-from mailsim.episode import EpisodeResult, run_episode
 from mailsim.sim import World
 from mailsim.source import parse_yaml
 from mailsim.world.bundled import bundled_maps
@@ -24,34 +23,10 @@ from mailsim.world.mapspec import load_map, map_from_document
 OTHER_MAPS = [name for name in bundled_maps() if name != "galbraith"]
 
 
-@pytest.fixture(scope="module", params=OTHER_MAPS)
-def world(request: pytest.FixtureRequest) -> World:
-    return World.load(request.param)
-
-
-def _episode(world: World, start: float, targets: list[int], seed: int, extra: tuple[str, ...] = ()) -> EpisodeResult:
-    config: Config = apply_settings(world.config(), [parse_setting(f"start.at={start}"), *map(parse_setting, extra)])
-    return run_episode(world, config, targets, seed, SeedController(), record_trajectory=False)
-
-
-def failures(world: World, seeds: int = 1) -> list[tuple[float, int, str, list[tuple[int, int | None]]]]:
-    """Episodes from every start between offices that did not succeed: (start, seed, outcome, deliveries).
-
-    From start k + 0.5 the targets are offices k + 5 and k + 8, a few offices past where the report's
-    filter has become sure: each episode ends within a lap, and every office is a target from some start.
-    """
-    n = len(world.spec.offices)
-    out = []
-    for k in range(n):
-        for seed in range(k, k + seeds):
-            result = _episode(world, k + 0.5, [(k + 5) % n, (k + 8) % n], seed)
-            if not result.success:
-                out.append((k + 0.5, seed, result.outcome, [(d.target, d.office) for d in result.deliveries]))
-    return out
-
-
-def test_the_seed_controller_delivers_on_every_bundled_map_from_every_start(world: World) -> None:
-    assert failures(world) == []
+@pytest.mark.parametrize("name", OTHER_MAPS)
+def test_the_seed_controller_delivers_on_every_bundled_map_from_every_start(name: str) -> None:
+    path = bundled_maps()[name]
+    assert failures(path.read_text(encoding="utf-8"), str(path)) == []
 
 
 # --- lab-2022: what its comment says the report's perception does on the 2022 starter's colours -------
@@ -88,7 +63,7 @@ def test_the_lab_map_on_the_real_labs_grey_floor_fails_as_its_comment_says() -> 
     world = World.from_spec(map_from_document(parse_yaml(grey, "lab-2022-grey.yaml")))
     # maps check warns along the whole line: a phantom office on every stretch between offices
     assert len(world.phantom_offices()) >= len(world.spec.offices)
-    result = _episode(world, 0.5, [7, 9], seed=1)
+    result = episode(world, 0.5, [7, 9], seed=1)
     detections = [e.t for e in result.events if e.kind == "detected"]
     assert detections[:3] == [0.0, 13.0, 26.0]  # "detects an office" at once, then every 13 s, anywhere
     on_the_line = [e.data["colour"] for e in result.measurements if e.data["true_office"] is None]

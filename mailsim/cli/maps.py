@@ -1,17 +1,19 @@
-"""``mailsim maps check|list`` and ``mailsim render``: validating, listing and drawing maps."""
+"""``mailsim maps check|list|new`` and ``mailsim render``: validating, listing, generating and drawing maps."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
 from mailsim.cli.common import JsonOption, MapOption, err, print_json
-from mailsim.errors import MailsimError
+from mailsim.errors import MailsimError, OutputError
 from mailsim.files import check_output, save_atomic
 from mailsim.sim import World
 from mailsim.world.bundled import bundled_maps
+from mailsim.world.generate import SHAPES, generate_map
 from mailsim.world.mapspec import MapSpec, load_map
 
 maps_app = typer.Typer(help="Work with map files and the bundled maps.", no_args_is_help=True, add_completion=False)
@@ -79,6 +81,43 @@ def list_maps(json_out: JsonOption = False) -> int:
             f"{r['loop_m']:>8.2f}  {r['doors']:<7}  {r['description']}"
         )
     print(f"\n{len(rows)} bundled maps; use one with --map NAME, e.g. --map {rows[0]['name'] if rows else 'galbraith'}")
+    return 0
+
+
+@maps_app.command("new")
+def new(
+    offices: Annotated[int, typer.Option("--offices", metavar="N", help="Number of offices.", show_default=False)],
+    colours: Annotated[
+        int, typer.Option("--colours", metavar="K", help="Number of colours, 2 to 8.", show_default=False)
+    ],
+    seed: Annotated[
+        int, typer.Option("--seed", metavar="S", min=0, help="Seed the colours are drawn from.", show_default=False)
+    ],
+    out: Annotated[Path, typer.Option("--out", metavar="FILE.yaml", help="Map file to write.", show_default=False)],
+    size: Annotated[
+        tuple[float, float] | None,
+        typer.Option(
+            "--size",
+            metavar="W H",
+            help="Width and height of the loop in metres (default: the smallest square that holds the offices).",
+            show_default=False,
+        ),
+    ] = None,
+    shape: Annotated[
+        str, typer.Option("--shape", metavar="|".join(SHAPES), help="rectangle, or L: one concave corner.")
+    ] = "rectangle",
+    doors: Annotated[
+        str, typer.Option("--doors", metavar="inside|outside", help="The side of the loop the robot delivers to.")
+    ] = "inside",
+    force: Annotated[bool, typer.Option("--force", help="Replace FILE.yaml if it exists.")] = False,
+) -> int:
+    """Generate a map: offices spaced for the report's timings, coloured from the seed; exit 2 on bad input."""
+    check_output(out, (".yaml", ".yml"), "--out")
+    if not force and os.path.lexists(out):
+        raise OutputError(f"--out {out}: the file exists; pass --force to replace it")
+    text = generate_map(offices=offices, colours=colours, seed=seed, size=size, shape=shape, doors=doors, name=out.stem)
+    save_atomic(out, lambda tmp: tmp.write_text(text, encoding="utf-8"), "--out")
+    print(f"wrote {out}: {offices} offices, {colours} colours, seed {seed}; run it with --map {out}")
     return 0
 
 
