@@ -23,7 +23,7 @@ app = typer.Typer(
     name="mailsim",
     help="The ROB301 mail-delivery robot, simulated: line following, Bayes localization, delivery.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,  # --install-completion and --show-completion, Typer's own
     pretty_exceptions_enable=False,
     context_settings={"help_option_names": ["-h", "--help"]},
 )

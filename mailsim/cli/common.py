@@ -10,16 +10,29 @@ from typing import Annotated, Any, TextIO
 
 import typer
 
+from mailsim.cli.complete import complete_map, complete_setting
 from mailsim.config import Config, Setting, parse_setting
 from mailsim.presets import noise_settings
 from mailsim.sim import World
 
 MapOption = Annotated[
-    Path, typer.Option("--map", help="Map file (YAML), e.g. maps/galbraith.yaml.", show_default=False)
+    Path,
+    typer.Option(
+        "--map",
+        metavar="PATH|NAME",
+        help="Map file (YAML), or a bundled map's name (see 'mailsim maps list'), e.g. galbraith.",
+        show_default=False,
+        autocompletion=complete_map,
+    ),
 ]
 SetOption = Annotated[
     list[str] | None,
-    typer.Option("--set", metavar="KEY=VALUE", help="Set a config key (see 'mailsim config'); repeatable."),
+    typer.Option(
+        "--set",
+        metavar="KEY=VALUE",
+        help="Set a config key (see 'mailsim config'); repeatable.",
+        autocompletion=complete_setting,
+    ),
 ]
 NoiseOption = Annotated[
     str | None,

@@ -8,13 +8,17 @@ from typing import Annotated
 import typer
 
 from mailsim.cli.common import JsonOption, NoiseOption, SetOption, print_json
+from mailsim.cli.complete import complete_map
 from mailsim.config import Config, apply_settings, config_keys, get_value, parse_setting, to_dict
 from mailsim.presets import noise_settings
 from mailsim.world.mapspec import load_map
 
 
 def config(
-    map_path: Annotated[Path | None, typer.Option("--map", help="Include this map's defaults.")] = None,
+    map_path: Annotated[
+        Path | None,
+        typer.Option("--map", metavar="PATH|NAME", help="Include this map's defaults.", autocompletion=complete_map),
+    ] = None,
     noise: NoiseOption = None,
     sets: SetOption = None,
     json_out: JsonOption = False,

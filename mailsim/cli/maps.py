@@ -9,6 +9,7 @@ from typing import Annotated, Any
 import typer
 
 from mailsim.cli.common import JsonOption, MapOption, err, print_json
+from mailsim.cli.complete import complete_map
 from mailsim.errors import MailsimError, OutputError
 from mailsim.files import check_output, save_atomic
 from mailsim.sim import World
@@ -23,7 +24,12 @@ maps_app = typer.Typer(help="Work with map files and the bundled maps.", no_args
 def check(
     paths: Annotated[
         list[Path],
-        typer.Argument(metavar="PATH|NAME...", help="Map files or bundled map names to validate.", show_default=False),
+        typer.Argument(
+            metavar="PATH|NAME...",
+            help="Map files or bundled map names to validate.",
+            show_default=False,
+            autocompletion=complete_map,
+        ),
     ],
 ) -> int:
     """Validate map files: one line per file (and a warning where the line would read as an office);
