@@ -13,7 +13,7 @@
 # three laps. No colour comes three times in a row, and any two offices in a row have colours no other two
 # have, so the report's Bayes filter localizes after a few offices from any start.
 name: l-building
-description: an L-shaped building, 16 offices in 5 colours, a concave corner, doors outside
+description: L-shaped building, 16 offices in 5 colours, a concave corner, doors outside
 resolution: 0.005
 floor: [255, 255, 255]
 

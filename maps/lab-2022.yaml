@@ -30,7 +30,7 @@
 #   wherever it is, measures the bare line as red (the code nearest grey 150), drives straight for 9 s
 #   after each such stop and so leaves the loop at a corner (outcome left_map), as a test checks.
 name: lab-2022
-description: a 5.7 x 3.5 m lab loop with the 2022 real-robot starter code's tile colours
+description: 5.7 x 3.5 m lab room with the 2022 real-robot starter code's close tile colours
 resolution: 0.005            # metres per pixel of the rasterised floor
 floor: [255, 255, 255]       # white, so that the line reads (223, 223, 223); see above
 
