@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import atexit
 import multiprocessing
+from collections.abc import Iterable
 from concurrent.futures import ProcessPoolExecutor
 
 from mailsim.config import apply_settings, parse_setting
@@ -50,13 +51,14 @@ def _workers() -> ProcessPoolExecutor:
     return _pool[0]
 
 
-def failures(text: str, name: str = "map.yaml") -> list[Failure]:
-    """Episodes from every start between offices that did not succeed: (start, seed, outcome, deliveries).
+def failures(text: str, name: str = "map.yaml", starts: Iterable[int] | None = None) -> list[Failure]:
+    """Episodes from every start between offices (or from k + 0.5 for k in ``starts``) that did not
+    succeed: (start, seed, outcome, deliveries).
 
     ``text`` is the map's YAML. From start k + 0.5 (seed k) the targets are offices k + 5 and k + 8, a few
     offices past where the report's filter has become sure: each episode ends within a lap, and every
     office is a target from some start.
     """
-    n = len(map_from_document(parse_yaml(text, name)).offices)
-    done = _workers().map(_from_start, [text] * n, [name] * n, range(n))
+    ks = list(range(len(map_from_document(parse_yaml(text, name)).offices)) if starts is None else starts)
+    done = _workers().map(_from_start, [text] * len(ks), [name] * len(ks), ks)
     return [failure for failure in done if failure is not None]

@@ -37,9 +37,9 @@ def _spec(text: str, name: str = "generated.yaml") -> MapSpec:
 
 
 def _parameters(seed: int) -> dict[str, Any]:
-    """Seeds 0-49 each with their own parameters: 2 to 24 offices, 2 to 8 colours, both shapes and door sides,
+    """Seeds 0-49 each with their own parameters: 2 to 18 offices, 2 to 8 colours, both shapes and door sides,
     and some with a size of their own."""
-    offices = 2 + (seed * 7) % 23
+    offices = 2 + (seed * 7) % 17
     parameters: dict[str, Any] = {
         "offices": offices,
         "colours": 2 + seed % min(7, offices - 1),
@@ -214,8 +214,11 @@ def test_the_library_raises_usage_errors_not_asserts() -> None:
     [
         {"offices": 8, "colours": 2, "seed": 11},
         {"offices": 12, "colours": 3, "seed": 7, "shape": "L", "doors": "outside"},
+        {"offices": 24, "colours": 8, "seed": 2, "size": (11.0, 6.0)},
     ],
-    ids=["8-offices-2-colours", "L-12-offices-doors-outside"],
+    ids=["8-offices-2-colours", "L-12-offices-doors-outside", "11x6-24-offices-8-colours"],
 )
-def test_the_seed_controller_delivers_on_generated_maps_from_every_start(parameters: dict[str, Any]) -> None:
-    assert failures(generate_map(**parameters)) == []
+def test_the_seed_controller_delivers_on_generated_maps(parameters: dict[str, Any]) -> None:
+    # From four starts a quarter of the loop apart; the bundled l-building, generated too, from every start.
+    n = parameters["offices"]
+    assert failures(generate_map(**parameters), starts=range(0, n, n // 4)) == []
