@@ -192,6 +192,11 @@ BAD = {
         "--shape: unknown shape 'rectangel'; expected rectangle or L. Did you mean 'rectangle'?",
     ),
     "doors": (["--offices", "4", "--colours", "2", "--doors", "in"], "--doors: got 'in', expected inside or outside"),
+    "more than any loop holds": (
+        ["--offices", "69", "--colours", "4"],
+        "--offices: too many offices for any rectangle of the generator; got 69, expected at most 68 "
+        "(a 20 x 20 m loop)",
+    ),
 }
 
 

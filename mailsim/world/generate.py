@@ -161,7 +161,7 @@ def layout(shape: str, size: tuple[float, float], n_offices: int) -> Layout:
     capacities = [_edge_capacity(length) for _, _, length in edges]
     capacity = sum(capacities)
     if n_offices > capacity:
-        fits = default_size(shape, n_offices)
+        fits = default_size(shape, n_offices)  # itself an error when no size fits
         raise UsageError(
             f"--offices: too many offices for the {_fmt(w * TICK)} x {_fmt(h * TICK)} m {shape}; got {n_offices}, "
             f"expected at most {capacity} (centres {SPACING:g} m apart and {CLEARANCE:g} m clear of every curve). "
@@ -172,10 +172,21 @@ def layout(shape: str, size: tuple[float, float], n_offices: int) -> Layout:
     return Layout(shape, vertices, tuple(offices), capacity)
 
 
+def _capacity(shape: str, side: int) -> int:
+    return sum(_edge_capacity(length) for _, _, length in _edges(_vertices(shape, side, side)))
+
+
 def default_size(shape: str, n_offices: int) -> tuple[float, float]:
-    """The smallest square (in 5 cm steps) whose loop of ``shape`` holds ``n_offices``."""
+    """The smallest square (in 5 cm steps, at most :data:`MAX_SIDE`) whose loop of ``shape`` holds
+    ``n_offices``; a :class:`UsageError` when even the largest does not."""
+    largest = round(MAX_SIDE * _T)
+    if _capacity(shape, largest) < n_offices:
+        raise UsageError(
+            f"--offices: too many offices for any {shape} of the generator; got {n_offices}, expected at most "
+            f"{_capacity(shape, largest)} (a {MAX_SIDE:g} x {MAX_SIDE:g} m loop)"
+        )
     side = round(MIN_SIDE * _T)
-    while sum(_edge_capacity(length) for _, _, length in _edges(_vertices(shape, side, side))) < n_offices:
+    while _capacity(shape, side) < n_offices:
         side += 1
     return side * TICK, side * TICK
 
