@@ -35,6 +35,7 @@ from mailsim.sweep.plot import check_plot
 from mailsim.sweep.table import SUFFIXES, TableFile, pyarrow_available
 from mailsim.sweep.worker import Job
 from mailsim.task import RandomTargets, Targets
+from mailsim.world.bundled import resolve_map
 from mailsim.world.mapspec import map_from_document
 
 __all__ = ["Plan", "prepare"]
@@ -112,7 +113,7 @@ def prepare(
 
     spec = ControllerSpec.parse(controller)
     spec.make()  # fails here, not in every episode
-    document = load_yaml(map_path)  # read once: the world and the spec's hash come from the same bytes
+    document = load_yaml(resolve_map(map_path))  # read once: the world and the spec's hash come from the same bytes
     map_text = document.text
     world = World.from_spec(map_from_document(document))
     map_hash = hashlib.sha256(map_text.encode("utf-8")).hexdigest()
