@@ -139,7 +139,22 @@ class MapSpec:
 
 
 def load_map(path: str | Path) -> MapSpec:
-    """Read and validate the map at ``path``, or the bundled map of that name (``"galbraith"``)."""
+    """Read and validate the map at ``path``, or the bundled map of that name (``"galbraith"``).
+
+    Args:
+        path: a map file; a path that exists wins over a bundled map's name.
+
+    Returns:
+        The validated map, with its loop built.
+
+    Raises:
+        MapError: no such file or bundled map (naming the bundled ones), a file that is not a regular
+            file or is too large, malformed YAML, or an invalid map (file, line, key path, expectation).
+
+    >>> spec = load_map("galbraith")
+    >>> spec.name, len(spec.offices), spec.colour_names
+    ('galbraith', 11, ('green', 'orange', 'purple', 'yellow'))
+    """
     return map_from_document(map_document(path))
 
 
