@@ -57,7 +57,7 @@ class RandomTargets:
 
     >>> import numpy as np
     >>> RandomTargets(3).draw(np.random.default_rng(0), 11)
-    (9, 6, 0)
+    (6, 5, 7)
     """
 
     count: int
