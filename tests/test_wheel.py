@@ -6,7 +6,6 @@ from __future__ import annotations
 import shutil
 import subprocess
 import sys
-import tomllib
 import venv
 from pathlib import Path
 
@@ -82,7 +81,8 @@ def test_the_typed_api_type_checks_in_a_users_project(installed: Path, tmp_path:
     ), done.stdout
 
 
-def test_every_package_is_listed_for_the_wheel() -> None:
-    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["setuptools"]["packages"])
-    found = {".".join(p.parent.relative_to(ROOT).parts) for p in (ROOT / "mailsim").rglob("__init__.py")}
-    assert found | {"mailsim.maps"} == listed
+def test_the_wheel_has_every_package_of_the_tree(installed: Path, tmp_path: Path) -> None:
+    where = _run(installed / "python", "-c", "import mailsim; print(mailsim.__file__)", cwd=tmp_path)
+    package = Path(where.stdout.strip()).parent
+    tree = {p.relative_to(ROOT / "mailsim") for p in (ROOT / "mailsim").rglob("*.py") if "__pycache__" not in p.parts}
+    assert tree <= {p.relative_to(package) for p in package.rglob("*.py")}
