@@ -14,6 +14,7 @@ import pytest
 from every_start import failures
 from support import CliResult
 
+from mailsim.cli.common import cli_message
 from mailsim.errors import UsageError
 from mailsim.source import parse_yaml
 from mailsim.world.generate import (
@@ -210,8 +211,10 @@ def test_bad_parameters_get_one_line_and_exit_2(cli: Cli, tmp_path: Path, case: 
 
 
 def test_the_library_raises_usage_errors_not_asserts() -> None:
-    with pytest.raises(UsageError, match="--seed: got -1, expected an integer >= 0"):
+    with pytest.raises(UsageError) as info:
         generate_map(offices=4, colours=2, seed=-1)
+    assert str(info.value) == "seed: got -1, expected an integer >= 0"  # the library's parameter
+    assert cli_message(info.value) == "--seed: got -1, expected an integer >= 0"  # the command line's flag
 
 
 @pytest.mark.parametrize(

@@ -85,6 +85,11 @@ FLAGS = {
     "seed": "--seed",
     "render": "--render",
     "planner": "--planner",
+    "offices": "--offices",
+    "colours": "--colours",
+    "shape": "--shape",
+    "doors": "--doors",
+    "size": "--size",
 }
 """The command line's flag for each library parameter an error can name (see :class:`MailsimError`)."""
 

@@ -8,7 +8,7 @@ from typing import Annotated, Any
 
 import typer
 
-from mailsim.cli.common import JsonOption, MapOption, err, print_json
+from mailsim.cli.common import JsonOption, MapOption, cli_message, err, print_json
 from mailsim.cli.complete import complete_map
 from mailsim.errors import MailsimError, OutputError
 from mailsim.files import check_output, save_atomic
@@ -39,7 +39,7 @@ def check(
         try:
             world = World.load(path)
         except MailsimError as exc:
-            err(f"mailsim: error: {exc}")
+            err(f"mailsim: error: {cli_message(exc)}")
             bad += 1
             continue
         spec = world.spec

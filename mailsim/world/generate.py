@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mailsim.errors import UsageError, did_you_mean
+from mailsim.errors import UsageError, did_you_mean, param
 
 __all__ = [
     "CLEARANCE",
@@ -163,9 +163,11 @@ def layout(shape: str, size: tuple[float, float], n_offices: int) -> Layout:
     if n_offices > capacity:
         fits = default_size(shape, n_offices)  # itself an error when no size fits
         raise UsageError(
-            f"--offices: too many offices for the {_fmt(w * TICK)} x {_fmt(h * TICK)} m {shape}; got {n_offices}, "
+            f"{param('offices')}: too many offices for the {_fmt(w * TICK)} x {_fmt(h * TICK)} m {shape}; "
+            f"got {n_offices}, "
             f"expected at most {capacity} (centres {SPACING:g} m apart and {CLEARANCE:g} m clear of every curve). "
-            f"A {_fmt(fits[0])} x {_fmt(fits[1])} m {shape} holds {n_offices}: leave out --size, or ask for fewer."
+            f"A {_fmt(fits[0])} x {_fmt(fits[1])} m {shape} holds {n_offices}: "
+            f"leave out {param('size')}, or ask for fewer."
         )
     counts = _allocate(capacities, n_offices)
     offices = [p for (a, b, length), count in zip(edges, counts, strict=True) for p in _place(a, b, length, count)]
@@ -182,7 +184,7 @@ def default_size(shape: str, n_offices: int) -> tuple[float, float]:
     largest = round(MAX_SIDE * _T)
     if _capacity(shape, largest) < n_offices:
         raise UsageError(
-            f"--offices: too many offices for any {shape} of the generator; got {n_offices}, expected at most "
+            f"{param('offices')}: too many offices for any {shape} of the generator; got {n_offices}, expected at most "
             f"{_capacity(shape, largest)} (a {MAX_SIDE:g} x {MAX_SIDE:g} m loop)"
         )
     side = round(MIN_SIDE * _T)
@@ -258,9 +260,10 @@ def colour_offices(n_offices: int, n_colours: int, seed: int) -> list[int]:
             best, best_window = candidate, window
     if not best:  # e.g. 3 offices of 2 colours: a run of 3, or colours that repeat around the loop
         raise UsageError(
-            f"--offices, --colours: none of {CANDIDATES} colourings of {n_offices} offices in {n_colours} "
-            "colours drawn from the seed tells every office apart without a colour three times in a row; "
-            "expected more offices or colours, or another --seed"
+            f"{param('offices')}, {param('colours')}: none of {CANDIDATES} colourings of {n_offices} offices "
+            f"in {n_colours} colours drawn from the seed tells every office apart without a colour three times "
+            "in a row; "
+            f"expected more offices or colours, or another {param('seed')}"
         )
     return best
 
@@ -268,21 +271,21 @@ def colour_offices(n_offices: int, n_colours: int, seed: int) -> list[int]:
 def check_parameters(n_offices: int, n_colours: int, shape: str, doors: str) -> str:
     """``shape`` as spelled in :data:`SHAPES`, or a :class:`UsageError` naming the bad parameter."""
     if n_offices < 2:
-        raise UsageError(f"--offices: too few offices for a loop; got {n_offices}, expected at least 2")
+        raise UsageError(f"{param('offices')}: too few offices for a loop; got {n_offices}, expected at least 2")
     if not 2 <= n_colours <= len(PALETTE):
         what = "too few colours to tell offices apart" if n_colours < 2 else "more colours than the palette has"
-        raise UsageError(f"--colours: {what}; got {n_colours}, expected 2 to {len(PALETTE)}")
+        raise UsageError(f"{param('colours')}: {what}; got {n_colours}, expected 2 to {len(PALETTE)}")
     if n_colours > n_offices:
         raise UsageError(
-            f"--colours: more colours than offices; got {n_colours} for {n_offices} offices, "
+            f"{param('colours')}: more colours than offices; got {n_colours} for {n_offices} offices, "
             f"expected at most {n_offices} (every colour is used)"
         )
     spelled = next((s for s in SHAPES if s.lower() == shape.lower()), None)
     if spelled is None:
         hint = did_you_mean(shape, SHAPES)
-        raise UsageError(f"--shape: unknown shape {shape!r}; expected {' or '.join(SHAPES)}.{hint}")
+        raise UsageError(f"{param('shape')}: unknown shape {shape!r}; expected {' or '.join(SHAPES)}.{hint}")
     if doors not in ("inside", "outside"):
-        raise UsageError(f"--doors: got {doors!r}, expected inside or outside")
+        raise UsageError(f"{param('doors')}: got {doors!r}, expected inside or outside")
     return spelled
 
 
@@ -290,7 +293,8 @@ def check_size(size: tuple[float, float]) -> None:
     for side in size:
         if not (math.isfinite(side) and MIN_SIDE <= side <= MAX_SIDE):
             raise UsageError(
-                f"--size: got {_fmt(size[0])} x {_fmt(size[1])} m, expected sides of {MIN_SIDE:g} to {MAX_SIDE:g} m"
+                f"{param('size')}: got {_fmt(size[0])} x {_fmt(size[1])} m, "
+                f"expected sides of {MIN_SIDE:g} to {MAX_SIDE:g} m"
             )
 
 
@@ -312,7 +316,7 @@ def generate_map(
     """
     shape = check_parameters(offices, colours, shape, doors)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise UsageError(f"--seed: got {seed!r}, expected an integer >= 0")
+        raise UsageError(f"{param('seed')}: got {seed!r}, expected an integer >= 0")
     if size is not None:
         check_size(size)
     plan = layout(shape, size or default_size(shape, offices), offices)
