@@ -125,7 +125,8 @@ class ControllerSpec:
         """A new controller from :meth:`load`'s factory, checked to be one."""
         return make_controller(self.load(), self.text)
 
-    def reusable(self, controller: Controller) -> bool:
+    @staticmethod
+    def reusable(controller: Controller) -> bool:
         """Whether one ``controller`` made from this spec may run many episodes (``reusable = True``)."""
         return getattr(controller, "reusable", False) is True
 
