@@ -34,7 +34,7 @@ from mailsim.control.perception import is_office, nearest_colour
 from mailsim.control.registry import load_planner
 from mailsim.localize import BayesLocalizer, Localizer, Move, most_likely
 from mailsim.messages import Action, CameraReading, Decision, DecisionKind, Delivery, Direction
-from mailsim.plan import LoopPlanner, Planner, Situation
+from mailsim.plan import Planner, Situation
 
 __all__ = ["Phase", "SeedController"]
 
@@ -104,10 +104,7 @@ class SeedController:
     def make_planner(self, ctx: ControllerContext) -> Planner:
         """The planner ``controller.planner`` names: the seed's loop rule at ``controller.confidence``
         by default (see :mod:`mailsim.plan`)."""
-        spec = ctx.config.controller.planner
-        if spec == "loop":
-            return LoopPlanner(ctx.config.controller.confidence)
-        return load_planner(spec)(ctx)
+        return load_planner(ctx.config.controller.planner)(ctx)
 
     # --- the Controller protocol ---
 
