@@ -43,6 +43,7 @@ from mailsim.task import RandomTargets
 ROOT = Path(__file__).resolve().parent.parent
 MAP = ROOT / "maps" / "galbraith.yaml"
 PLANNERS = ("loop", "likely", "expected")
+NOISES = ("none", "default", "seed")
 
 _world: World | None = None
 
@@ -87,6 +88,11 @@ def run_one(task: tuple[str, str, int, np.random.SeedSequence]) -> dict[str, Any
     }
 
 
+def _noise_key(noise: str) -> list[int]:
+    """The part of a cell's seed that names its noise: a cell's episodes do not depend on the others run."""
+    return [NOISES.index(noise)] if noise in NOISES else list(noise.encode())
+
+
 def summarise(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
     n = len(rows)
     finishes = [r["finish_s"] for r in rows if r["finish_s"] is not None]
@@ -111,7 +117,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--episodes", type=int, default=300, help="episodes a cell (default 300)")
     parser.add_argument("--targets", type=int, nargs="+", default=[1, 3])
-    parser.add_argument("--noise", nargs="+", default=["none", "default", "seed"])
+    parser.add_argument("--noise", nargs="+", default=list(NOISES))
     parser.add_argument("--planners", nargs="+", default=list(PLANNERS))
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--seed", type=int, default=2020)
@@ -129,7 +135,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     with ProcessPoolExecutor(args.workers) as pool:
         for noise in args.noise:
             for k in args.targets:
-                root = np.random.SeedSequence([args.seed, k, args.noise.index(noise)])
+                root = np.random.SeedSequence([args.seed, k, *_noise_key(noise)])
                 seeds = root.spawn(args.episodes)
                 for planner in args.planners:
                     rows = list(pool.map(run_one, [(noise, planner, k, s) for s in seeds], chunksize=8))

@@ -28,7 +28,6 @@ are cut, and none while the robot is unsure.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Set
 
 import numpy as np
@@ -50,7 +49,7 @@ class ExpectedPlanner:
         depth: int = 3,
         tolerance: float = 1e-3,
         margin: float = 1.0,
-        turn_confidence: float = 0.9,
+        turn_confidence: float = 0.75,
         max_turns: int = 2,
         lost_confidence: float = 0.5,
     ) -> None:
@@ -127,5 +126,3 @@ def _transition(n: int, probs: tuple[float, float, float]) -> np.ndarray:
         m[(i + 1) % n, i] += p_next
     return m
 
-
-assert math.isfinite(0.0)  # keep math imported for isinf checks below if needed
