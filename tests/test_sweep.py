@@ -230,6 +230,28 @@ def test_ctrl_c_exits_130_with_a_resume_hint(
     assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
 
 
+@pytest.mark.parametrize("backend", [["--workers", "2"], ["--backend", "dask", "--workers", "2"]], ids=["pool", "dask"])
+def test_sigterm_to_the_process_group_stops_like_ctrl_c(
+    cli: Cli, tmp_path: Path, reference: Path, session_kill: list[subprocess.Popen[bytes]], backend: list[str]
+) -> None:
+    """``timeout`` and batch schedulers signal the whole process group, workers included."""
+    out = tmp_path / "terminated.csv"
+    args: list[str | Path] = [*DEMO, *GRID, "--episodes", "4", "--seed", "11", "--out", out, *backend]
+    proc = start_sweep(args, session_kill)
+    wait_for_rows(out, 2, proc, timeout=120)
+    os.killpg(proc.pid, signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    text = err.decode()
+    assert proc.returncode == 128 + signal.SIGTERM, text
+    assert "Traceback" not in text
+    assert "resource_tracker" not in text and "leaked" not in text
+    last = text.strip().splitlines()[-1]
+    assert last.startswith("mailsim: interrupted: ")
+    assert last.endswith(f"episodes are in {out}; run the same command with --resume to finish it")
+    assert cli("sweep", *args[:-2], "--workers", "1", "--resume", "-q").code == 0
+    assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
+
+
 Options = dict[str, list[str]]
 
 

@@ -3,7 +3,12 @@
 from __future__ import annotations
 
 import enum
+import signal
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from types import FrameType
 from typing import Annotated
 
 import typer
@@ -103,36 +108,38 @@ def sweep(
     """Run seeded episodes over a grid of settings; stream a row per episode to --out; summarise each cell.
 
     Episodes start anywhere on the loop (start.at=random) unless --set or --vary give start.at.
-    Exit 0 when the sweep completes, 2 on bad input, 130 on Ctrl-C (then --resume finishes it).
+    Exit 0 when the sweep completes, 2 on bad input, 130 on Ctrl-C and 143 on SIGTERM (then --resume
+    finishes it).
     """
     bar = _ProgressBar(out, enabled=not quiet)
     try:
-        result = run_sweep(
-            map_path=map_path,
-            targets=parse_targets(deliver),
-            episodes=episodes,
-            out=out,
-            vary=vary or (),
-            sets=sets or (),
-            noise=noise,
-            max_time=max_time,
-            controller=controller,
-            planner=planner,
-            seed=seed,
-            resume=resume,
-            backend=backend.value,
-            workers=workers,
-            address=address,
-            plot=plot,
-            progress=bar,
-        )
+        with _terminate_as_interrupt() as stopped_by:
+            result = run_sweep(
+                map_path=map_path,
+                targets=parse_targets(deliver),
+                episodes=episodes,
+                out=out,
+                vary=vary or (),
+                sets=sets or (),
+                noise=noise,
+                max_time=max_time,
+                controller=controller,
+                planner=planner,
+                seed=seed,
+                resume=resume,
+                backend=backend.value,
+                workers=workers,
+                address=address,
+                plot=plot,
+                progress=bar,
+            )
     except SweepInterrupted as stop:
         bar.close()
         err(
             f"mailsim: interrupted: {stop.done} of {stop.total} episodes are in {stop.out}; "
             f"run the same command with --resume to finish it"
         )
-        return 130
+        return 128 + stopped_by[0] if stopped_by else 130
     finally:
         bar.close()
     if result.errors:
@@ -144,6 +151,27 @@ def sweep(
     else:
         print("\n".join(summary_lines(result)))
     return 0
+
+
+@contextmanager
+def _terminate_as_interrupt() -> Iterator[list[int]]:
+    """While the sweep runs, SIGTERM (from ``timeout``, a CI runner, a batch scheduler) stops it as
+    Ctrl-C does: the workers are ended and the table is left ready for ``--resume``. Yields the list
+    of stop signals received."""
+    received: list[int] = []
+    if threading.current_thread() is not threading.main_thread():  # only the main thread may set handlers
+        yield received
+        return
+
+    def stop(signum: int, frame: FrameType | None) -> None:
+        received.append(signum)
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, stop)
+    try:
+        yield received
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def summary_lines(result: SweepResult) -> list[str]:

@@ -7,8 +7,9 @@ flight, so memory stays flat however many episodes a sweep has. The rows do not 
 backend: each task carries its own seed, and a worker's state (the world, the controller factory)
 never leaks from one episode to the next.
 
-Ctrl-C is the parent's alone: pool processes ignore SIGINT, and leaving a backend early (an
-interrupt, an error) terminates the processes it started.
+Ctrl-C and SIGTERM are the parent's alone: the processes a backend starts ignore both (a signal sent
+to the whole process group, as ``timeout`` and batch schedulers do, reaches only the parent's
+handler), and leaving a backend early (an interrupt, an error) ends the processes it started.
 """
 
 from __future__ import annotations
@@ -53,17 +54,22 @@ def inprocess(job: Job) -> Iterator[Runner]:
     yield run
 
 
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+"""The signals that stop a sweep: Ctrl-C, and what ``timeout``, CI runners and schedulers send."""
+
+
 @contextmanager
-def _sigint_ignored() -> Iterator[None]:
-    """Ignore Ctrl-C while child processes start, so that they inherit SIG_IGN from their birth."""
+def _stop_signals_ignored() -> Iterator[None]:
+    """Ignore the stop signals while child processes start, so that they inherit SIG_IGN from their birth."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    previous = [signal.signal(signum, signal.SIG_IGN) for signum in STOP_SIGNALS]
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for signum, handler in zip(STOP_SIGNALS, previous, strict=True):
+            signal.signal(signum, handler)
 
 
 @contextmanager
@@ -83,7 +89,7 @@ def pool(job: Job, workers: int) -> Iterator[Runner]:
                     return
                 pending[executor.submit(worker.run_chunk, chunk)] = chunk
 
-        with _sigint_ignored():  # the first submissions start the processes
+        with _stop_signals_ignored():  # the first submissions start the processes
             fill()
         while pending:
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
@@ -112,7 +118,7 @@ def _terminate(executor: ProcessPoolExecutor) -> None:
     executor.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         with suppress(Exception):
-            process.terminate()
+            process.kill()  # SIGKILL: the workers ignore SIGTERM
     for process in processes:
         with suppress(Exception):
             process.join(timeout=5)
@@ -140,7 +146,7 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
     distributed: Any = importlib.import_module("distributed")  # untyped: an optional extra
     with ExitStack() as stack:
         if address is None:
-            with _sigint_ignored():
+            with _stop_signals_ignored():
                 cluster = distributed.LocalCluster(
                     n_workers=workers,
                     threads_per_worker=1,

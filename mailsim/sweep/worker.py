@@ -157,11 +157,12 @@ def run_tasks(job: Job, tasks: Sequence[Task]) -> list[Row]:
 
 
 def init_worker(job: Job) -> None:
-    """Initializer of a pool process: keep ``job``, build its world, leave Ctrl-C to the parent, and
-    exit when the parent is gone (a pool worker would otherwise wait for work forever after the
+    """Initializer of a pool process: keep ``job``, build its world, leave Ctrl-C and SIGTERM to the
+    parent, and exit when the parent is gone (a pool worker would otherwise wait for work forever after the
     parent is killed with ``kill -9``)."""
     global _job
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
     _job = job
     _world(job)
