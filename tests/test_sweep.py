@@ -244,7 +244,8 @@ def test_sigterm_to_the_process_group_stops_like_ctrl_c(
     text = err.decode()
     assert proc.returncode == 128 + signal.SIGTERM, text
     assert "Traceback" not in text
-    assert "resource_tracker" not in text and "leaked" not in text
+    assert "resource_tracker" not in text
+    assert "leaked" not in text
     last = text.strip().splitlines()[-1]
     assert last.startswith("mailsim: interrupted: ")
     assert last.endswith(f"episodes are in {out}; run the same command with --resume to finish it")
