@@ -168,7 +168,7 @@ def test_table_rows_hold_every_channel(galbraith: World) -> None:
     h, w = floor.shape
     table = floor.table
     assert table.shape == (h * w, 6)
-    assert table.dtype == np.float32
+    assert table.dtype == np.uint8  # a byte holds every entry: a quarter of the memory of float32
     office = galbraith.spec.offices[4]
     x, y, _ = galbraith.spec.loop.at(office.s + 0.2)  # inside the patch, near its exit edge
     for px, py in ((x, y), (2.3, 0.0), (2.3, 0.012), (1.0, 1.0)):

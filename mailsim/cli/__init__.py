@@ -2,32 +2,31 @@
 
 :func:`main` is the console script. It turns mailsim's own errors and click's usage errors into one
 line on stderr and exit status 2; anything else is a bug and keeps its traceback.
+
+A command line that names a command builds the app with that command alone, so that ``mailsim run``
+imports neither the sweep nor rich's progress bar; ``--help``, completion and unknown commands get the
+whole app.
 """
 
 from __future__ import annotations
 
+import importlib
+import os
 import sys
 import traceback
 from collections.abc import Sequence
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
 from mailsim._version import __version__
-from mailsim.cli import config_cmd, localize, maps, run, sweep
 from mailsim.cli.common import cli_message
 from mailsim.errors import MailsimError
 
-__all__ = ["app", "main"]
+__all__ = ["COMMANDS", "app", "build_app", "main"]
 
-app = typer.Typer(
-    name="mailsim",
-    help="The ROB301 mail-delivery robot, simulated: line following, Bayes localization, delivery.",
-    no_args_is_help=True,
-    add_completion=True,  # --install-completion and --show-completion, Typer's own
-    pretty_exceptions_enable=False,
-    context_settings={"help_option_names": ["-h", "--help"]},
-)
+COMMANDS = {"run": "run", "localize": "localize", "maps": "maps", "config": "config_cmd", "sweep": "sweep"}
+"""Each command's name and its module in this package, in the order ``--help`` lists them."""
 
 
 def _version(value: bool) -> None:
@@ -36,7 +35,6 @@ def _version(value: bool) -> None:
         raise typer.Exit()
 
 
-@app.callback()
 def _root(
     version: Annotated[
         bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
@@ -45,8 +43,36 @@ def _root(
     """mailsim: the seed report's mail robot without ROS."""
 
 
-for module in (run, localize, maps, config_cmd, sweep):
-    module.register(app)
+def build_app(only: str | None = None) -> typer.Typer:
+    """The Typer app with every command, or with the command ``only`` alone."""
+    app = typer.Typer(
+        name="mailsim",
+        help="The ROB301 mail-delivery robot, simulated: line following, Bayes localization, delivery.",
+        no_args_is_help=True,
+        add_completion=True,  # --install-completion and --show-completion, Typer's own
+        pretty_exceptions_enable=False,
+        context_settings={"help_option_names": ["-h", "--help"]},
+    )
+    app.callback()(_root)
+    for name, module in COMMANDS.items():
+        if only is None or name == only:
+            importlib.import_module(f"mailsim.cli.{module}").register(app)
+    return app
+
+
+def __getattr__(name: str) -> Any:
+    """``app``, the whole Typer app, built on first use (PEP 562)."""
+    if name == "app":
+        return build_app()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _command_named(args: Sequence[str]) -> str | None:
+    """The command ``args`` run, when it is a known one and no shell completion is asked for."""
+    if "_MAILSIM_COMPLETE" in os.environ:  # Typer's completion needs every command
+        return None
+    first = next((a for a in args if not a.startswith("-")), None)
+    return first if first in COMMANDS else None
 
 
 def _cli_errors() -> tuple[type[Exception], ...]:
@@ -103,7 +129,7 @@ def expand_multi(args: Sequence[str]) -> list[str]:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
     args = expand_multi(sys.argv[1:] if argv is None else argv)
-    command = typer.main.get_command(app)
+    command = typer.main.get_command(build_app(_command_named(args)))
     try:
         status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
     except MailsimError as exc:

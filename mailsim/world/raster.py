@@ -11,14 +11,16 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from PIL import Image, ImageDraw
 
 from mailsim.world.mapspec import FLOOR_MARGIN, MapSpec
 
-__all__ = ["COVER_SCALE", "Floor", "rasterise"]
+if TYPE_CHECKING:
+    from PIL import ImageDraw
+
+__all__ = ["COVER_SCALE", "RASTER_VERSION", "Floor", "rasterise"]
 
 SUPERSAMPLE = 3
 """Sub-pixels per pixel side when drawing; 3 keeps edges smooth and the scratch image small."""
@@ -27,21 +29,27 @@ COVER_SCALE = 255
 """Line coverage in the camera's table: 0 (none) to this (the whole pixel)."""
 
 
+RASTER_VERSION = 1
+"""Changes whenever the rasteriser draws differently, so that floors cached on disk are rebuilt."""
+
+
 @dataclass(frozen=True, eq=False)
 class Floor:
     """The rasterised floor and its metre <-> pixel transform.
 
     Pixel ``(row, col)`` covers ``x0 + col*res .. x0 + (col+1)*res`` and ``y1 - (row+1)*res .. y1 - row*res``.
+    The floor is held as the one table the camera gathers from; the per-layer images are views of it,
+    made when something (a picture, a test) asks for them.
     """
 
-    rgb: np.ndarray
-    """(H, W, 3) uint8 colours."""
-    line: np.ndarray
-    """(H, W) float32 coverage of the visible line, 0-1."""
-    office: np.ndarray
-    """(H, W) float32: 1 where the pixel's centre is on an office patch, else 0."""
-    office_id: np.ndarray
-    """(H, W) float32: the id + 1 of that office, else 0."""
+    table: np.ndarray
+    """(H*W, 6) uint8 rows ``[r, g, b, line, office, office_id]``, row-major over the pixels.
+
+    Every entry is an integer: RGB 0-255, line coverage 0-255 (:data:`COVER_SCALE` = fully covered),
+    office 0/1 and id + 1, so the camera's sums over it are exact. One byte each is all these need:
+    the table is a quarter of a float32 one, and every episode on this floor shares it."""
+    shape: tuple[int, int]
+    """(H, W) pixels."""
     resolution: float
     """Metres per pixel."""
     x0: float
@@ -50,8 +58,28 @@ class Floor:
     """World y of the top edge of row 0, metres."""
 
     @property
-    def shape(self) -> tuple[int, int]:
-        return self.line.shape[0], self.line.shape[1]
+    def rgb(self) -> np.ndarray:
+        """(H, W, 3) uint8 colours (a view of the table)."""
+        h, w = self.shape
+        return self.table[:, :3].reshape(h, w, 3)
+
+    @property
+    def line(self) -> np.ndarray:
+        """(H, W) float32 coverage of the visible line, 0-1."""
+        return self._layer(3) / np.float32(COVER_SCALE)
+
+    @property
+    def office(self) -> np.ndarray:
+        """(H, W) float32: 1 where the pixel's centre is on an office patch, else 0."""
+        return self._layer(4)
+
+    @property
+    def office_id(self) -> np.ndarray:
+        """(H, W) float32: the id + 1 of that office, else 0."""
+        return self._layer(5)
+
+    def _layer(self, column: int) -> np.ndarray:
+        return self.table[:, column].reshape(self.shape).astype(np.float32)
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:
@@ -67,26 +95,11 @@ class Floor:
         """World (x, y) of pixel coordinates (col, row)."""
         return self.x0 + col * self.resolution, self.y1 - row * self.resolution
 
-    @cached_property
-    def table(self) -> np.ndarray:
-        """(H*W, 6) float32 rows ``[r, g, b, line, office, office_id]``: one gather reads all the camera needs.
-
-        Every entry is an integer: RGB 0-255, line coverage 0-255 (:data:`COVER_SCALE` = fully covered),
-        office 0/1 and id + 1.
-
-        Built on first use and kept, so every episode on this floor shares it.
-        """
-        h, w = self.shape
-        out = np.empty((h * w, 6), dtype=np.float32)
-        out[:, :3] = self.rgb.reshape(-1, 3)
-        out[:, 3] = np.rint(self.line.reshape(-1) * COVER_SCALE)  # integers, so the camera's sums are exact
-        out[:, 4] = self.office.reshape(-1)
-        out[:, 5] = self.office_id.reshape(-1)
-        return out
-
 
 def rasterise(spec: MapSpec, resolution: float | None = None) -> Floor:
     """Draw ``spec`` at ``resolution`` metres per pixel (default: the map's own)."""
+    from PIL import Image, ImageDraw  # only when a floor is drawn, not when it comes from the cache
+
     res = spec.resolution if resolution is None else resolution
     xs = [p[0] for p in spec.path]
     ys = [p[1] for p in spec.path]
@@ -137,17 +150,21 @@ def rasterise(spec: MapSpec, resolution: float | None = None) -> Floor:
         for office, polygon in zip(spec.offices, offices, strict=True):
             pen.polygon(polygon, fill=office.id + 1)
 
-    rgb = draw("RGB", spec.floor, SUPERSAMPLE, colours).astype(np.uint8)
-    line = draw("L", 0, SUPERSAMPLE, line_cover).astype(np.float32) / 255.0
+    h, w = size[1], size[0]
+    table = np.empty((h * w, 6), dtype=np.uint8)
+    table[:, :3] = draw("RGB", spec.floor, SUPERSAMPLE, colours).reshape(-1, 3)
+    # Pillow's 8-bit coverage is already in COVER_SCALE steps: 255 is a fully covered pixel.
+    table[:, 3] = draw("L", 0, SUPERSAMPLE, line_cover).reshape(-1)
     # Office ids are not averaged (a blend of ids means nothing): each pixel holds the id at its centre.
-    ids = draw("L", 0, 1, office_ids).astype(np.float32)
-    present = (ids > 0).astype(np.float32)
-    return Floor(rgb=rgb, line=line, office=present, office_id=ids, resolution=res, x0=x0, y1=y1)
+    ids = draw("L", 0, 1, office_ids).reshape(-1)
+    table[:, 4] = ids > 0
+    table[:, 5] = ids
+    return Floor(table=table, shape=(h, w), resolution=res, x0=x0, y1=y1)
 
 
 _Polygons = list[list[tuple[float, float]]]
 _Joins = list[tuple[float, float, float]]
-_Painter = Callable[[ImageDraw.ImageDraw, _Polygons, _Joins, _Polygons], None]
+_Painter = Callable[["ImageDraw.ImageDraw", _Polygons, _Joins, _Polygons], None]
 
 
 def _fill_line(pen: ImageDraw.ImageDraw, polygons: _Polygons, joins: _Joins, fill: int | tuple[int, int, int]) -> None:
