@@ -17,7 +17,10 @@ from mailsim.config import Config, Setting
 from mailsim.errors import ConfigError, UsageError
 from mailsim.rng import Gaussian, SeedLike, Uniform, streams
 from mailsim.robot import Pose, Robot, Velocity
-from mailsim.world.mapspec import MapSpec, load_map
+from mailsim.source import parse_yaml, read_text
+from mailsim.world.bundled import resolve_map
+from mailsim.world.cache import cached_map
+from mailsim.world.mapspec import MapSpec, map_from_document
 from mailsim.world.raster import Floor, rasterise
 
 __all__ = ["Simulation", "World"]
@@ -49,13 +52,28 @@ class World:
     floor: Floor
 
     @classmethod
-    def load(cls, path: str | Path) -> World:
-        """Load, validate and rasterise the map at ``path``.
+    def load(cls, path: str | Path, *, cache: bool = True) -> World:
+        """Load, validate and rasterise the map at ``path`` (a file, or a bundled map's name).
+
+        With ``cache`` (and unless ``MAILSIM_NO_CACHE`` is set) the validated map and its floor come
+        from the user's cache when this very text was loaded before (see :mod:`mailsim.world.cache`).
 
         Raises:
             MapError: a file that cannot be read, is not YAML, or is not a valid map (file, line, key).
         """
-        return cls.from_spec(load_map(path))
+        source = resolve_map(path)
+        return cls.from_text(read_text(source), str(source), cache=cache)
+
+    @classmethod
+    def from_text(cls, text: str, name: str, *, cache: bool = True) -> World:
+        """The world of the map YAML ``text``; ``name`` (its file) is what error messages quote."""
+
+        def build() -> tuple[MapSpec, Floor]:
+            spec = map_from_document(parse_yaml(text, name))
+            return spec, rasterise(spec)
+
+        spec, floor = cached_map(name, text, build) if cache else build()
+        return cls(spec, floor)
 
     @classmethod
     def from_spec(cls, spec: MapSpec) -> World:

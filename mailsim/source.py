@@ -12,25 +12,48 @@ import re
 import stat
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from functools import cache
 from pathlib import Path
-from typing import Any
-
-import yaml
+from typing import TYPE_CHECKING, Any
 
 from mailsim.errors import MailsimError, MapError
 
-__all__ = ["MAX_BYTES", "Document", "KeyPath", "Loader", "format_path", "load_yaml", "parse_value", "parse_yaml"]
+if TYPE_CHECKING:
+    import yaml
+
+__all__ = [
+    "MAX_BYTES",
+    "Document",
+    "KeyPath",
+    "format_path",
+    "load_yaml",
+    "parse_value",
+    "parse_yaml",
+    "read_text",
+]
 
 
-class Loader(yaml.SafeLoader):
-    """PyYAML's safe loader, reading ``1e-3`` as a float as YAML 1.2 does (YAML 1.1 wants ``1.0e-3``)."""
+@cache
+def _loader_class() -> type[yaml.SafeLoader]:
+    """:data:`Loader`, made on first use: PyYAML loads only when YAML is read (a cached map needs none)."""
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        """PyYAML's safe loader, reading ``1e-3`` as a float as YAML 1.2 does (YAML 1.1 wants ``1.0e-3``)."""
+
+    Loader.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$"),
+        list("-+0123456789."),
+    )
+    return Loader
 
 
-Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)[eE][-+]?[0-9]+$"),
-    list("-+0123456789."),
-)
+def __getattr__(name: str) -> Any:
+    """``Loader``: PyYAML's safe loader reading ``1e-3`` as a float, as YAML 1.2 does (PEP 562)."""
+    if name == "Loader":
+        return _loader_class()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def parse_value(text: str) -> Any:
@@ -40,8 +63,10 @@ def parse_value(text: str) -> Any:
     >>> parse_value("1e-3"), parse_value("[1, 2]"), parse_value("a: b: c")
     (0.001, [1, 2], 'a: b: c')
     """
+    import yaml
+
     try:
-        return yaml.load(text, Loader=Loader)
+        return yaml.load(text, Loader=_loader_class())
     except yaml.YAMLError:
         return text
 
@@ -109,6 +134,11 @@ def load_yaml(path: str | Path) -> Document:
     Only a regular file of at most :data:`MAX_BYTES` is read: a device (``/dev/zero``), a FIFO or a
     directory is refused before it is opened for reading, so none of them can block or read forever.
     """
+    return parse_yaml(read_text(path), str(path))
+
+
+def read_text(path: str | Path) -> str:
+    """The UTF-8 text of ``path``, read as :func:`load_yaml` reads it, with the same errors."""
     name = str(path)
     try:
         data = _read_bounded(Path(path), name, MAX_BYTES)
@@ -121,7 +151,7 @@ def load_yaml(path: str | Path) -> Document:
         raise MapError(f"{name}: not UTF-8 text (byte {exc.start})") from None
     except OSError as exc:
         raise MapError(f"{name}: cannot read: {exc.strerror or exc}") from None
-    return parse_yaml(text, name)
+    return text
 
 
 def _refuse(name: str, info: os.stat_result, limit: int) -> None:
@@ -156,7 +186,9 @@ def _read_bounded(path: Path, name: str, limit: int) -> bytes:
 
 def parse_yaml(text: str, name: str = "<string>") -> Document:
     """Parse YAML ``text``; ``name`` is used in error messages."""
-    loader = Loader(text)
+    import yaml
+
+    loader = _loader_class()(text)
     try:
         node = loader.get_single_node()
         lines: dict[KeyPath, int] = {}
@@ -178,11 +210,13 @@ def parse_yaml(text: str, name: str = "<string>") -> Document:
 class _Builder:
     """Plain values from a composed YAML node tree, noting the line of every key path."""
 
-    def __init__(self, loader: Loader, name: str, lines: dict[KeyPath, int]) -> None:
+    def __init__(self, loader: yaml.SafeLoader, name: str, lines: dict[KeyPath, int]) -> None:
         self.loader, self.name, self.lines = loader, name, lines
 
     def build(self, node: yaml.Node, path: KeyPath, line: int) -> Any:
         # A key path's line is the line of its key, so "line: missing key 'path'" points at "line:".
+        import yaml
+
         self.lines[path] = line
         if isinstance(node, yaml.MappingNode):
             out: dict[str, Any] = {}

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import textwrap
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -13,6 +14,18 @@ from mailsim.cli import main
 from mailsim.sim import World
 
 __all__ = ["GALBRAITH", "SMALL_MAP", "CliResult"]
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _cache_in_tmp(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """Maps cached by the tests (and by the commands they start) go to a folder of their own."""
+    before = os.environ.get("MAILSIM_CACHE_DIR")
+    os.environ["MAILSIM_CACHE_DIR"] = str(tmp_path_factory.mktemp("cache"))
+    yield
+    if before is None:
+        del os.environ["MAILSIM_CACHE_DIR"]
+    else:
+        os.environ["MAILSIM_CACHE_DIR"] = before
 
 
 @pytest.fixture(scope="session")

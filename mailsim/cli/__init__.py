@@ -39,8 +39,18 @@ def _root(
     version: Annotated[
         bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
     ] = False,
+    no_cache: Annotated[
+        bool,
+        typer.Option(
+            "--no-cache", help="Load and rasterise maps afresh, without the on-disk cache (or set MAILSIM_NO_CACHE=1)."
+        ),
+    ] = False,
 ) -> None:
     """mailsim: the seed report's mail robot without ROS."""
+    if no_cache:
+        from mailsim.world.cache import NO_CACHE_ENV
+
+        os.environ[NO_CACHE_ENV] = "1"  # read by every World.load, here and in sweep worker processes
 
 
 def build_app(only: str | None = None) -> typer.Typer:

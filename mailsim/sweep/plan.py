@@ -28,7 +28,7 @@ from mailsim.errors import ConfigError, OutputError, UsageError, param
 from mailsim.files import check_output
 from mailsim.layers import layered_settings, planner_setting
 from mailsim.sim import World
-from mailsim.source import load_yaml
+from mailsim.source import read_text
 from mailsim.sweep.backends import BACKENDS, check_dask
 from mailsim.sweep.grid import Grid, format_value, json_value, parse_vary
 from mailsim.sweep.plot import check_plot
@@ -36,7 +36,6 @@ from mailsim.sweep.table import SUFFIXES, TableFile, pyarrow_available
 from mailsim.sweep.worker import Job
 from mailsim.task import RandomTargets, Targets
 from mailsim.world.bundled import resolve_map
-from mailsim.world.mapspec import map_from_document
 
 __all__ = ["Plan", "prepare"]
 
@@ -113,9 +112,9 @@ def prepare(
 
     spec = ControllerSpec.parse(controller)
     spec.make()  # fails here, not in every episode
-    document = load_yaml(resolve_map(map_path))  # read once: the world and the spec's hash come from the same bytes
-    map_text = document.text
-    world = World.from_spec(map_from_document(document))
+    source = resolve_map(map_path)
+    map_text = read_text(source)  # read once: the world and the spec's hash come from the same bytes
+    world = World.from_text(map_text, str(source))
     map_hash = hashlib.sha256(map_text.encode("utf-8")).hexdigest()
     checked = check_targets(world, targets)
     grid = parse_vary(vary)

@@ -25,9 +25,7 @@ from mailsim.control.base import Controller
 from mailsim.control.registry import ControllerSpec, make_controller
 from mailsim.episode import EpisodeResult, run_episode
 from mailsim.sim import World
-from mailsim.source import parse_yaml
 from mailsim.task import RandomTargets
-from mailsim.world.mapspec import map_from_document
 
 __all__ = ["Job", "Task", "episode_row", "error_row", "init_worker", "run_chunk", "run_tasks"]
 
@@ -60,7 +58,7 @@ _job: Job | None = None
 def _world(job: Job) -> World:
     world = _worlds.get(job.map_sha256)
     if world is None:
-        world = World.from_spec(map_from_document(parse_yaml(job.map_text, job.map_name)))
+        world = World.from_text(job.map_text, job.map_name)
         _worlds.clear()  # one map at a time: a long-lived Dask worker must not collect floors
         _worlds[job.map_sha256] = world
     return world
