@@ -15,7 +15,11 @@ gets frame noise (``rgb_noise``) and is clipped to 0-255; the line position gets
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
+from functools import cache
+from typing import Any
 
 import numpy as np
 
@@ -24,7 +28,7 @@ from mailsim.messages import CameraReading
 from mailsim.rng import Gaussian, Uniform
 from mailsim.world.raster import COVER_SCALE, Floor
 
-__all__ = ["IMAGE_WIDTH", "Camera", "CameraNoise", "CameraReading"]
+__all__ = ["IMAGE_WIDTH", "Camera", "CameraNoise", "CameraReading", "single_threaded_blas"]
 
 IMAGE_WIDTH = 640
 """Columns of the seed's camera image; ``line_idx`` is in these units (the seed's error is 320 - idx)."""
@@ -42,6 +46,26 @@ _ROT_Q = float(2**30)
 
 _COL_SCALE = 2 * ROWS
 """Columns are shifted row by row in steps of 1 / (2 ROWS) of a column: scaled by this, they are integers."""
+
+
+@cache
+def _threadpools() -> Any:
+    """The process's BLAS and OpenMP pools, found once (finding them costs about a millisecond)."""
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
+
+
+@contextmanager
+def single_threaded_blas() -> Iterator[None]:
+    """Run the block with BLAS on one thread, and give it back its threads afterwards.
+
+    The camera's products are (2 x 384) @ (384 x 6 B): far too small to gain from BLAS threads,
+    which only spin and, on a busy machine, steal the cores other episodes run on. The limit holds
+    only inside the block, so a program using mailsim keeps its own numpy as it set it.
+    """
+    with _threadpools().limit(limits=1, user_api="blas"):
+        yield
 
 
 @dataclass

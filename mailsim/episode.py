@@ -21,6 +21,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from mailsim._version import __version__
+from mailsim.camera import single_threaded_blas
 from mailsim.config import Config, to_dict
 from mailsim.control.base import Controller, ControllerContext
 from mailsim.localize import most_likely
@@ -359,6 +360,8 @@ def run_episode(
         controller_name: how the result names the controller.
         record_trajectory: keep every pose (for pictures).
 
+    BLAS runs on one thread during the episode (see :func:`~mailsim.camera.single_threaded_blas`).
+
     Returns:
         The scored :class:`EpisodeResult`.
 
@@ -371,9 +374,18 @@ def run_episode(
     >>> result.outcome, [d.office for d in result.deliveries]
     (<Outcome.SUCCESS: 'success'>, [7, 9, 0])
     """
-    with Episode(
-        world, config, targets, seed, controller, controller_name=controller_name, record_trajectory=record_trajectory
-    ) as episode:
+    with (
+        single_threaded_blas(),
+        Episode(
+            world,
+            config,
+            targets,
+            seed,
+            controller,
+            controller_name=controller_name,
+            record_trajectory=record_trajectory,
+        ) as episode,
+    ):
         act, step = controller.act, episode.step
         while not episode.done:
             step(act(episode.reading, episode.t))

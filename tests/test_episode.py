@@ -206,3 +206,27 @@ def test_start_noise_draws_a_different_offset_and_heading_per_seed(galbraith: Wo
     assert 0.025 < float(np.std(headings)) < 0.075
     # The start position itself is unchanged: only its offset and heading are drawn.
     assert {round(p.x, 9) for p in poses} == {round(poses[0].x, 9)}
+
+
+def blas_threads() -> list[int]:
+    from threadpoolctl import threadpool_info
+
+    return [pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"]
+
+
+class _CountsBlasThreads(SeedController):
+    def act(self, reading: CameraReading, t: float) -> Action:
+        self.seen = blas_threads()
+        return super().act(reading, t)
+
+
+def test_blas_is_single_threaded_in_an_episode_and_given_back_after(galbraith: World) -> None:
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=2, user_api="blas"):  # a library user's own setting
+        before = blas_threads()
+        controller = _CountsBlasThreads()
+        run_episode(galbraith, configure(galbraith, "sim.max_time=1"), [7], 1, controller)
+        assert controller.seen == [1] * len(before)
+        assert blas_threads() == before
+    assert before  # numpy's BLAS was found, so the checks above checked something
