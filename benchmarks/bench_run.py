@@ -4,12 +4,20 @@
 
 Prints the median over the repeats of the episode loop alone (headless, in-process, map already
 loaded), and of the whole ``mailsim run --map maps/galbraith.yaml --deliver 7 9 0`` command in a fresh
-process (start-up, imports, map loading and rasterising included), with the command's peak memory.
+process (start-up, imports, map loading included; the map cache warm), with the command's peak memory.
+
+Then the ratios that hold from machine to machine, each measured in this run:
+
+- start-up overhead: the command's wall time minus its episode's own ``wall_time_s``, as a multiple
+  of ``python -c "import numpy, pymunk"``;
+- two demo episodes at once: each one's speed as a share of one run alone (BLAS on one thread), next
+  to the same share for a pure-Python loop, which says whether the two cores were free.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import resource
 import statistics
 import subprocess
@@ -42,39 +50,81 @@ def episode_loop(repeat: int) -> None:
     print(f"  wall per episode   median {statistics.median(walls):8.3f} s")
 
 
+DEMO = [sys.executable, "-m", "mailsim", "run", "--map", str(MAP), "--deliver", "7", "9", "0", "--seed", "1", "-q"]
+
+
+def _timed(command: list[str]) -> tuple[float, str]:
+    t0 = time.perf_counter()
+    done = subprocess.run(command, check=True, capture_output=True, text=True)
+    return time.perf_counter() - t0, done.stdout
+
+
 def whole_command(repeat: int) -> None:
-    command = [
-        sys.executable,
-        "-m",
-        "mailsim",
-        "run",
-        "--map",
-        str(MAP),
-        "--deliver",
-        "7",
-        "9",
-        "0",
-        "--seed",
-        "1",
-        "-q",
-    ]
-    walls = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        subprocess.run(command, check=True, capture_output=True)
-        walls.append(time.perf_counter() - t0)
+    subprocess.run([*DEMO, "--json"], check=False, capture_output=True)  # warms the map cache
+    walls, overheads, imports = [], [], []
+    for _ in range(repeat):  # interleaved, so that a change in the machine's load hits both alike
+        wall, out = _timed([*DEMO, "--json"])
+        walls.append(wall)
+        overheads.append(wall - json.loads(out)["wall_time_s"])
+        imports.append(_timed([sys.executable, "-c", "import numpy, pymunk"])[0])
     peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-    print(f"whole `mailsim run` command ({repeat} runs, fresh process each):")
+    print(f"whole `mailsim run` command ({repeat} runs, fresh process each, map cache warm):")
     print(f"  wall               median {statistics.median(walls):8.3f} s   (min {min(walls):.3f} s)")
+    print(f"  start-up overhead  median {statistics.median(overheads):8.3f} s   (wall minus the episode's wall_time_s)")
+    print(f"  import numpy, pymunk median {statistics.median(imports):6.3f} s")
+    ratio = statistics.median(overheads) / statistics.median(imports)
+    print(f"  start-up overhead / import numpy, pymunk: {ratio:.2f}x")
     print(f"  peak memory        {peak_mb:8.1f} MB")
+
+
+SPIN = "import time; t = time.perf_counter(); s = 0\nfor i in range(2_000_000): s += i\nprint(time.perf_counter() - t)"
+
+
+def _episodes_child(episodes: int) -> float:
+    """Seconds of episode wall time per simulated second over ``episodes`` demo episodes, in this process."""
+    from mailsim import SeedController, World, run_episode
+
+    world = World.load(MAP)
+    config = world.config()
+    run_episode(world, config, [7, 9, 0], 0, SeedController(), record_trajectory=False)  # warm-up
+    wall = sim = 0.0
+    for seed in range(1, episodes + 1):
+        result = run_episode(world, config, [7, 9, 0], seed, SeedController(), record_trajectory=False)
+        wall, sim = wall + result.wall_time_s, sim + result.sim_time_s
+    return wall / sim
+
+
+def _together(command: list[str], n: int) -> list[float]:
+    procs = [subprocess.Popen(command, stdout=subprocess.PIPE, text=True) for _ in range(n)]
+    return [float(p.communicate()[0].strip().splitlines()[-1]) for p in procs]
+
+
+def two_at_once(episodes: int) -> None:
+    """Each of two simultaneous demo loops' speed as a share of one alone; and the same for pure Python."""
+    spin = [sys.executable, "-c", SPIN]
+    loop = [sys.executable, __file__, "--episodes-child", str(episodes)]
+    spin_alone = _together(spin, 1)[0]
+    spin_pair = max(_together(spin, 2))
+    alone = _together(loop, 1)[0]
+    pair = max(_together(loop, 2))
+    print(f"two at once ({episodes} demo episodes each, BLAS on one thread; speed of each vs one alone):")
+    print(f"  pure-Python loop    {spin_alone / spin_pair:5.2f}x   (1.00x: the two cores were free)")
+    print(f"  demo episodes       {alone / pair:5.2f}x")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=15)
+    parser.add_argument("--pair-episodes", type=int, default=5, help="episodes of each of the two loops at once")
+    parser.add_argument("--episodes-child", type=int, help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.episodes_child:
+        print(_episodes_child(args.episodes_child))
+        return
+    print(f"python {sys.version.split()[0]} on {sys.platform}")
     episode_loop(args.repeat)
     whole_command(max(3, args.repeat // 3))
+    two_at_once(args.pair_episodes)
 
 
 if __name__ == "__main__":

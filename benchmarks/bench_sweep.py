@@ -1,13 +1,14 @@
 """Throughput and memory of ``mailsim sweep`` on the Galbraith demo (deliver 7 9 0, random starts).
 
-Runs each configuration in a fresh Python process, so that peak memory is that run's alone, and
-prints episodes per second for 1 and 2 workers, the speed-up of the second worker (next to the
-speed-up that two bare ``run_episode`` loops get on this machine, the bound for it), and the peak
-resident memory of the sweep's process tree at 250 and 1,000 episodes (flat memory means the two
-peaks are about equal).
+First, in one process: one worker's sweep throughput (the default batch, and each of ``--batches``)
+divided by the throughput of the very same episodes run one by one with ``run_episode``: the gain of
+batching, as a ratio that holds from machine to machine. Then the peak resident memory of a one-worker
+sweep of N and 4 N episodes, each in a fresh process (flat memory: about equal). With ``--scaling``,
+also episodes per second with 1 and 2 workers, the speed-up of the second worker and the speed-up
+that two bare ``run_episode`` loops get on this machine, the bound for it.
 
-    python benchmarks/bench_sweep.py               # 1,000 episodes with 1 and 2 workers, 250 with 2
-    python benchmarks/bench_sweep.py --episodes 100 --small 50   # a quick look
+    python benchmarks/bench_sweep.py                         # 400 episodes; memory at 100 and 400
+    python benchmarks/bench_sweep.py --episodes 60 --batches 1,8,32 --small 30   # a quick look
 
 Memory is sampled every 50 ms with psutil (parent plus every child) when it is installed; without
 it, the parent's and the largest child's peak RSS from ``getrusage`` are added.
@@ -70,15 +71,21 @@ class TreeMemory:
         return (own + kids) * 1024, "getrusage, parent + largest child"
 
 
-def one(episodes: int, workers: int) -> dict[str, Any]:
+def one(episodes: int, workers: int, batch: int | None = None) -> dict[str, Any]:
     """Run one sweep in this process; returns its figures."""
-    from mailsim.sweep import run_sweep
+    from mailsim.sweep import BATCH_DEFAULT, run_sweep
 
     memory = TreeMemory()
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         result = run_sweep(
-            map_path=MAP, targets=(7, 9, 0), episodes=episodes, seed=2024, workers=workers, out=Path(tmp) / "t.csv"
+            map_path=MAP,
+            targets=(7, 9, 0),
+            episodes=episodes,
+            seed=2024,
+            workers=workers,
+            out=Path(tmp) / "t.csv",
+            batch=BATCH_DEFAULT if batch is None else batch,
         )
         wall = time.perf_counter() - t0
     peak, how = memory.stop()
@@ -93,6 +100,32 @@ def one(episodes: int, workers: int) -> dict[str, Any]:
         "success_rate": stats.success_rate,
         "errors": result.errors,
     }
+
+
+def batching_ratio(episodes: int, batches: list[int]) -> None:
+    """One worker's sweep throughput over that of the same episodes one by one, all in this process."""
+    from mailsim.config import Setting, apply_settings
+    from mailsim.control.registry import load_controller
+    from mailsim.episode import run_episode
+    from mailsim.sim import World
+    from mailsim.sweep import BATCH_DEFAULT
+    from mailsim.sweep.seeds import episode_seed
+
+    world, factory = World.load(MAP), load_controller("seed")
+    config = apply_settings(world.config(), [Setting("start.at", "random", "bench")])
+    t0 = time.perf_counter()
+    for e in range(episodes):  # the sweep's own episodes: cell 0, its seeds
+        run_episode(world, config, (7, 9, 0), episode_seed(2024, 0, e), factory(), record_trajectory=False)
+    alone = episodes / (time.perf_counter() - t0)
+    print(f"{episodes} random-start episodes one by one with run_episode: {alone:.2f} episodes/s")
+    for batch in dict.fromkeys([BATCH_DEFAULT, *batches]):
+        figures = one(episodes, 1, batch)
+        mark = " (the default)" if batch == BATCH_DEFAULT else ""
+        print(
+            f"  sweep, 1 worker, batch {batch:>3}{mark}: {figures['episodes_per_s']:.2f} episodes/s, "
+            f"{figures['episodes_per_s'] / alone:.2f}x the one-by-one throughput",
+            flush=True,
+        )
 
 
 def raw_episodes(episodes: int) -> float:
@@ -138,10 +171,20 @@ def run_child(episodes: int, workers: int) -> dict[str, Any]:
     return figures
 
 
+def _line(figures: dict[str, Any]) -> str:
+    return (
+        f"{figures['episodes']:>5} episodes, {figures['workers']} worker(s): {figures['wall_s']:7.1f} s, "
+        f"{figures['episodes_per_s']:5.2f} episodes/s, peak RSS {figures['peak_rss_mb']:6.1f} MB "
+        f"({figures['memory']}), success {figures['success_rate']:.3f}"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--episodes", type=int, default=1000, help="episodes of the speed runs (default 1000)")
-    parser.add_argument("--small", type=int, default=250, help="episodes of the memory comparison (default 250)")
+    parser.add_argument("--episodes", type=int, default=400, help="episodes of the batching ratio (default 400)")
+    parser.add_argument("--batches", default="1,4,64", help="batch sizes to compare with the default (default 1,4,64)")
+    parser.add_argument("--small", type=int, default=100, help="memory: a sweep of this many and 4 times as many")
+    parser.add_argument("--scaling", action="store_true", help="also 1 against 2 workers, and this machine's bound")
     parser.add_argument("--baseline", type=int, default=40, help="episodes of the bare scaling check (default 40)")
     parser.add_argument("--one", nargs=2, type=int, metavar=("EPISODES", "WORKERS"), help=argparse.SUPPRESS)
     parser.add_argument("--raw", type=int, help=argparse.SUPPRESS)
@@ -154,25 +197,17 @@ def main() -> None:
         return
 
     t0 = time.perf_counter()
-    runs = []
-    for episodes, workers in [(args.episodes, 1), (args.episodes, 2), (args.small, 2)]:
-        figures = run_child(episodes, workers)
-        runs.append(figures)
-        print(
-            f"{figures['episodes']:>5} episodes, {figures['workers']} worker(s): {figures['wall_s']:7.1f} s, "
-            f"{figures['episodes_per_s']:5.2f} episodes/s, peak RSS {figures['peak_rss_mb']:6.1f} MB "
-            f"({figures['memory']}), success {figures['success_rate']:.3f}",
-            flush=True,
-        )
-    one_w, two_w, small = runs
-    print(f"speed-up of the second worker: {two_w['episodes_per_s'] / one_w['episodes_per_s']:.2f}x")
-    if args.baseline:
+    batching_ratio(args.episodes, [int(b) for b in args.batches.split(",") if b])
+    small, large = run_child(args.small, 1), run_child(4 * args.small, 1)
+    print(_line(small))
+    print(_line(large))
+    print(f"peak RSS, 1 worker: {large['peak_rss_mb'] / small['peak_rss_mb']:.2f}x at 4 times the episodes")
+    if args.scaling:
+        one_w, two_w = run_child(args.episodes, 1), run_child(args.episodes, 2)
+        print(_line(two_w))
+        print(f"speed-up of the second worker: {two_w['episodes_per_s'] / one_w['episodes_per_s']:.2f}x")
         scaling = machine_scaling(args.baseline)
         print(f"this machine's own 2-process scaling (bare run_episode loops, no sweep): {scaling:.2f}x")
-    print(
-        f"peak RSS with 2 workers: {small['peak_rss_mb']:.1f} MB at {small['episodes']} episodes, "
-        f"{two_w['peak_rss_mb']:.1f} MB at {two_w['episodes']} ({two_w['peak_rss_mb'] / small['peak_rss_mb']:.2f}x)"
-    )
     print(f"benchmark total: {time.perf_counter() - t0:.0f} s")
 
 

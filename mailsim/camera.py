@@ -15,7 +15,7 @@ gets frame noise (``rgb_noise``) and is clipped to 0-255; the line position gets
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from functools import cache
@@ -28,7 +28,15 @@ from mailsim.messages import CameraReading
 from mailsim.rng import Gaussian, Uniform
 from mailsim.world.raster import COVER_SCALE, Floor
 
-__all__ = ["IMAGE_WIDTH", "Camera", "CameraNoise", "CameraReading", "single_threaded_blas"]
+__all__ = [
+    "IMAGE_WIDTH",
+    "Camera",
+    "CameraNoise",
+    "CameraReading",
+    "read_together",
+    "single_threaded_blas",
+    "stack_grids",
+]
 
 IMAGE_WIDTH = 640
 """Columns of the seed's camera image; ``line_idx`` is in these units (the seed's error is 320 - idx)."""
@@ -155,9 +163,15 @@ class Camera:
 
     def read(self, x: float, y: float, theta: float) -> CameraReading:
         """One noisy frame at pose (x, y, theta)."""
+        sums, moments = self._gather(x, y, theta)
+        return self.frame(sums, moments)
+
+    def frame(self, sums: Sequence[float], moments: Sequence[float]) -> CameraReading:
+        """The noisy frame of the footprint's ``sums`` (and column ``moments``) from a gather."""
         cfg, noise = self.cfg, self.noise
         assert noise is not None, "Camera.reset() gives the episode's noise first"
-        (r, g, b, cover, office, office_id), (_, _, _, moment, _, _) = self._gather(x, y, theta)
+        r, g, b, cover, office, office_id = sums
+        moment = moments[3]
         n = self._n
         r, g, b = r / n, g / n, b / n
         if cfg.patch_noise:
@@ -188,3 +202,38 @@ class Camera:
         if cfg.line_dropout and noise.dropout() < cfg.line_dropout:
             return CameraReading(rgb, 0)
         return CameraReading(rgb, min(max(round(col), 1), IMAGE_WIDTH))
+
+
+def stack_grids(cameras: Sequence[Camera]) -> np.ndarray:
+    """The (samples, B) footprint offsets of ``cameras``, for :func:`read_together`."""
+    return np.stack([c._grid for c in cameras], axis=1)  # cameras may differ in footprint, not in sample count
+
+
+def read_together(
+    cameras: Sequence[Camera], poses: Sequence[tuple[float, float, float]], grid: np.ndarray | None = None
+) -> list[CameraReading]:
+    """Each camera's noisy frame at its pose, from one gather and one product for all of them.
+
+    The cameras look at one floor; ``grid`` is their :func:`stack_grids`, when the caller keeps it.
+    Every element of the footprints' rotation and every sum is the same operation on the same exact
+    values as in :meth:`Camera.read`, so each frame is the one that camera would read alone, to the bit.
+    """
+    if not cameras:
+        return []
+    first = cameras[0]
+    floor, n = first.floor, first._n
+    if grid is None:
+        grid = stack_grids(cameras)
+    rotation = np.array([complex(round(math.cos(th) * _ROT_Q), -round(math.sin(th) * _ROT_Q)) for _, _, th in poses])
+    rotation /= _ROT_Q
+    inv = first._inv_res
+    offset = np.array([complex((x - floor.x0) * inv, (floor.y1 - y) * inv) for x, y, _ in poses])
+    # Samples first, cameras second: the gathered rows are then one (n, 6 B) matrix and one product.
+    z = grid * rotation
+    z += offset
+    flat = z.imag.astype(np.intp)
+    flat *= first._width_px
+    flat += z.real.astype(np.intp)
+    gathered = first._table.take(flat, axis=0).reshape(n, -1)
+    sums, moments = (first._weights @ gathered).tolist()
+    return [c.frame(sums[6 * i : 6 * i + 6], moments[6 * i : 6 * i + 6]) for i, c in enumerate(cameras)]

@@ -28,11 +28,21 @@ from mailsim.localize import most_likely
 from mailsim.messages import Action, CameraReading, Delivery, Direction, Event, EventKind, OfficeSpot, Outcome
 from mailsim.rng import SeedLike, stream
 from mailsim.robot import Pose
-from mailsim.sim import Simulation, World
+from mailsim.sim import Lockstep, Simulation, World
 from mailsim.task import OUTCOMES, DeliveryRecord, DeliveryTask, RandomTargets, Targets
 from mailsim.task import check_targets as _check_targets
 
-__all__ = ["OUTCOMES", "DeliveryRecord", "Episode", "EpisodeResult", "Event", "Step", "check_targets", "run_episode"]
+__all__ = [
+    "OUTCOMES",
+    "DeliveryRecord",
+    "Episode",
+    "EpisodeResult",
+    "Event",
+    "Step",
+    "check_targets",
+    "run_episode",
+    "step_together",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -213,6 +223,7 @@ class Episode:
             from outside; :attr:`context` is then what a controller would have been told.
         controller_name: how the result names the controller.
         record_trajectory: keep every pose for pictures (off in sweeps).
+        lockstep: step this episode together with others on the same world (see :func:`step_together`).
 
     Raises:
         UsageError: a target the map lacks; ConfigError: a config the map cannot carry (a camera that
@@ -232,12 +243,13 @@ class Episode:
         *,
         controller_name: str = "seed",
         record_trajectory: bool = True,
+        lockstep: Lockstep | None = None,
     ) -> None:
         self.task = task = DeliveryTask(draw_targets(world, targets, seed), config.sim.max_time, config.sim.dt)
         self._max_steps = task.max_steps
         self._wall0 = time.perf_counter()
         self.world, self.config, self.seed, self.controller_name = world, config, seed, controller_name
-        self.sim = sim = Simulation(world, config)
+        self.sim = sim = Simulation(world, config) if lockstep is None else lockstep.simulation(config)
         self.reading = sim.reset(seed)
         self._log = _Log(sim)
         self.context = controller_context(sim, self.task.targets, self._log)
@@ -267,14 +279,25 @@ class Episode:
         Raises:
             RuntimeError: the episode is already over.
         """
+        reward, ended = self._begin(action)
+        if ended is not None:
+            return ended
+        return self._moved(self.sim.step(action), reward)
+
+    def _begin(self, action: Action) -> tuple[float, Step | None]:
+        """The first half of a step: the delivery's reward, and the step itself if the action ends the episode."""
         if self.done:
             raise RuntimeError("the episode is over; its result() is ready")
         reward = 0.0 if action.deliver is None else self._score(action.deliver)
         if action.done:
             self._finished = self.terminated = self.done = True
-            return Step(self.reading, reward, True, False)
+            return reward, Step(self.reading, reward, True, False)
+        return reward, None
+
+    def _moved(self, reading: CameraReading, reward: float) -> Step:
+        """The second half of a step, once the simulation has moved and read ``reading``."""
         sim = self.sim
-        self.reading = reading = sim.step(action)
+        self.reading = reading
         if self._poses is not None:
             self._poses.append(sim.pose)
         if sim.off_map:
@@ -327,6 +350,7 @@ class Episode:
 
     def close(self) -> None:
         """Close the controller (its ``close()``, if it has one); once, however the episode ended."""
+        self.sim.release()
         controller, self.controller = self.controller, None
         close = getattr(controller, "close", None)
         if callable(close):
@@ -390,3 +414,35 @@ def run_episode(
         while not episode.done:
             step(act(episode.reading, episode.t))
         return episode.result()
+
+
+def step_together(lockstep: Lockstep, episodes: Sequence[Episode], actions: Sequence[Action]) -> list[Step]:
+    """Apply each action to its episode, as :meth:`Episode.step` does, moving them all in one ``lockstep``.
+
+    Every episode must have been made with ``lockstep`` and not be over; those that end in this step
+    leave the lockstep's space. Each gets the step it would have got alone, to the bit.
+    """
+    steps: list[Step | None] = []
+    moving: list[Episode] = []
+    rewards: list[float] = []
+    for episode, action in zip(episodes, actions, strict=True):
+        reward, ended = episode._begin(action)
+        steps.append(ended)
+        if ended is None:
+            moving.append(episode)
+            rewards.append(reward)
+        else:
+            episode.sim.release()
+    readings = iter(
+        lockstep.step([e.sim for e in moving], [a for a, s in zip(actions, steps, strict=True) if s is None])
+    )
+    moved = iter(zip(moving, rewards, strict=True))
+    out = []
+    for step in steps:
+        if step is None:
+            episode, reward = next(moved)
+            step = episode._moved(next(readings), reward)
+            if episode.done:
+                episode.sim.release()
+        out.append(step)
+    return out

@@ -59,18 +59,24 @@ def chord_length(v: float, w: float, dt: float) -> float:
 
 
 class Robot:
-    """A pymunk kinematic body with the Waffle Pi's footprint, limits and actuation noise."""
+    """A pymunk kinematic body with the Waffle Pi's footprint, limits and actuation noise.
 
-    def __init__(self, limits: RobotConfig, motion: MotionConfig) -> None:
+    The body lives in a space of its own, or in ``space`` shared with other robots that are stepped
+    together (:class:`mailsim.sim.Lockstep`): kinematic bodies do not touch each other, and pymunk moves
+    each by its own velocity, so a robot ends up where it would alone.
+    """
+
+    def __init__(self, limits: RobotConfig, motion: MotionConfig, space: pymunk.Space | None = None) -> None:
         self.limits, self.motion = limits, motion
-        self.space = pymunk.Space()
+        self.shared = space is not None
+        self.space = pymunk.Space() if space is None else space
         self.body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         length, width = FOOTPRINT
-        box = pymunk.Poly(
+        self._box = pymunk.Poly(
             self.body,
             [(AXLE_TO_CENTRE + dx * length / 2, dy * width / 2) for dx, dy in ((1, 1), (-1, 1), (-1, -1), (1, -1))],
         )
-        self.space.add(self.body, box)
+        self.space.add(self.body, self._box)
         self.v = self.w = 0.0
         self.reset_noise(1.0, 1.0, lambda: 0.0, lambda: 0.0)
 
@@ -114,6 +120,12 @@ class Robot:
 
     def step(self, command: Velocity, dt: float) -> None:
         """Drive ``command`` for ``dt`` seconds, through the limits and the actuation noise."""
+        self.drive(command, dt)
+        self.space.step(dt)
+
+    def drive(self, command: Velocity, dt: float) -> None:
+        """Give the body the velocity that carries it through ``command`` over the next ``dt`` seconds;
+        stepping the space moves it."""
         v, w = self.limit(command, dt)
         self.v, self.w = v, w
         motion = self.motion
@@ -131,4 +143,8 @@ class Robot:
         speed = chord_length(v, w, dt) / dt
         body.velocity = (speed * math.cos(mid), speed * math.sin(mid))
         body.angular_velocity = w
-        self.space.step(dt)
+
+    def detach(self) -> None:
+        """Take the body out of its space (a shared one goes on stepping the other robots)."""
+        if self.body.space is not None:
+            self.space.remove(self.body, self._box)

@@ -12,7 +12,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from mailsim.camera import Camera, CameraNoise, CameraReading
+import numpy as np
+import pymunk
+
+from mailsim.camera import Camera, CameraNoise, CameraReading, read_together, stack_grids
 from mailsim.config import Config, Setting
 from mailsim.errors import ConfigError, UsageError
 from mailsim.rng import Gaussian, SeedLike, Uniform, streams
@@ -23,7 +26,7 @@ from mailsim.world.cache import cached_map
 from mailsim.world.mapspec import MapSpec, map_from_document
 from mailsim.world.raster import Floor, rasterise
 
-__all__ = ["Simulation", "World"]
+__all__ = ["Lockstep", "Simulation", "World"]
 
 
 def _start_position(at: float | str, n_offices: int, u: float) -> float:
@@ -143,10 +146,10 @@ class Simulation:
     (1, 0.02)
     """
 
-    def __init__(self, world: World, config: Config) -> None:
+    def __init__(self, world: World, config: Config, *, space: pymunk.Space | None = None) -> None:
         self.world, self.config = world, config
         self.dt = config.sim.dt
-        self.robot = Robot(config.robot, config.motion)
+        self.robot = Robot(config.robot, config.motion, space)
         self.camera = Camera(world.floor, config.camera)
         x0, x1, y0, y1 = world.floor.bounds
         m = self.camera.reach + world.floor.resolution
@@ -219,19 +222,36 @@ class Simulation:
     def step(self, command: Velocity) -> CameraReading:
         """Drive ``command`` for one step and return the camera's next reading."""
         self.robot.step(command, self.dt)
+        return self._read(self._moved())
+
+    def _moved(self) -> Pose:
+        """Count the step the robot has just made; its pose now."""
         self.steps += 1
         self._pose = pose = self.robot.pose
-        return self._read(pose)
+        return pose
+
+    def _on_floor(self, pose: Pose) -> bool:
+        """Whether the camera at ``pose`` sees the drawn floor; past its edge the episode ends."""
+        x, y, _ = pose
+        x0, x1, y0, y1 = self._box
+        if x0 < x < x1 and y0 < y < y1:
+            return True
+        self.off_map = True
+        return False
+
+    def _bare_floor(self) -> CameraReading:
+        r, g, b = self.world.spec.floor  # bare floor, no line
+        return CameraReading((float(r), float(g), float(b)), 0)
 
     def _read(self, pose: Pose) -> CameraReading:
-        x, y, th = pose
-        x0, x1, y0, y1 = self._box
-        if not (x0 < x < x1 and y0 < y < y1):
-            # Past the edge of the drawn floor: bare floor, no line; the episode ends here.
-            self.off_map = True
-            r, g, b = self.world.spec.floor
-            return CameraReading((float(r), float(g), float(b)), 0)
-        return self.camera.read(x, y, th)
+        if not self._on_floor(pose):
+            return self._bare_floor()
+        return self.camera.read(*pose)
+
+    def release(self) -> None:
+        """Take the robot out of a shared space once its episode is over (alone, nothing to do)."""
+        if self.robot.shared:
+            self.robot.detach()
 
     def true_office(self) -> int | None:
         """Ground truth: the office under the robot's wheel axle, or None."""
@@ -243,3 +263,66 @@ class Simulation:
         x, y, th = self._pose
         d = self.config.camera.ahead
         return self.world.office_under(x + d * math.cos(th), y + d * math.sin(th))
+
+
+class Lockstep:
+    """Simulations on one world with one time step, advanced together.
+
+    Their robots share one pymunk space, stepped once for all of them, and their cameras are read
+    with one gather and one product (:func:`~mailsim.camera.read_together`); the noise, the limits
+    and the clock stay each simulation's own. A simulation stepped here reads what it would alone,
+    to the bit.
+
+    >>> from mailsim.messages import Command
+    >>> world = World.load("maps/galbraith.yaml")
+    >>> lockstep = Lockstep(world, world.config().sim.dt)
+    >>> sims = [lockstep.simulation(world.config()) for _ in range(3)]
+    >>> first = [sim.reset(seed) for seed, sim in enumerate(sims)]
+    >>> together = lockstep.step(sims, [Command(0.1, 0.0)] * 3)
+    >>> alone = Simulation(world, world.config())
+    >>> _ = alone.reset(2)
+    >>> alone.step(Command(0.1, 0.0)) == together[2], sims[2].pose == alone.pose
+    (True, True)
+    """
+
+    def __init__(self, world: World, dt: float) -> None:
+        self.world, self.dt = world, dt
+        self.space = pymunk.Space()
+        self._seeing: list[Camera] = []  # the cameras of the last step, and their stacked footprints
+        self._grid: np.ndarray | None = None
+
+    def simulation(self, config: Config) -> Simulation:
+        """A new simulation whose robot is in this lockstep's space; :meth:`Simulation.release` it when done.
+
+        Raises:
+            ValueError: ``config.sim.dt`` is not this lockstep's time step.
+        """
+        if config.sim.dt != self.dt:
+            raise ValueError(f"sim.dt {config.sim.dt} differs from the lockstep's {self.dt}")
+        return Simulation(self.world, config, space=self.space)
+
+    def step(self, sims: Sequence[Simulation], commands: Sequence[Velocity]) -> list[CameraReading]:
+        """Drive each of ``sims`` (every simulation in the space) by its command for one step; their readings.
+
+        Simulations in the space but not in ``sims`` would be moved by their last velocity: release them.
+        """
+        dt = self.dt
+        for sim, command in zip(sims, commands, strict=True):
+            sim.robot.drive(command, dt)
+        self.space.step(dt)
+        readings: list[CameraReading | None] = []
+        seeing: list[Simulation] = []
+        poses: list[Pose] = []
+        for sim in sims:
+            pose = sim._moved()
+            if sim._on_floor(pose):
+                readings.append(None)
+                seeing.append(sim)
+                poses.append(pose)
+            else:
+                readings.append(sim._bare_floor())
+        cameras = [sim.camera for sim in seeing]
+        if cameras != self._seeing:  # an episode ended or began: most steps see the same cameras
+            self._seeing, self._grid = cameras, stack_grids(cameras) if cameras else None
+        frames = iter(read_together(cameras, poses, self._grid))
+        return [next(frames) if r is None else r for r in readings]

@@ -85,6 +85,19 @@ def test_dask_local_cluster_gives_the_same_table(cli: Cli, tmp_path: Path, refer
     assert [r["seed"] for r in read_table(out)] == [int(r["seed"]) for r in read_table(reference)]
 
 
+@pytest.mark.parametrize(
+    "where",
+    [["--workers", "1", "--batch", "1"], ["--workers", "1", "--batch", "7"], ["--workers", "1", "--batch", "64"],
+     ["--workers", "2", "--batch", "7"], ["--backend", "dask", "--workers", "2", "--batch", "64"]],
+    ids=["batch1", "batch7", "batch64", "pool-batch7", "dask-batch64"],
+)  # fmt: skip
+def test_every_batch_size_gives_the_same_table(cli: Cli, tmp_path: Path, reference: Path, where: list[str]) -> None:
+    out = tmp_path / "batched.csv"
+    result = cli("sweep", *DEMO, *GRID, "--episodes", "4", "--seed", "11", *where, "--out", out, "-q")
+    assert result.code == 0, result.err
+    assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
+
+
 def test_a_cell_does_not_depend_on_the_other_cells(cli: Cli, tmp_path: Path, reference: Path) -> None:
     out = tmp_path / "one.csv"
     # the same first cell, alone, with a different second value: its episodes are unchanged

@@ -82,6 +82,7 @@ FLAGS = {
     "out": "--out",
     "plot": "--plot",
     "resume": "--resume",
+    "batch": "--batch",
     "seed": "--seed",
     "render": "--render",
     "planner": "--planner",

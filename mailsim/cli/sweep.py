@@ -38,7 +38,7 @@ from mailsim.cli.common import (
     err,
     print_json,
 )
-from mailsim.sweep import SweepInterrupted, SweepProgress, SweepResult, run_sweep
+from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, run_sweep
 from mailsim.sweep.grid import format_value
 from mailsim.task import parse_targets
 
@@ -104,6 +104,15 @@ def sweep(
     controller: ControllerOption = "seed",
     planner: PlannerOption = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    batch: Annotated[
+        int,
+        typer.Option(
+            "--batch",
+            min=1,
+            metavar="N",
+            help="Episodes a worker advances in lock-step; the table is the same for any N.",
+        ),
+    ] = BATCH_DEFAULT,
 ) -> int:
     """Run seeded episodes over a grid of settings; stream a row per episode to --out; summarise each cell.
 
@@ -132,6 +141,7 @@ def sweep(
                 address=address,
                 plot=plot,
                 progress=bar,
+                batch=batch,
             )
     except SweepInterrupted as stop:
         bar.close()

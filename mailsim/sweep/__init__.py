@@ -28,7 +28,7 @@ from mailsim.rng import fresh_seed
 from mailsim.sweep import backends, worker
 from mailsim.sweep.backends import SweepError
 from mailsim.sweep.grid import Grid, json_value, parse_vary
-from mailsim.sweep.plan import Plan, prepare
+from mailsim.sweep.plan import BATCH_DEFAULT, Plan, prepare
 from mailsim.sweep.plot import plot_sweep
 from mailsim.sweep.seeds import episode_seed
 from mailsim.sweep.spec import check_same, read_sidecar, write_sidecar
@@ -38,6 +38,7 @@ from mailsim.sweep.worker import Row, Task
 from mailsim.task import RandomTargets, Targets
 
 __all__ = [
+    "BATCH_DEFAULT",
     "COLUMNS",
     "CellStats",
     "CellSummary",
@@ -157,6 +158,7 @@ def run_sweep(
     plot: str | Path | None = None,
     progress: ProgressCallback | None = None,
     chunk_size: int | None = None,
+    batch: int = BATCH_DEFAULT,
 ) -> SweepResult:
     """Run ``episodes`` seeded episodes in every cell of the ``vary`` grid and summarise them.
 
@@ -183,7 +185,10 @@ def run_sweep(
         address: a Dask scheduler's address.
         plot: a PNG of success against each varied key (needs matplotlib).
         progress: called once before the first episode and after every finished one.
-        chunk_size: episodes per task; by default it adapts so that a task takes about 0.25 s.
+        chunk_size: episodes per task; by default it adapts so that a task takes about 0.25 s, and
+            holds two batches' worth once ``batch`` > 1.
+        batch: episodes a worker advances in lock-step (one physics space and one camera gather for
+            all of them); the rows are the same for every batch size.
 
     Returns:
         The per-cell summary; the table on disk is sorted and complete.
@@ -210,6 +215,7 @@ def run_sweep(
         workers=workers,
         address=address,
         plot=plot,
+        batch=batch,
     )
     table = plan.table
     existing = table.exists()
@@ -283,6 +289,10 @@ def _run(
         if not done[cell, episode]
     )
     chunker = _Chunker(tasks, chunk_size)
+    if chunk_size is None and plan.job.batch > 1:
+        # Rows' wall times are shared by the batch, so they cannot size chunks; a chunk holds two
+        # batches (slots refill from it), fewer when that would leave workers idle.
+        chunker.fixed = max(1, min(2 * plan.job.batch, -(-(plan.total - resumed) // (2 * plan.workers))))
     backend: AbstractContextManager[backends.Runner]
     if plan.workers == 1 and plan.backend == "local":
         worker.prime(plan.job, plan.world)

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import itertools
 import logging
 import multiprocessing
 import signal
@@ -48,8 +49,10 @@ def inprocess(job: Job) -> Iterator[Runner]:
     """Run every chunk here, one after another (``--workers 1``)."""
 
     def run(chunks: Iterable[Chunk]) -> Generator[list[Row], None, None]:
-        for chunk in chunks:
-            yield worker.run_tasks(job, chunk)
+        # One stream over every task: a slot freed by an episode is refilled at once, and each row
+        # comes back as soon as its episode ends.
+        for row in worker.stream(job, itertools.chain.from_iterable(chunks)):
+            yield [row]
 
     yield run
 

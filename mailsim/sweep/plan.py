@@ -37,9 +37,12 @@ from mailsim.sweep.worker import Job
 from mailsim.task import RandomTargets, Targets
 from mailsim.world.bundled import resolve_map
 
-__all__ = ["Plan", "prepare"]
+__all__ = ["BATCH_DEFAULT", "Plan", "prepare"]
 
 START_DEFAULT = Setting("start.at", "random", "sweep default")
+
+BATCH_DEFAULT = 16
+"""Episodes a worker advances in lock-step, unless told otherwise (benchmarks/bench_sweep.py measures it)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,6 +101,7 @@ def prepare(
     workers: int | None = None,
     address: str | None = None,
     plot: str | Path | None = None,
+    batch: int = BATCH_DEFAULT,
 ) -> Plan:
     """Check every input of a sweep and build its :class:`Plan`; writes nothing."""
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
@@ -109,6 +113,8 @@ def prepare(
     n_workers = (os.cpu_count() or 1) if workers is None else workers
     if n_workers < 1:
         raise UsageError(f"{param('workers')} {workers}: expected at least 1")
+    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
+        raise UsageError(f"{param('batch')} {batch}: expected at least 1 episode per batch")
 
     spec = ControllerSpec.parse(controller)
     spec.make()  # fails here, not in every episode
@@ -162,6 +168,7 @@ def prepare(
         targets=checked,
         controller=spec.portable().text,
         configs=configs,
+        batch=batch,
     )
     spec_base = {
         "version": __version__,

@@ -2,9 +2,15 @@
 
 A job carries everything an episode needs, so it can be shipped to another process or machine: the
 map's YAML text (the very bytes that were hashed for the sweep's spec), the targets, the controller
-spec, one :class:`~mailsim.config.Config` per cell. A worker builds the :class:`~mailsim.sim.World`
-and resolves the controller once per job and keeps them for every chunk it runs; a controller that says
-it is ``reusable`` is made once and reset for each episode, any other is made anew for each.
+spec, one :class:`~mailsim.config.Config` per cell, and the batch size. A worker builds the
+:class:`~mailsim.sim.World` and resolves the controller once per job and keeps them for every chunk it
+runs; a controller that says it is ``reusable`` is made once per slot of the batch and reset for each
+episode, any other is made anew for each.
+
+A chunk's episodes run in lock-step, ``batch`` at a time (:class:`~mailsim.sim.Lockstep`): one pymunk
+space and one camera gather for all of them, each controller asked on its own reading; an episode that
+ends gives its slot to the next one. Every episode's row is the row it would have alone, to the bit,
+except ``wall_time_s``, which is the wall time it was in flight (shared with the batch).
 
 An exception from the controller or the simulation ends only its own episode: the row records it in
 ``error`` and the worker goes on with the next.
@@ -16,15 +22,16 @@ import os
 import signal
 import threading
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from mailsim.camera import single_threaded_blas
 from mailsim.config import Config
 from mailsim.control.base import Controller
 from mailsim.control.registry import ControllerSpec, make_controller
-from mailsim.episode import EpisodeResult, run_episode
-from mailsim.sim import World
+from mailsim.episode import Episode, EpisodeResult, step_together
+from mailsim.sim import Lockstep, World
 from mailsim.task import RandomTargets
 
 __all__ = ["Job", "Task", "episode_row", "error_row", "init_worker", "run_chunk", "run_tasks"]
@@ -48,10 +55,12 @@ class Job:
     """a registered name, ``module:Class`` or ``/absolute/path.py:Class``"""
     configs: tuple[Config, ...]
     """one per cell"""
+    batch: int = 1
+    """episodes a worker advances in lock-step"""
 
 
 _worlds: dict[str, World] = {}
-_factories: dict[str, Callable[[], Controller]] = {}
+_controllers: dict[str, _Controllers] = {}
 _job: Job | None = None
 
 
@@ -64,17 +73,33 @@ def _world(job: Job) -> World:
     return world
 
 
-def _factory(job: Job) -> Callable[[], Controller]:
-    """A factory of controllers for ``job``: one kept instance if it is reusable, else a new one each call."""
-    factory = _factories.get(job.controller)
-    if factory is None:
-        spec = ControllerSpec.parse(job.controller)
-        load = spec.load()
-        first = make_controller(load, spec.text)
-        factory = (lambda: first) if spec.reusable(first) else load
-        _factories.clear()  # one job's controller at a time, like the world
-        _factories[job.controller] = factory
-    return factory
+class _Controllers:
+    """Controllers of one spec: reusable ones kept between episodes (one per slot in flight), others new each time."""
+
+    def __init__(self, text: str) -> None:
+        spec = ControllerSpec.parse(text)
+        self.text, self._load = spec.text, spec.load()
+        first = make_controller(self._load, spec.text)
+        self.reusable = spec.reusable(first)
+        self._free: list[Controller] = [first] if self.reusable else []
+
+    def take(self) -> Controller:
+        if self._free:
+            return self._free.pop()
+        return make_controller(self._load, self.text)
+
+    def give_back(self, controller: Controller) -> None:
+        if self.reusable:
+            self._free.append(controller)
+
+
+def _controllers_of(job: Job) -> _Controllers:
+    controllers = _controllers.get(job.controller)
+    if controllers is None:
+        controllers = _Controllers(job.controller)
+        _controllers.clear()  # one job's controller at a time, like the world
+        _controllers[job.controller] = controllers
+    return controllers
 
 
 def prime(job: Job, world: World) -> None:
@@ -130,28 +155,106 @@ def error_row(cell: int, episode: int, seed: int, exc: BaseException, wall_time_
     }
 
 
+@dataclass
+class _Slot:
+    """An episode in flight."""
+
+    task: Task
+    episode: Episode
+    controller: Controller
+
+
 def run_tasks(job: Job, tasks: Sequence[Task]) -> list[Row]:
-    """Run ``tasks`` one after another; one row each, in order."""
-    world, factory = _world(job), _factory(job)
+    """Run ``tasks``, ``job.batch`` at a time in lock-step; one row each, in the order they finish."""
+    return list(stream(job, tasks))
+
+
+def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
+    """Run ``tasks``, ``job.batch`` at a time in lock-step, taking the next one as a slot frees up;
+    yields each one's row as it finishes."""
+    world, controllers = _world(job), _controllers_of(job)
     drawn = isinstance(job.targets, RandomTargets)
-    rows = []
-    for cell, episode, seed in tasks:
+    rows: list[Row] = []  # finished since the last yield
+    waiting = iter(tasks)
+    running: list[_Slot] = []
+    locksteps: dict[float, Lockstep] = {}  # cells may vary sim.dt; episodes step with their own
+
+    def fail(task: Task, exc: BaseException, wall0: float) -> None:
+        rows.append(error_row(*task, exc, time.perf_counter() - wall0, drawn))
+
+    def start() -> bool:
+        """Start the next task in a free slot; False when none is left."""
+        task = next(waiting, None)
+        if task is None:
+            return False
+        cell, _, seed = task
         wall0 = time.perf_counter()
+        config = job.configs[cell]
+        lockstep = locksteps.get(config.sim.dt)
+        if lockstep is None:
+            lockstep = locksteps[config.sim.dt] = Lockstep(world, config.sim.dt)
         try:
-            result = run_episode(
-                world,
-                job.configs[cell],
-                job.targets,
-                seed,
-                factory(),
-                controller_name=job.controller,
-                record_trajectory=False,
-            )
+            controller = controllers.take()
         except (Exception, SystemExit) as exc:  # user controllers may raise anything, even exit()
-            rows.append(error_row(cell, episode, seed, exc, time.perf_counter() - wall0, drawn))
+            fail(task, exc, wall0)
+            return True
+        try:
+            episode = Episode(
+                world, config, job.targets, seed, controller, controller_name=job.controller,
+                record_trajectory=False, lockstep=lockstep,
+            )  # fmt: skip
+        except (Exception, SystemExit) as exc:
+            fail(task, exc, wall0)
+            return True
+        slot = _Slot(task, episode, controller)
+        if episode.done:  # a start past the floor's edge
+            finish(slot)
         else:
-            rows.append(episode_row(result, cell, episode, seed, drawn))
-    return rows
+            running.append(slot)
+        return True
+
+    def finish(slot: _Slot) -> None:
+        try:
+            rows.append(episode_row(slot.episode.result(), *slot.task, drawn))
+        finally:
+            end(slot)
+
+    def end(slot: _Slot) -> None:
+        slot.episode.close()
+        controllers.give_back(slot.controller)
+
+    with single_threaded_blas():
+        try:
+            while True:
+                while len(running) < max(1, job.batch) and start():
+                    pass
+                yield from rows
+                rows.clear()
+                if not running:
+                    break
+                acting: dict[float, tuple[list[_Slot], list[Any]]] = {}
+                for slot in running:
+                    episode = slot.episode
+                    try:
+                        action = slot.controller.act(episode.reading, episode.t)
+                    except (Exception, SystemExit) as exc:
+                        fail(slot.task, exc, episode._wall0)
+                        end(slot)
+                        continue
+                    group = acting.setdefault(episode.sim.dt, ([], []))
+                    group[0].append(slot)
+                    group[1].append(action)
+                running = []
+                for dt, (slots, actions) in acting.items():
+                    step_together(locksteps[dt], [s.episode for s in slots], actions)
+                    for slot in slots:
+                        if slot.episode.done:
+                            finish(slot)
+                        else:
+                            running.append(slot)
+        finally:
+            for slot in running:
+                end(slot)
 
 
 def init_worker(job: Job) -> None:
@@ -164,7 +267,7 @@ def init_worker(job: Job) -> None:
     threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
     _job = job
     _world(job)
-    _factory(job)
+    _controllers_of(job)
 
 
 def _exit_with_parent(parent: int, period_s: float = 0.5) -> None:
