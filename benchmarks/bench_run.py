@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import resource
+import os
 import statistics
 import subprocess
 import sys
@@ -53,21 +53,30 @@ def episode_loop(repeat: int) -> None:
 DEMO = [sys.executable, "-m", "mailsim", "run", "--map", str(MAP), "--deliver", "7", "9", "0", "--seed", "1", "-q"]
 
 
-def _timed(command: list[str]) -> tuple[float, str]:
+def _timed(command: list[str]) -> tuple[float, str, float]:
+    """Wall seconds, stdout and peak resident memory (MB) of ``command`` in a fresh process."""
     t0 = time.perf_counter()
-    done = subprocess.run(command, check=True, capture_output=True, text=True)
-    return time.perf_counter() - t0, done.stdout
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    assert proc.stdout is not None
+    out = proc.stdout.read()
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - t0
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    if proc.returncode != 0:
+        raise subprocess.CalledProcessError(proc.returncode, command)
+    return wall, out, usage.ru_maxrss / 1024
 
 
 def whole_command(repeat: int) -> None:
     subprocess.run([*DEMO, "--json"], check=False, capture_output=True)  # warms the map cache
-    walls, overheads, imports = [], [], []
+    walls, overheads, imports, peaks = [], [], [], []
     for _ in range(repeat):  # interleaved, so that a change in the machine's load hits both alike
-        wall, out = _timed([*DEMO, "--json"])
+        wall, out, peak = _timed([*DEMO, "--json"])
         walls.append(wall)
+        peaks.append(peak)
         overheads.append(wall - json.loads(out)["wall_time_s"])
         imports.append(_timed([sys.executable, "-c", "import numpy, pymunk"])[0])
-    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    peak_mb = max(peaks)
     print(f"whole `mailsim run` command ({repeat} runs, fresh process each, map cache warm):")
     print(f"  wall               median {statistics.median(walls):8.3f} s   (min {min(walls):.3f} s)")
     print(f"  start-up overhead  median {statistics.median(overheads):8.3f} s   (wall minus the episode's wall_time_s)")
