@@ -85,6 +85,19 @@ def test_dask_local_cluster_gives_the_same_table(cli: Cli, tmp_path: Path, refer
     assert [r["seed"] for r in read_table(out)] == [int(r["seed"]) for r in read_table(reference)]
 
 
+@pytest.mark.parametrize(
+    "where",
+    [["--workers", "1", "--batch", "1"], ["--workers", "1", "--batch", "7"], ["--workers", "1", "--batch", "64"],
+     ["--workers", "2", "--batch", "7"], ["--backend", "dask", "--workers", "2", "--batch", "64"]],
+    ids=["batch1", "batch7", "batch64", "pool-batch7", "dask-batch64"],
+)  # fmt: skip
+def test_every_batch_size_gives_the_same_table(cli: Cli, tmp_path: Path, reference: Path, where: list[str]) -> None:
+    out = tmp_path / "batched.csv"
+    result = cli("sweep", *DEMO, *GRID, "--episodes", "4", "--seed", "11", *where, "--out", out, "-q")
+    assert result.code == 0, result.err
+    assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
+
+
 def test_a_cell_does_not_depend_on_the_other_cells(cli: Cli, tmp_path: Path, reference: Path) -> None:
     out = tmp_path / "one.csv"
     # the same first cell, alone, with a different second value: its episodes are unchanged
@@ -227,6 +240,29 @@ def test_ctrl_c_exits_130_with_a_resume_hint(
     assert last.startswith("mailsim: interrupted: ")
     assert last.endswith(f"episodes are in {out}; run the same command with --resume to finish it")
     assert cli("sweep", *args, "--resume", "-q").code == 0
+    assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
+
+
+@pytest.mark.parametrize("backend", [["--workers", "2"], ["--backend", "dask", "--workers", "2"]], ids=["pool", "dask"])
+def test_sigterm_to_the_process_group_stops_like_ctrl_c(
+    cli: Cli, tmp_path: Path, reference: Path, session_kill: list[subprocess.Popen[bytes]], backend: list[str]
+) -> None:
+    """``timeout`` and batch schedulers signal the whole process group, workers included."""
+    out = tmp_path / "terminated.csv"
+    args: list[str | Path] = [*DEMO, *GRID, "--episodes", "4", "--seed", "11", "--out", out, *backend]
+    proc = start_sweep(args, session_kill)
+    wait_for_rows(out, 2, proc, timeout=120)
+    os.killpg(proc.pid, signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    text = err.decode()
+    assert proc.returncode == 128 + signal.SIGTERM, text
+    assert "Traceback" not in text
+    assert "resource_tracker" not in text
+    assert "leaked" not in text
+    last = text.strip().splitlines()[-1]
+    assert last.startswith("mailsim: interrupted: ")
+    assert last.endswith(f"episodes are in {out}; run the same command with --resume to finish it")
+    assert cli("sweep", *args[:-2], "--workers", "1", "--resume", "-q").code == 0
     assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
 
 

@@ -28,7 +28,7 @@ from mailsim.errors import ConfigError, OutputError, UsageError, param
 from mailsim.files import check_output
 from mailsim.layers import layered_settings, planner_setting
 from mailsim.sim import World
-from mailsim.source import load_yaml
+from mailsim.source import read_text
 from mailsim.sweep.backends import BACKENDS, check_dask
 from mailsim.sweep.grid import Grid, format_value, json_value, parse_vary
 from mailsim.sweep.plot import check_plot
@@ -36,11 +36,13 @@ from mailsim.sweep.table import SUFFIXES, TableFile, pyarrow_available
 from mailsim.sweep.worker import Job
 from mailsim.task import RandomTargets, Targets
 from mailsim.world.bundled import resolve_map
-from mailsim.world.mapspec import map_from_document
 
-__all__ = ["Plan", "prepare"]
+__all__ = ["BATCH_DEFAULT", "Plan", "prepare"]
 
 START_DEFAULT = Setting("start.at", "random", "sweep default")
+
+BATCH_DEFAULT = 16
+"""Episodes a worker advances in lock-step, unless told otherwise (benchmarks/bench_sweep.py measures it)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,6 +101,7 @@ def prepare(
     workers: int | None = None,
     address: str | None = None,
     plot: str | Path | None = None,
+    batch: int = BATCH_DEFAULT,
 ) -> Plan:
     """Check every input of a sweep and build its :class:`Plan`; writes nothing."""
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
@@ -110,12 +113,14 @@ def prepare(
     n_workers = (os.cpu_count() or 1) if workers is None else workers
     if n_workers < 1:
         raise UsageError(f"{param('workers')} {workers}: expected at least 1")
+    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
+        raise UsageError(f"{param('batch')} {batch}: expected at least 1 episode per batch")
 
     spec = ControllerSpec.parse(controller)
     spec.make()  # fails here, not in every episode
-    document = load_yaml(resolve_map(map_path))  # read once: the world and the spec's hash come from the same bytes
-    map_text = document.text
-    world = World.from_spec(map_from_document(document))
+    source = resolve_map(map_path)
+    map_text = read_text(source)  # read once: the world and the spec's hash come from the same bytes
+    world = World.from_text(map_text, str(source))
     map_hash = hashlib.sha256(map_text.encode("utf-8")).hexdigest()
     checked = check_targets(world, targets)
     grid = parse_vary(vary)
@@ -163,6 +168,7 @@ def prepare(
         targets=checked,
         controller=spec.portable().text,
         configs=configs,
+        batch=batch,
     )
     spec_base = {
         "version": __version__,
