@@ -12,17 +12,19 @@ over it.
 from __future__ import annotations
 
 import math
+import operator
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, NoReturn
 
 import numpy as np
 
 from mailsim._version import __version__
 from mailsim.config import Config, to_dict
 from mailsim.control.base import Controller, ControllerContext
+from mailsim.errors import ContractError
 from mailsim.localize import most_likely
 from mailsim.messages import Action, CameraReading, Delivery, Direction, Event, EventKind, OfficeSpot, Outcome
 from mailsim.rng import SeedLike, stream
@@ -132,15 +134,34 @@ def draw_targets(world: World, targets: Targets, seed: SeedLike) -> tuple[int, .
 class _Log:
     """The episode's :class:`~mailsim.control.base.Recorder`: events with ground truth added."""
 
-    def __init__(self, sim: Simulation) -> None:
+    def __init__(self, sim: Simulation, controller_name: str = "") -> None:
         self.sim = sim
         self.events: list[Event] = []
+        self.controller_name = controller_name
         self._colour_of = [o.colour for o in sim.world.spec.offices]
+        self._names = sim.world.spec.colour_names
 
     def detected(self, t: float) -> None:
         self.events.append(Event(t, EventKind.DETECTED, {"true_office": self.sim.camera_office()}))
 
+    def _broken(self, call: str, what: str, expected: str) -> NoReturn:
+        raise ContractError(f"controller {self.controller_name!r}: recorder.{call} {what}; expected {expected}")
+
     def measured(self, t: float, colour: str, rgb: Sequence[float], belief: np.ndarray) -> None:
+        if not (isinstance(colour, str) and colour in self._names):
+            index: Any = colour  # an int by mistake: say which colour it indexes
+            hint = f" (palette index {index} is {self._names[index]!r})" if _is_index(index, self._names) else ""
+            self._broken(
+                f"measured(t={t:.2f}, colour={colour!r}, ...)",
+                f"got a colour that is not the map's{hint}",
+                f"a colour name, one of {', '.join(self._names)}: ctx.colour_names[index]",
+            )
+        if len(belief) != len(self._colour_of):
+            self._broken(
+                f"measured(t={t:.2f}, ..., belief=...)",
+                f"got {len(belief)} probabilities",
+                f"one per office, {len(self._colour_of)}, in map order",
+            )
         true = self.sim.camera_office()
         true_colour = self._colour_of[true] if true is not None else None
         office, confidence = most_likely(belief)
@@ -166,6 +187,13 @@ class _Log:
 
     def turned(self, t: float, direction: Direction) -> None:
         self.events.append(Event(t, EventKind.TURNED, {"direction": str(direction)}))
+
+
+def _is_index(colour: object, names: Sequence[str]) -> bool:
+    try:
+        return 0 <= operator.index(colour) < len(names)  # type: ignore[arg-type]
+    except TypeError:
+        return False
 
 
 def controller_context(sim: Simulation, targets: tuple[int, ...], recorder: _Log) -> ControllerContext:
@@ -238,7 +266,7 @@ class Episode:
         self.world, self.config, self.seed, self.controller_name = world, config, seed, controller_name
         self.sim = sim = Simulation(world, config)
         self.reading = sim.reset(seed)
-        self._log = _Log(sim)
+        self._log = _Log(sim, controller_name)
         self.context = controller_context(sim, self.task.targets, self._log)
         self._poses: list[Pose] | None = [sim.pose] if record_trajectory else None
         self.terminated = sim.off_map  # a start past the floor's edge ends the episode before it begins
@@ -268,6 +296,14 @@ class Episode:
         """
         if self.done:
             raise RuntimeError("the episode is over; its result() is ready")
+        if action.__class__ is not Action:
+            self._check_type(action)
+        try:
+            finite = -math.inf < action.v < math.inf and -math.inf < action.w < math.inf
+        except TypeError:
+            finite = False
+        if not finite:
+            self._broken(f"returned v={action.v!r}, w={action.w!r}", "finite numbers (m/s, rad/s)")
         reward = 0.0 if action.deliver is None else self._score(action.deliver)
         if action.done:
             self._finished = self.terminated = self.done = True
@@ -284,8 +320,37 @@ class Episode:
             return Step(reading, reward, False, True)
         return Step(reading, reward, False, False)
 
-    def _score(self, claim: Delivery) -> float:
+    def _who(self) -> str:
+        """Who answered the step: the controller by name, or the caller of :meth:`step`."""
+        if self.controller is None:
+            return "Episode.step: the action"
+        return f"controller {self.controller_name!r}: act"
+
+    def _broken(self, what: str, expected: str) -> NoReturn:
+        raise ContractError(f"{self._who()}(reading, t={self.sim.t:.2f}) {what}; expected {expected}")
+
+    def _check_type(self, action: object) -> None:
+        if not isinstance(action, Action):
+            got = type(action).__name__
+            self._broken(
+                f"returned {got} {action!r}"[:200],
+                "an Action(v, w, deliver=None, done=False) from mailsim.messages",
+            )
+
+    def _score(self, claim: object) -> float:
         """Score a delivery claimed now; its reward."""
+        n = len(self.world.spec.offices)
+        if not isinstance(claim, Delivery):
+            self._broken(
+                f"returned deliver={claim!r}"[:200],
+                "deliver=Delivery(target, believed, confidence) from mailsim.messages, or None",
+            )
+        try:
+            inside = 0 <= operator.index(claim.target) < n
+        except TypeError:
+            inside = False
+        if not inside:
+            self._broken(f"delivered for office {claim.target!r}", f"an office id of {self.world.spec.name}, 0-{n - 1}")
         sim, task = self.sim, self.task
         t = sim.t
         record = task.score(claim, sim.true_office(), t)

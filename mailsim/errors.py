@@ -24,6 +24,7 @@ rendered the same way: ``f"exists; pass {param('resume')} to continue it"``.
      ├── ConfigError       an unknown config key or a value of the wrong type or range
      ├── UsageError        command-line input the map or config cannot satisfy (office ids, starts)
      ├── ControllerError   a controller that cannot be found or loaded
+     │    └── ContractError    a running controller that broke the contract (a wrong answer to a call)
      └── OutputError       an output file that cannot be written
 """
 
@@ -35,6 +36,7 @@ from collections.abc import Iterable, Mapping
 
 __all__ = [
     "ConfigError",
+    "ContractError",
     "ControllerError",
     "MailsimError",
     "MapError",
@@ -104,6 +106,15 @@ class UsageError(MailsimError):
 
 class ControllerError(MailsimError):
     """A controller name or ``module:Class`` spec that cannot be resolved."""
+
+
+class ContractError(ControllerError):
+    """A running controller (or planner) that answered a call with something the contract does not allow.
+
+    The message names the controller, the call and what was expected. Unlike the other errors it is
+    not bad input to the command line but a fault of the code being run: the command line reports it
+    in one line and exits with status 3, as for a controller that raised.
+    """
 
 
 class OutputError(MailsimError):

@@ -15,6 +15,7 @@ from mailsim.control.base import Action, ControllerContext
 from mailsim.control.follow import PIDFollower
 from mailsim.control.perception import is_office, nearest_colour
 from mailsim.control.seed import Phase, SeedController
+from mailsim.errors import ContractError
 from mailsim.localize import likelihood, predict, update
 from mailsim.messages import Decision, DecisionKind, Direction
 from mailsim.plan import LoopPlanner, Situation
@@ -269,9 +270,14 @@ class _Answer:
 @pytest.mark.parametrize(
     ("answer", "error", "message"),
     [
-        (7, TypeError, r"_Answer.decide returned 7; expected a Decision: Decision.deliver\(target\)"),
-        (None, TypeError, "_Answer.decide returned None; expected a Decision"),
-        (Decision(DecisionKind.DELIVER), TypeError, "expected a Decision"),
+        (
+            7,
+            ContractError,
+            r"planner _Answer: decide\(situation at t=6.0\d\) returned 7; "
+            r"expected a Decision: Decision.deliver\(target\)",
+        ),
+        (None, ContractError, r"planner _Answer: decide\(.*\) returned None; expected a Decision"),
+        (Decision(DecisionKind.DELIVER), ContractError, "expected a Decision"),
     ],
 )
 def test_a_planner_answer_the_seed_cannot_carry_out_is_refused(

@@ -16,7 +16,7 @@ import typer
 from mailsim._version import __version__
 from mailsim.cli import config_cmd, localize, maps, run, sweep
 from mailsim.cli.common import cli_message
-from mailsim.errors import MailsimError
+from mailsim.errors import ContractError, MailsimError
 
 __all__ = ["app", "main"]
 
@@ -106,6 +106,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     command = typer.main.get_command(app)
     try:
         status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
+    except ContractError as exc:  # the code being run is at fault, not the command line's input
+        print(f"mailsim: error: {cli_message(exc)} (exit status 3)", file=sys.stderr)
+        return 3
     except MailsimError as exc:
         print(f"mailsim: error: {cli_message(exc)}", file=sys.stderr)
         return 2

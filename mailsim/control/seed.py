@@ -32,6 +32,7 @@ from mailsim.control.base import ControllerContext
 from mailsim.control.follow import LineFollower, PIDFollower
 from mailsim.control.perception import is_office, nearest_colour
 from mailsim.control.registry import load_planner
+from mailsim.errors import ContractError
 from mailsim.localize import BayesLocalizer, Localizer, Move, most_likely
 from mailsim.messages import Action, CameraReading, Decision, DecisionKind, Delivery, Direction
 from mailsim.plan import Planner, Situation
@@ -210,6 +211,7 @@ class SeedController:
         """Ask the planner what to do at this office, and start doing it."""
         ctx, cfg, belief = self.ctx, self.cfg, self._belief
         assert belief is not None  # a decision follows a measurement
+        self._t = t
         decision = self._checked(self.planner.decide(Situation(belief, self.pending, self.direction, t, self._colour)))
         if decision.kind is DecisionKind.TURN_AROUND:
             self._enter(UTURNING, t)
@@ -231,9 +233,9 @@ class SeedController:
         if not isinstance(decision, Decision) or (decision.kind is DecisionKind.DELIVER) != (
             decision.target is not None
         ):
-            raise TypeError(
-                f"{planner}.decide returned {decision!r}; expected a Decision: "
-                "Decision.deliver(target), Decision.drive_on() or Decision.turn_around()"
+            raise ContractError(
+                f"planner {planner}: decide(situation at t={self._t:.2f}) returned {decision!r}; expected a Decision: "
+                "Decision.deliver(target), Decision.drive_on() or Decision.turn_around() from mailsim.messages"
             )
         return decision
 
