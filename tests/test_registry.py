@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+from support import GALBRAITH, ROOT, CliResult
 
 from mailsim.cli.common import cli_message
 from mailsim.control import registry
@@ -105,3 +108,64 @@ def test_make_controller_checks_what_the_factory_made(tmp_path: Path) -> None:
         "--controller os:getcwd: made a str, not a controller; expected an object with reset(ctx) and act(reading, t)"
     )
     assert isinstance(registry.make_controller(SeedController, "seed"), SeedController)
+
+
+NEIGHBOUR = "SPEED = 0.0\n"
+USES_NEIGHBOUR = (
+    "from mailsim.messages import Action\n"
+    "import {neighbour}\n"
+    "class Still:\n"
+    "    def reset(self, ctx):\n"
+    "        pass\n"
+    "    def act(self, reading, t):\n"
+    "        return Action({neighbour}.SPEED, 0.0, done=True)\n"
+)
+
+
+def test_a_controller_file_imports_the_modules_beside_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, cli: Callable[..., CliResult]
+) -> None:
+    monkeypatch.setattr("sys.path", list(sys.path))
+    (tmp_path / "still_speeds.py").write_text(NEIGHBOUR)
+    (tmp_path / "still.py").write_text(USES_NEIGHBOUR.format(neighbour="still_speeds"))
+    monkeypatch.chdir(ROOT)  # not the controller's folder
+    still = f"{tmp_path}/still.py:Still"
+    result = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", still)
+    assert (result.code, result.err.strip().splitlines()[-1]) == (1, "[    0.00 s] episode ended: missed")
+
+
+def test_module_colon_class_resolves_from_the_current_directory(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, cli: Callable[..., CliResult]
+) -> None:
+    monkeypatch.setattr("sys.path", [p for p in sys.path if p not in ("", str(tmp_path))])
+    (tmp_path / "here_speeds.py").write_text(NEIGHBOUR)
+    (tmp_path / "here_controllers.py").write_text(USES_NEIGHBOUR.format(neighbour="here_speeds"))
+    monkeypatch.chdir(tmp_path)
+    result = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", "here_controllers:Still")
+    assert result.code == 1
+    assert "episode ended: missed" in result.err
+
+
+def test_a_module_attribute_that_is_not_callable_says_what_it_is() -> None:
+    with pytest.raises(ControllerError) as info:
+        registry.load_controller("os:path")
+    assert cli_message(info.value) == (
+        "--controller os:path: os.path is a module, not a class or function; "
+        "expected a class, or a function returning a controller"
+    )
+
+
+def test_a_name_declared_as_an_entry_point_reaches_the_command_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, cli: Callable[..., CliResult]
+) -> None:
+    # What `pip install` of a package declaring [project.entry-points."mailsim.controllers"] leaves behind.
+    (tmp_path / "plugged.py").write_text(USES_NEIGHBOUR.format(neighbour="math").replace("math.SPEED", "0.0"))
+    info = tmp_path / "plugged-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: plugged\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text("[mailsim.controllers]\nplugged = plugged:Still\n")
+    monkeypatch.setattr("sys.path", [*sys.path, str(tmp_path)])
+    assert registry.available()["plugged"] == "plugged:Still"
+    result = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", "plugged")
+    assert result.code == 1
+    assert "episode ended: missed" in result.err

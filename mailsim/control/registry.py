@@ -170,10 +170,7 @@ def _import(target: str, spec: str, param: str = "controller") -> Factory:
         raise ControllerError("expected a name or module:Class", param=param, value=spec)
     module_name, attr = parsed.module, parsed.attr
     try:
-        if parsed.kind == "file":
-            module = _import_file(Path(module_name), spec, param)
-        else:
-            module = importlib.import_module(module_name)
+        module = _import_file(Path(module_name), spec, param) if parsed.kind == "file" else _import_module(module_name)
     except ControllerError:
         raise
     except ImportError as exc:
@@ -187,7 +184,14 @@ def _import(target: str, spec: str, param: str = "controller") -> Factory:
             f"loading {module_name} failed at {_where(exc)}: {_describe(exc)}", param=param, value=spec
         ) from None
     factory = getattr(module, attr, None)
-    if not callable(factory):
+    if factory is not None and not callable(factory):
+        raise ControllerError(
+            f"{module_name}.{attr} is a {type(factory).__name__}, not a class or function; "
+            f"expected a class, or a function returning a {param}",
+            param=param,
+            value=spec,
+        )
+    if factory is None:
         hint = did_you_mean(attr, [n for n in dir(module) if not n.startswith("_")])
         raise ControllerError(f"{module_name} has no {param} {attr!r}.{hint}", param=param, value=spec)
     return factory  # type: ignore[no-any-return]
@@ -239,9 +243,27 @@ def _describe(exc: BaseException) -> str:
     return " ".join(f"{type(exc).__name__}: {exc}".split())
 
 
+def _import_module(name: str) -> object:
+    """Import ``name``; one not found among the installed modules is looked for in the current
+    directory too, as ``python -m`` finds it (after them, so a file there cannot shadow a package)."""
+    try:
+        return importlib.import_module(name)
+    except ModuleNotFoundError as exc:
+        here = str(Path.cwd())
+        if exc.name != name.partition(".")[0] or here in sys.path:
+            raise
+        sys.path.append(here)
+        return importlib.import_module(name)
+
+
 def _import_file(path: Path, spec: str, param: str = "controller") -> object:
+    """Import the file at ``path`` as a module; its directory goes on ``sys.path``, as ``python FILE``
+    puts it, so that the file can import the modules beside it."""
     if not path.is_file():
         raise ControllerError(f"no such file {str(path)!r}", param=param, value=spec)
+    folder = str(path.resolve().parent)
+    if folder not in sys.path:
+        sys.path.insert(0, folder)
     name = f"mailsim_user_{path.stem}"
     module_spec = importlib.util.spec_from_file_location(name, path)
     if module_spec is None or module_spec.loader is None:
