@@ -26,7 +26,17 @@ from mailsim.config import Config, to_dict
 from mailsim.control.base import Controller, ControllerContext
 from mailsim.errors import ContractError
 from mailsim.localize import most_likely
-from mailsim.messages import Action, CameraReading, Delivery, Direction, Event, EventKind, OfficeSpot, Outcome
+from mailsim.messages import (
+    Action,
+    CameraReading,
+    Delivery,
+    Direction,
+    EndReason,
+    Event,
+    EventKind,
+    OfficeSpot,
+    Outcome,
+)
 from mailsim.rng import SeedLike, stream
 from mailsim.robot import Pose
 from mailsim.sim import Simulation, World
@@ -56,6 +66,21 @@ class EpisodeResult:
     trajectory: np.ndarray
     """(steps + 1, 3) poses x, y, theta at every step, or empty when not recorded"""
     dt: float
+    ended: EndReason = EndReason.DONE
+    """why the episode stopped: the controller said done, the time limit, or the robot left the map"""
+
+    @property
+    def finish_time_s(self) -> float | None:
+        """When the task was finished, simulated seconds; None unless the episode succeeded.
+
+        The time the controller said done; for a controller that never says done (the episode ran to
+        ``sim.max_time``), the time of its last delivery.
+        """
+        if not self.success:
+            return None
+        if self.ended is EndReason.DONE:
+            return self.sim_time_s
+        return max(d.t for d in self.deliveries if d.correct)
 
     @property
     def success(self) -> bool:
@@ -111,6 +136,8 @@ class EpisodeResult:
             "steps": self.steps,
             "config": to_dict(self.config),
             "events": [e.to_json() for e in self.events],
+            "end_reason": str(self.ended),
+            "finish_time_s": None if (finish := self.finish_time_s) is None else round(finish, 6),
         }
 
 
@@ -275,6 +302,11 @@ class Episode:
         """terminated or truncated: no more steps"""
         self._finished = False
         self._result: EpisodeResult | None = None
+        # No office patch hides the line for longer than its length plus the footprint's.
+        self._lost_after = max(o.length for o in world.spec.offices) + config.camera.length
+        self._line_seen_t = 0.0
+        self._dark_m = 0.0
+        self._lost: Event | None = None
         self.controller = controller
         if controller is not None:
             try:
@@ -310,6 +342,10 @@ class Episode:
             return Step(self.reading, reward, True, False)
         sim = self.sim
         self.reading = reading = sim.step(action)
+        if reading.line_idx == 0:
+            self._dark(abs(action.v) * sim.dt)
+        elif self._dark_m:
+            self._line_found()
         if self._poses is not None:
             self._poses.append(sim.pose)
         if sim.off_map:
@@ -319,6 +355,25 @@ class Episode:
             self.truncated = self.done = True
             return Step(reading, reward, False, True)
         return Step(reading, reward, False, False)
+
+    def _dark(self, driven_m: float) -> None:
+        """A step without the line: once driven farther than a patch hides it, the line is lost."""
+        if not self._dark_m:
+            self._line_seen_t = self.sim.t - self.sim.dt
+        self._dark_m += driven_m
+        if self._lost is None and self._dark_m > self._lost_after:
+            self._lost = Event(
+                self.sim.t,
+                EventKind.LINE_LOST,
+                {"since": round(self._line_seen_t, 6), "distance_m": round(self._dark_m, 3), "found_at": None},
+            )
+            self._log.events.append(self._lost)
+
+    def _line_found(self) -> None:
+        self._dark_m = 0.0
+        if self._lost is not None:
+            self._lost.data["found_at"] = round(self.sim.t, 6)
+            self._lost = None
 
     def _who(self) -> str:
         """Who answered the step: the controller by name, or the caller of :meth:`step`."""
@@ -350,7 +405,9 @@ class Episode:
         except TypeError:
             inside = False
         if not inside:
-            self._broken(f"delivered for office {claim.target!r}", f"an office id of {self.world.spec.name}, 0-{n - 1}")
+            self._broken(
+                f"delivered for office {claim.target!r}", f"an office id of {self.world.spec.name}, 0-{n - 1}"
+            )
         sim, task = self.sim, self.task
         t = sim.t
         record = task.score(claim, sim.true_office(), t)
@@ -386,6 +443,11 @@ class Episode:
             steps=sim.steps,
             trajectory=np.asarray(poses, dtype=float).reshape(-1, 3),
             dt=sim.dt,
+            ended=EndReason.LEFT_MAP
+            if sim.off_map
+            else EndReason.DONE
+            if self._finished
+            else EndReason.TIME_LIMIT,
         )
         return self._result
 

@@ -28,6 +28,7 @@ __all__ = [
     "DecisionKind",
     "Delivery",
     "Direction",
+    "EndReason",
     "Event",
     "EventKind",
     "OfficeSpot",
@@ -167,6 +168,17 @@ class Outcome(StrEnum):
     """the robot drove off the drawn floor"""
 
 
+class EndReason(StrEnum):
+    """Why an episode stopped, beside how it went (:class:`Outcome`)."""
+
+    DONE = "done"
+    """the controller said ``done``"""
+    TIME_LIMIT = "time_limit"
+    """``sim.max_time`` ran out (a controller that never says done always ends so)"""
+    LEFT_MAP = "left_map"
+    """the robot drove off the drawn floor"""
+
+
 class EventKind(StrEnum):
     """What an :class:`Event` records; its fields (``Event.data``) by kind:
 
@@ -176,6 +188,9 @@ class EventKind(StrEnum):
     - ``state``: ``state``, the controller's state name
     - ``delivered``: ``target``, ``office``, ``believed``, ``confidence``, ``correct``
     - ``turned``: ``direction``, the direction of travel after a U-turn
+    - ``line_lost``: ``since`` (when the camera last saw the line, s), ``distance_m`` (driven since),
+      ``found_at`` (when it saw the line again, or null): recorded once the robot has driven farther
+      without the line than any office patch hides it
     - ``end``: ``outcome``
     """
 
@@ -184,6 +199,7 @@ class EventKind(StrEnum):
     STATE = "state"
     DELIVERED = "delivered"
     TURNED = "turned"
+    LINE_LOST = "line_lost"
     END = "end"
 
 

@@ -17,6 +17,7 @@ from mailsim.episode import EpisodeResult, check_targets, run_episode
 from mailsim.errors import UsageError
 from mailsim.robot import Command
 from mailsim.sim import Simulation, World
+from mailsim.sweep.worker import episode_row
 
 
 def configure(world: World, *settings: str) -> Config:
@@ -206,3 +207,36 @@ def test_start_noise_draws_a_different_offset_and_heading_per_seed(galbraith: Wo
     assert 0.025 < float(np.std(headings)) < 0.075
     # The start position itself is unchanged: only its offset and heading are drawn.
     assert {round(p.x, 9) for p in poses} == {round(poses[0].x, 9)}
+
+
+# --- why an episode ended, and when its task was finished ----------------------------------------------
+
+
+def test_a_robot_that_leaves_the_line_gets_a_line_lost_event(galbraith: World) -> None:
+    result = run_episode(galbraith, configure(galbraith, "sim.max_time=30"), [7], 0, Scripted(v=0.2, w=0.6))
+    lost = [e for e in result.events if e.kind == "line_lost"]
+    first = lost[0].to_json()
+    # 0.6 m: the longest patch (0.5 m) and the footprint (0.1 m); found again when the circle crosses it
+    assert (first["t"], first["since"], first["distance_m"], first["found_at"]) == (3.94, 0.94, 0.6, 8.34)
+    assert (result.outcome, result.ended) == ("timeout", "time_limit")
+
+
+def test_the_seed_controller_never_loses_the_line_on_the_demo(demo: EpisodeResult) -> None:
+    assert not [e for e in demo.events if e.kind == "line_lost"]
+    assert (demo.ended, demo.finish_time_s) == ("done", demo.sim_time_s)
+
+
+def test_a_controller_that_never_says_done_finishes_at_its_last_delivery(galbraith: World) -> None:
+    config = configure(galbraith, "start.at=1", "sim.max_time=5")
+    result = run_episode(galbraith, config, [1], 0, Scripted(claims={0.5: 1}))
+    assert (result.outcome, result.ended, result.sim_time_s) == ("success", "time_limit", pytest.approx(5.0))
+    assert result.finish_time_s == pytest.approx(0.5)
+    data = result.to_json()
+    assert (data["end_reason"], data["finish_time_s"]) == ("time_limit", 0.5)
+    assert episode_row(result, 0, 0, 0)["sim_time_s"] == 0.5  # what a sweep's time columns use
+
+
+def test_an_episode_that_failed_has_no_finish_time(galbraith: World) -> None:
+    result = run_episode(galbraith, configure(galbraith, "sim.max_time=2"), [7], 0, Scripted())
+    assert (result.finish_time_s, result.to_json()["finish_time_s"]) == (None, None)
+    assert episode_row(result, 0, 0, 0)["sim_time_s"] == pytest.approx(2.0)

@@ -25,6 +25,9 @@ RUNS = {
     ],
 }  # fmt: skip
 
+ADDED = {"end_reason", "finish_time_s"}
+"""Fields of ``run --json`` newer than the stored files."""
+
 
 @pytest.mark.parametrize("name", RUNS)
 def test_run_json_is_unchanged(name: str, cli: Callable[..., CliResult], monkeypatch: pytest.MonkeyPatch) -> None:
@@ -32,7 +35,12 @@ def test_run_json_is_unchanged(name: str, cli: Callable[..., CliResult], monkeyp
     result = cli("run", "--map", "maps/galbraith.yaml", *RUNS[name], "--json", "-q")
     data = json.loads(result.out)
     del data["wall_time_s"], data["version"]
-    assert data == json.loads((GOLDEN / name).read_text(encoding="utf-8"))
+    golden = json.loads((GOLDEN / name).read_text(encoding="utf-8"))
+    # The contract lists the fields a run's JSON holds "at least": fields added since the files were
+    # stored are the ones named here, and every stored field is unchanged.
+    assert set(data) - set(golden) == ADDED
+    assert {key: data[key] for key in golden} == golden
+    assert (data["end_reason"], data["finish_time_s"]) == ("done", golden["sim_time_s"])
 
 
 def test_a_sweep_table_is_unchanged(cli: Callable[..., CliResult], tmp_path: Path) -> None:

@@ -21,9 +21,49 @@ def event_line(event: Event) -> str | None:
         return f"{stamp} delivering mail for office {d['target']} (believed {d['believed']}, p = {d['confidence']:.3f})"
     if event.kind == "turned":
         return f"{stamp} turned around: now travelling {d['direction']} along the loop"
+    if event.kind == "line_lost":
+        return f"{stamp} line lost: no line seen for {d['distance_m']:.2f} m driven since {d['since']:.2f} s"
     if event.kind == "end":
         return f"{stamp} episode ended: {d['outcome']}"
     return None
+
+
+IMPLIED = {"timeout": "time_limit", "left_map": "left_map"}
+"""The end reason an outcome implies (any other outcome implies ``done``)."""
+
+REASONS = {
+    "done": "the controller said done",
+    "time_limit": "the controller never said done, so the episode ran to sim.max_time",
+    "left_map": "the robot drove off the map",
+}
+
+
+def end_reason(result: EpisodeResult) -> str:
+    """Why the episode stopped, in words, where the verdict does not already say it; else empty."""
+    reason = str(result.ended)
+    words = f"; {REASONS[reason]}" if reason != IMPLIED.get(str(result.outcome), "done") else ""
+    if result.finish_time_s is not None and result.finish_time_s != result.sim_time_s:
+        words += f"; finished at its last delivery, {result.finish_time_s:.1f} s"
+    lost = [e for e in result.events if e.kind == "line_lost"]
+    if lost and lost[-1].data["found_at"] is None and not result.success:
+        words += f"; the line was lost at {lost[-1].t:.1f} s (last seen at {lost[-1].data['since']:.1f} s)"
+    return words
+
+
+def repeats(result: EpisodeResult) -> list[str]:
+    """A note for each target delivered on consecutive steps: each step's deliver is one delivery."""
+    notes, made, i = [], result.deliveries, 0
+    while i < len(made):
+        j = i
+        while j + 1 < len(made) and made[j + 1].target == made[i].target and made[j + 1].t - made[j].t < 1.5 * result.dt:
+            j += 1
+        if j > i:
+            notes.append(
+                f"note: office {made[i].target}'s mail was delivered on {j - i + 1} consecutive steps; each step's "
+                "deliver is one delivery, so send it on one step only"
+            )
+        i = j + 1
+    return notes
 
 
 VERDICTS = {
@@ -54,9 +94,10 @@ def summary_lines(result: EpisodeResult) -> list[str]:
                 f"{d.target:>6}  {d.office!s:>12}  {d.believed:>8}  {d.confidence:5.3f}  {d.t:7.2f}  not a target"
             )
     verdict = VERDICTS[result.outcome].format(targets=len(result.targets), max_time=result.config.sim.max_time)
+    rows.extend(repeats(result))
     rows.append("")
     rows.append(
-        f"{verdict}; {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.2f} s "
+        f"{verdict}{end_reason(result)}; {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.2f} s "
         f"({result.real_time_factor:,.0f}x real time), {result.steps} steps, "
         f"{result.measurements_correct}/{len(result.measurements)} colours measured right"
     )

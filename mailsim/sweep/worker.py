@@ -99,7 +99,8 @@ def episode_row(result: EpisodeResult, cell: int, episode: int, seed: int, drawn
         "correct": result.correct,
         "wrong": result.wrong,
         "missed": result.missed,
-        "sim_time_s": round(result.sim_time_s, 6),
+        # A success's time to finish: its last delivery, for a controller that never says done.
+        "sim_time_s": round(result.sim_time_s if result.finish_time_s is None else result.finish_time_s, 6),
         "start_at": round(result.start_at, 9),
         "measurements": len(measured),
         "measurements_correct": result.measurements_correct,
