@@ -68,6 +68,9 @@ class EpisodeResult:
     dt: float
     ended: EndReason = EndReason.DONE
     """why the episode stopped: the controller said done, the time limit, or the robot left the map"""
+    delivery_confidence: float | None = None
+    """the belief at which the controller said it delivers (its ``delivery_confidence``), or None
+    when it did not say; pictures draw this threshold and no other"""
 
     @property
     def finish_time_s(self) -> float | None:
@@ -308,6 +311,7 @@ class Episode:
         self._dark_m = 0.0
         self._lost: Event | None = None
         self.controller = controller
+        self._delivery_confidence: float | None = None
         if controller is not None:
             try:
                 controller.reset(self.context)
@@ -405,9 +409,7 @@ class Episode:
         except TypeError:
             inside = False
         if not inside:
-            self._broken(
-                f"delivered for office {claim.target!r}", f"an office id of {self.world.spec.name}, 0-{n - 1}"
-            )
+            self._broken(f"delivered for office {claim.target!r}", f"an office id of {self.world.spec.name}, 0-{n - 1}")
         sim, task = self.sim, self.task
         t = sim.t
         record = task.score(claim, sim.true_office(), t)
@@ -443,16 +445,22 @@ class Episode:
             steps=sim.steps,
             trajectory=np.asarray(poses, dtype=float).reshape(-1, 3),
             dt=sim.dt,
-            ended=EndReason.LEFT_MAP
-            if sim.off_map
-            else EndReason.DONE
-            if self._finished
-            else EndReason.TIME_LIMIT,
+            delivery_confidence=self._told_confidence(),
+            ended=EndReason.LEFT_MAP if sim.off_map else EndReason.DONE if self._finished else EndReason.TIME_LIMIT,
         )
         return self._result
 
+    def _told_confidence(self) -> float | None:
+        """The controller's ``delivery_confidence``, if it has a number there (read before it is closed)."""
+        if self.controller is not None:
+            told = getattr(self.controller, "delivery_confidence", None)
+            ok = isinstance(told, int | float) and not isinstance(told, bool) and 0 <= told <= 1
+            self._delivery_confidence = float(told) if ok else None  # type: ignore[arg-type]
+        return self._delivery_confidence
+
     def close(self) -> None:
         """Close the controller (its ``close()``, if it has one); once, however the episode ended."""
+        self._told_confidence()
         controller, self.controller = self.controller, None
         close = getattr(controller, "close", None)
         if callable(close):

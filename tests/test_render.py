@@ -26,7 +26,7 @@ from mailsim.errors import OutputError, UsageError
 from mailsim.render import MapView, Replay, Summary, Timeline, draw_map, frame_times, render_gif, render_png
 from mailsim.render import replay as replay_module
 from mailsim.render.mapimage import world_to_image
-from mailsim.render.marks import BAD, BODY, CAMERA, GOOD, HEADING, STATE_COLOURS, TRAIL
+from mailsim.render.marks import BAD, BODY, CAMERA, GOOD, HEADING, INK, STATE_COLOURS, TRAIL
 from mailsim.render.panel import BARS_HEIGHT
 from mailsim.robot import AXLE_TO_CENTRE, FOOTPRINT
 from mailsim.sim import World
@@ -416,3 +416,87 @@ def test_a_run_without_render_never_loads_the_drawing_code() -> None:
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.splitlines()[-1] == "1 False"
+
+
+# --- what pictures say about the controller, and how they end ------------------------------------------
+
+
+class _Away:
+    """Curves off the line and off the map's right-hand side in 5 s (from office 2.5); no threshold."""
+
+    def reset(self, ctx: object) -> None:
+        pass
+
+    def act(self, reading: object, t: float) -> object:
+        from mailsim.messages import Action
+
+        return Action(0.2, -0.3)
+
+
+@pytest.fixture(scope="module")
+def away(galbraith: World) -> EpisodeResult:
+    config = apply_settings(galbraith.config(), [parse_setting("start.at=2.5")])
+    return run_episode(galbraith, config, [7], 0, _Away())  # type: ignore[arg-type]
+
+
+def dashed_row(image: Image.Image, summary: Summary, p: float) -> int:
+    """INK pixels on the plot's row of belief ``p``."""
+    left, _, right, _ = summary.plot.box
+    y = math.floor(summary.plot.point(0, p)[1])
+    row = np.asarray(image)[y, math.ceil(left) + 1 : math.floor(right) - 1]
+    return int(np.all(row == INK, axis=1).sum())
+
+
+def test_the_threshold_drawn_is_the_controllers(galbraith: World, demo: EpisodeResult, away: EpisodeResult) -> None:
+    from examples.eager_planner import EagerController  # a planner delivering at 0.8
+
+    eager = run_episode(galbraith, galbraith.config(), [7, 9, 0], 7, EagerController())
+    assert (demo.delivery_confidence, eager.delivery_confidence, away.delivery_confidence) == (0.92, 0.8, None)
+    assert Replay(eager, galbraith).panel.threshold == 0.8
+    assert Replay(away, galbraith).panel.threshold is None
+    # A dashed line has over a hundred dark pixels on its row; the belief's step line crosses a row in a few.
+    drawn, seed = Summary(eager, galbraith), Summary(demo, galbraith)
+    assert dashed_row(seed.image(), seed, 0.92) > 100
+    assert dashed_row(drawn.image(), drawn, 0.8) > 100
+    assert dashed_row(drawn.image(), drawn, 0.92) < 10
+    bare = Summary(away, galbraith)
+    assert dashed_row(bare.image(), bare, 0.92) < 10
+
+
+def test_leaving_the_map_stays_on_the_map_is_marked_and_the_last_frame_shows_it(
+    galbraith: World, away: EpisodeResult
+) -> None:
+    assert away.outcome == "left_map"
+    replay = Replay(away, galbraith)
+    last = replay.frame_at(away.sim_time_s)
+    w, h = replay.view.size
+    x, y = replay.view.to_image(*away.trajectory[-1, :2])
+    assert x > w  # the robot ended beside the map, where the panel is: it is not drawn there
+    beside = np.asarray(last)[round(y) - 40 : round(y) + 40, w : w + 100]
+    assert not np.all(beside == BODY, axis=2).any()
+    left, top = replay.panel.box[:2]
+    assert at(last, (left + 17, top + 88)) == BAD  # the state chip says the outcome
+    spot = (min(max(x, 14), w - 14), min(max(y, 14), h - 14))
+    assert len(near(colour_mask(last, BAD), spot, 10)) > 20  # the cross where it left
+    summary = Summary(away, galbraith)
+    image = summary.image()
+    beside = np.asarray(image)[round(y) - 40 : round(y) + 40, w : w + 100]
+    assert not np.all(beside == BODY, axis=2).any()
+    assert len(near(colour_mask(image, BAD), spot, 10)) > 20
+
+
+def test_every_replay_ends_on_its_outcome(replay: Replay, demo: EpisodeResult) -> None:
+    left, top = replay.panel.box[:2]
+    wide = (left + 14 + 110, top + 80)  # inside the chip "ended: success", right of "delivering"'s
+    assert at(replay.frame_at(demo.sim_time_s), wide) == GOOD
+    assert at(replay.frame_at(demo.sim_time_s - 1), wide) != GOOD
+
+
+def test_the_summary_plots_the_belief_in_the_true_office(demo: EpisodeResult, galbraith: World) -> None:
+    summary = Summary(demo, galbraith)
+    image = summary.image()
+    first, last = demo.measurements[0], demo.measurements[-1]
+    for m in (first, last):
+        p = m.data["belief"][m.data["true_office"]]
+        x, y = summary.plot.point(m.t + 8.0, p)  # the step line after the measurement, past its disc
+        assert at(image, (x, y)) == GOOD or at(image, (x, y + 1)) == GOOD

@@ -107,6 +107,13 @@ class SeedController:
         by default (see :mod:`mailsim.plan`)."""
         return load_planner(ctx.config.controller.planner)(ctx)
 
+    @property
+    def delivery_confidence(self) -> float | None:
+        """The belief at which the planner delivers: its ``confidence``, if it has one (all the shipped
+        planners do); pictures of the episode draw it."""
+        told = getattr(getattr(self, "planner", None), "confidence", None)
+        return float(told) if isinstance(told, int | float) and not isinstance(told, bool) else None
+
     # --- the Controller protocol ---
 
     def reset(self, ctx: ControllerContext) -> None:

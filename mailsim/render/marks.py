@@ -32,6 +32,7 @@ __all__ = [
     "cross",
     "dashed",
     "disc",
+    "end_mark",
     "map_badges",
     "robot_outline",
     "tick",
@@ -178,3 +179,37 @@ def map_badges(draw: ImageDraw.ImageDraw, view: MapView, targets: Sequence[Targe
         for office in status.wrong_at:
             if office is not None:
                 badge(draw, view.label_at(office), r, str(office), "wrong", label)
+
+
+OUTCOME_WORDS = {
+    "success": "delivered",
+    "wrong_delivery": "wrong office",
+    "missed": "stopped with mail left",
+    "timeout": "time ran out",
+    "left_map": "left the map",
+}
+"""The label at the spot where an episode ended, by outcome."""
+
+INSET = 14.0
+"""pixels between an end mark and the map's edge"""
+
+
+def end_mark(draw: ImageDraw.ImageDraw, view: MapView, pose: Pose, outcome: str, success: bool) -> XY:
+    """Mark where an episode ended: a ring (a cross when it left the map) at the robot's last pose, held
+    inside the map so that a robot past the edge is marked where it crossed it, and the outcome beside it
+    on the map's side. Returns the mark's centre."""
+    w, h = view.size
+    x, y = view.to_image(pose.x, pose.y)
+    x, y = min(max(x, INSET), w - INSET), min(max(y, INSET), h - INSET)
+    colour = GOOD if success else BAD
+    if outcome == "left_map":
+        cross(draw, (x, y), 9, colour, width=4)
+    else:
+        draw.ellipse((x - 11, y - 11, x + 11, y + 11), outline=colour, width=3)
+    label = font(view.label_size)
+    text = OUTCOME_WORDS.get(outcome, outcome.replace("_", " "))
+    half = draw.textlength(text, font=label) / 2 + 4
+    tx = min(max(x, half), w - half)
+    ty = y + 24 if y < h / 2 else y - 24  # towards the middle: never past the edge
+    draw.text((tx, ty), text, fill=colour, font=label, anchor="mm", stroke_width=3, stroke_fill=WHITE)
+    return x, y

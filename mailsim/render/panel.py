@@ -172,13 +172,16 @@ class BeliefPanel:
         *,
         t: float,
         state: str | None,
+        outcome: bool | None = None,
         belief: np.ndarray,
         direction: str | None = None,
         robot_office: int | None,
         targets: Sequence[TargetStatus],
         log: Sequence[Event],
     ) -> None:
-        """One moment: time, state, bars, target badges, the robot's office and the latest events."""
+        """One moment: time, state, bars, target badges, the robot's office and the latest events.
+
+        At the end ``state`` names the outcome, and ``outcome`` (success or not) colours it."""
         left, top, right, bottom = self.box
         draw.text((left + 14, top + 32), f"t = {t:6.{self.time_decimals}f} s", fill=INK, font=font(26))
         if self.speedup is not None:
@@ -186,7 +189,7 @@ class BeliefPanel:
         name = state or "-"
         chip = font(15)
         w = draw.textlength(name, font=chip) + 20
-        colour = STATE_COLOURS.get(name, MUTED)
+        colour = STATE_COLOURS.get(name, MUTED) if outcome is None else GOOD if outcome else BAD
         draw.rounded_rectangle((left + 14, top + 76, left + 14 + w, top + 100), radius=8, fill=colour)
         draw.text((left + 24, top + 88), name, fill=WHITE, font=chip, anchor="lm")
         if direction is not None:  # shown for episodes that turn around: which way along the map's order
@@ -240,6 +243,18 @@ class BeliefPanel:
             where = "off any office" if d["office"] is None else f"at office {d['office']}"
             line = f"delivered mail for {d['target']} {where}" + ("" if ok else " (wrong)")
             draw.text((x + 22, mid), line, fill=GOOD if ok else BAD, font=text, anchor="lm")
+        elif event.kind == "line_lost":
+            line = f"line lost: last seen at {d['since']:.1f} s"
+            draw.text((x + 22, mid), line, fill=BAD, font=text, anchor="lm")
+        elif event.kind == "end":
+            ok = d["outcome"] == "success"
+            draw.text(
+                (x + 22, mid),
+                f"ended: {d['outcome'].replace('_', ' ')}",
+                fill=GOOD if ok else BAD,
+                font=text,
+                anchor="lm",
+            )
         elif event.kind == "turned":
             draw.text(
                 (x + 22, mid), f"turned around: now travelling {d['direction']}", fill=INK, font=text, anchor="lm"

@@ -20,9 +20,8 @@ from PIL import Image, ImageDraw
 from mailsim.episode import EpisodeResult
 from mailsim.errors import OutputError
 from mailsim.files import check_output, save_atomic
-from mailsim.render.mapimage import XY, MapView, font
+from mailsim.render.mapimage import XY, MapView
 from mailsim.render.marks import (
-    BAD,
     BODY,
     BODY_EDGE,
     CAMERA,
@@ -30,6 +29,7 @@ from mailsim.render.marks import (
     OVERLAY_COLOURS,
     TRAIL,
     camera_outline,
+    end_mark,
     heading_mark,
     map_badges,
     robot_outline,
@@ -79,7 +79,7 @@ class Replay:
             world,
             (w, 0, self.size[0], self.size[1]),
             title=f"{result.map_name}{seed}: deliver {targets}",
-            threshold=result.config.controller.confidence,
+            threshold=result.delivery_confidence,
             speedup=speedup,
             time_decimals=min(3, max(1, math.ceil(-math.log10(frame_step) - 1e-9))) if frame_step > 0 else 3,
         )
@@ -113,7 +113,9 @@ class Replay:
     def frame_at(self, t: float) -> Image.Image:
         """The episode at simulated time ``t``, as an RGB image of :attr:`size`."""
         image = self.base.copy()
-        draw = ImageDraw.Draw(image)
+        # The map's overlays go on the map alone, so a robot past its edge never covers the panel.
+        scene = image.crop((0, 0, *self.view.size))
+        draw = ImageDraw.Draw(scene)
         tl, view = self.timeline, self.view
         k = tl.index(t)
         trail = self._trail_xy[: int(np.searchsorted(self._trail_idx, k, side="right"))]
@@ -123,15 +125,18 @@ class Replay:
         targets = tl.targets(t)
         map_badges(draw, view, targets)
         pose = tl.pose(t)
+        ended = t >= tl.duration
+        if ended:  # under the robot, which stays visible on its last frame
+            end_mark(draw, view, pose, self.result.outcome, self.result.success)
         draw.polygon(view.polygon(camera_outline(pose, self.result.config.camera)), outline=CAMERA, width=2)
         draw.polygon(view.polygon(robot_outline(pose)), fill=BODY, outline=BODY_EDGE, width=1)
         draw.polygon(view.polygon(heading_mark(pose)), fill=HEADING)
-        if t >= tl.duration and self.result.outcome == "left_map":
-            draw.text((view.size[0] / 2, 20), "left the map", fill=BAD, font=font(self.view.label_size), anchor="mm")
+        image.paste(scene, (0, 0))
         self.panel.draw(
-            draw,
+            ImageDraw.Draw(image),
             t=t,
-            state=tl.state(t),
+            state=f"ended: {self.result.outcome.replace('_', ' ')}" if ended else tl.state(t),
+            outcome=self.result.success if ended else None,
             direction=tl.direction(t) if tl.turns else None,
             belief=tl.belief(t),
             robot_office=self.world.office_under(pose.x, pose.y),

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,6 +35,7 @@ from mailsim.render.marks import (
     cross,
     dashed,
     disc,
+    end_mark,
     heading_mark,
     map_badges,
     robot_outline,
@@ -141,7 +143,10 @@ class ConfidencePlot:
     def draw(self, draw: ImageDraw.ImageDraw, result: EpisodeResult, world: World) -> None:
         """Axes, the delivery threshold (dashed), deliveries (vertical lines) and the confidence as a step line.
 
-        The line starts at the uniform belief's 1/n; each measurement is a disc in the colour measured.
+        The peak belief is black and the belief in the office truly under the camera green (drawn
+        inside the black where they agree), so a confident but wrong belief shows as the two apart; both start at the uniform belief's 1/n, and
+        each measurement is a disc in the colour measured. The threshold is the controller's
+        ``delivery_confidence``, drawn only when it said one.
         """
         left, top, right, bottom = self.box
         small = font(11)
@@ -155,22 +160,40 @@ class ConfidencePlot:
             draw.line([(x, bottom), (x, bottom + 3)], fill=MUTED)
             draw.text((x, bottom + 5), f"{t:g}", fill=MUTED, font=small, anchor="mt")
         draw.text((right, bottom + 5), "s", fill=MUTED, font=small, anchor="lt")
-        threshold = result.config.controller.confidence
-        caption = f"dashed: delivers at p >= {threshold:g}; vertical lines: deliveries"
-        draw.text((left, bottom + 18), caption, fill=MUTED, font=small)
-        dashed(draw, left, right, self.point(0, threshold)[1], INK)
+        threshold = result.delivery_confidence  # what the controller said, or nothing
+        second = "vertical lines: deliveries"
+        if threshold is not None:
+            second += f"; dashed: delivers at p >= {threshold:g}"
+            dashed(draw, left, right, self.point(0, threshold)[1], INK)
+        draw.text((left, bottom + 18), "black: peak belief; green: belief in the true office", fill=MUTED, font=small)
+        draw.text((left, bottom + 31), second, fill=MUTED, font=small)
         for d in result.deliveries:
             x = self.point(d.t, 0)[0]
             draw.line([(x, top), (x, bottom)], fill=GOOD if d.correct else BAD, width=1)
         measured = result.measurements
-        steps = [self.point(0.0, 1.0 / len(world.spec.offices))]
-        for e in measured:
-            steps += [(self.point(e.t, 0)[0], steps[-1][1]), self.point(e.t, float(e.data["confidence"]))]
-        steps.append((right, steps[-1][1]))
-        draw.line(steps, fill=INK, width=2)
+        n = len(world.spec.offices)
+        peak = [float(e.data["confidence"]) for e in measured]
+        draw.line(self.steps(peak, measured, n), fill=INK, width=4)
+        # On top and thinner: where the peak is the true office the line is green edged in black.
+        draw.line(self.steps([true_belief(e) for e in measured], measured, n), fill=GOOD, width=2)
         for e in measured:
             point = self.point(e.t, float(e.data["confidence"]))
             disc(draw, point, 5, measured_colour(world, e), bool(e.data["correct"]))
+
+    def steps(self, values: Sequence[float], events: Sequence[Event], n: int) -> list[XY]:
+        """A step line from the uniform belief 1/``n`` through ``values`` at the ``events``' times."""
+        right = self.box[2]
+        steps = [self.point(0.0, 1.0 / n)]
+        for e, p in zip(events, values, strict=True):
+            steps += [(self.point(e.t, 0)[0], steps[-1][1]), self.point(e.t, p)]
+        steps.append((right, steps[-1][1]))
+        return steps
+
+
+def true_belief(event: Event) -> float:
+    """The belief in the office truly under the camera after a measurement (0 between offices)."""
+    true = event.data["true_office"]
+    return 0.0 if true is None else float(event.data["belief"][true])
 
 
 class Summary:
@@ -190,12 +213,13 @@ class Summary:
         """The picture :func:`render_png` writes."""
         result, view, timeline = self.result, self.view, self.timeline
         image = Image.new("RGB", self.size, (255, 255, 255))
-        image.paste(view.base(), (0, 0))
-        draw = ImageDraw.Draw(image)
+        scene = view.base().copy()  # the map's marks on the map alone: nothing past its edge covers the panel
+        draw = ImageDraw.Draw(scene)
         path = [(float(c), float(r)) for c, r in view.points(result.trajectory[:, :2])]
         draw.line(path, fill=TRAIL, width=3, joint="curve")
         view.draw_arrow(draw, *Pose(*map(float, result.trajectory[0])))
         end = timeline.pose(timeline.duration)
+        end_mark(draw, view, end, result.outcome, result.success)  # under the robot, which stays visible
         draw.polygon(view.polygon(robot_outline(end)), fill=BODY, outline=BODY_EDGE)
         draw.polygon(view.polygon(heading_mark(end)), fill=HEADING)
         for mark in self.marks:
@@ -205,7 +229,8 @@ class Summary:
             if not d.correct and d.office is None:
                 x, y, _ = timeline.pose(d.t)
                 cross(draw, view.to_image(x, y), 6, BAD, width=3)
-        self._panel(draw)
+        image.paste(scene, (0, 0))
+        self._panel(ImageDraw.Draw(image))
         return image
 
     def _panel(self, draw: ImageDraw.ImageDraw) -> None:
@@ -228,7 +253,7 @@ class Summary:
         ]
         for k, line in enumerate(lines):
             draw.text((x, top + 70 + 18 * k), line, fill=INK, font=text)
-        draw.text((x, PLOT_TOP - 22), "belief confidence after each measurement", fill=INK, font=text)
+        draw.text((x, PLOT_TOP - 22), "belief after each measurement: peak and true office", fill=INK, font=text)
         self.plot.draw(draw, result, world)
         y = PLOT_TOP + PLOT_HEIGHT + 48
         draw.text((x, y), "deliveries", fill=INK, font=text)
