@@ -141,12 +141,12 @@ class ConfidencePlot:
         return [k * float(step) for k in range(int(self.duration // step) + 1)]
 
     def draw(self, draw: ImageDraw.ImageDraw, result: EpisodeResult, world: World) -> None:
-        """Axes, the delivery threshold (dashed), deliveries (vertical lines) and the confidence as a step line.
+        """Axes, the delivery threshold (dashed), deliveries (vertical lines) and the belief as step lines.
 
         The peak belief is black and the belief in the office truly under the camera green (drawn
-        inside the black where they agree), so a confident but wrong belief shows as the two apart; both start at the uniform belief's 1/n, and
-        each measurement is a disc in the colour measured. The threshold is the controller's
-        ``delivery_confidence``, drawn only when it said one.
+        inside the black where they agree), so a confident but wrong belief shows as the two apart;
+        both start at the uniform belief's 1/n, and each measurement is a disc in the colour
+        measured. The threshold is the controller's ``delivery_confidence``, drawn only when it said one.
         """
         left, top, right, bottom = self.box
         small = font(11)
