@@ -66,6 +66,10 @@ class MailsimError(Exception):
         value: that value as given, shown after the parameter's name.
     """
 
+    problems: tuple[MailsimError, ...] = ()
+    """every problem found, this one first, when a check goes on past the first (a map's parts);
+    empty when only this one is known"""
+
     def __init__(self, message: str, *, param: str | None = None, value: object = None) -> None:
         super().__init__(message)
         self.message, self.param, self.value = message, param, value

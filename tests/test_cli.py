@@ -444,3 +444,26 @@ def test_maps_check_warns_where_the_line_would_read_as_an_office(cli: Cli, write
         "a larger line.corner_radius (or a thinner line) avoids it"
     )
     assert cli("maps", "check", GALBRAITH).err == ""
+
+
+def test_maps_check_reports_every_problem_of_a_file(cli: Cli, write_map: Callable[..., Path]) -> None:
+    broken = (
+        SMALL_MAP.replace("resolution: 0.01", "resolution: 0.01\nflor: [1, 2, 3]")
+        .replace("colour: blue, at: [2, 0]", "colour: bleu, at: [2, 0]")
+        .replace("colour: red, at: [3, 1]", "colour: red, at: [5, 5]")
+        .replace("colour: blue, at: [1.5, 2]", "colour: blue, at: [1.5, 2], length: -1")
+    )
+    path = write_map(broken, "broken.yaml")
+    result = cli("maps", "check", path)
+    assert result.code == 2
+    assert result.out == ""
+    assert result.err.splitlines() == [
+        f"mailsim: error: {path}:3: flor: unknown key 'flor'. Did you mean 'floor'?",
+        f"mailsim: error: {path}:13: offices[1].colour: unknown colour 'bleu'. Did you mean 'blue'?",
+        f"mailsim: error: {path}:14: offices[2].at: [5, 5] is 3.72 m from the line; expected a point on the line",
+        f"mailsim: error: {path}:15: offices[3].length: expected a number > 0; got -1",
+    ]
+    # run and the library still stop at the first
+    one = cli("run", "--map", path, "--deliver", "0")
+    assert one.err.splitlines() == [result.err.splitlines()[0]]
+

@@ -32,14 +32,15 @@ def check(
         ),
     ],
 ) -> int:
-    """Validate map files: one line per file (and a warning where the line would read as an office);
-    exit 2 if any is invalid."""
+    """Validate map files: one line per valid file (and a warning where the line would read as an
+    office), one per problem of an invalid one; exit 2 if any is invalid."""
     bad = 0
     for path in paths:
         try:
             world = World.load(path)
         except MailsimError as exc:
-            err(f"mailsim: error: {cli_message(exc)}")
+            for problem in exc.problems or (exc,):  # every problem the file has, not only the first
+                err(f"mailsim: error: {cli_message(problem)}")
             bad += 1
             continue
         spec = world.spec

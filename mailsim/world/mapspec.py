@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from mailsim.config import Config, Number, Setting, apply_settings, flatten
-from mailsim.errors import ConfigError, did_you_mean
+from mailsim.errors import ConfigError, MailsimError, did_you_mean
 from mailsim.source import Document, KeyPath, format_path, load_yaml
 from mailsim.world.bundled import resolve_map
 from mailsim.world.geometry import Loop, build_loop
@@ -36,6 +36,8 @@ _TOP_KEYS = (
     "offices",
     "defaults",
 )
+_T = TypeVar("_T")
+
 _REQUIRED_TOP = ("palette", "line", "offices")
 _LINE_KEYS = ("colour", "width", "corner_radius", "path")
 _OFFICE_KEYS = ("colour", "at", "length", "width")
@@ -172,8 +174,24 @@ def map_from_document(doc: Document) -> MapSpec:
 
 
 class _Validator:
+    """Checks a map document part by part; a part that fails is noted and the parts that do not depend
+    on it are still checked, so that one run finds every independent problem (:attr:`problems`)."""
+
     def __init__(self, doc: Document) -> None:
         self.doc = doc
+        self.problems: list[MailsimError] = []
+
+    def note(self, problem: Exception) -> None:
+        assert isinstance(problem, MailsimError)  # what Document.error makes
+        self.problems.append(problem)
+
+    def keep(self, check: Callable[[], _T], fallback: _T) -> _T:
+        """``check()``, or ``fallback`` with its error noted."""
+        try:
+            return check()
+        except MailsimError as exc:
+            self.problems.append(exc)
+            return fallback
 
     def fail(self, path: KeyPath, message: str) -> Exception:
         return self.doc.error(path, message)
@@ -186,9 +204,9 @@ class _Validator:
         if not isinstance(value, dict):
             raise self.fail(path, f"expected a mapping with keys {', '.join(allowed)}; got {_show(value)}")
         for key in value:
-            if key not in allowed:
+            if key not in allowed:  # noted, and the known keys still checked
                 hint = did_you_mean(key, allowed) or f" Expected one of: {', '.join(allowed)}."
-                raise self.fail((*path, key), f"unknown key {key!r}.{hint}")
+                self.note(self.fail((*path, key), f"unknown key {key!r}.{hint}"))
         for key in required:
             if key not in value:
                 raise self.fail(path, f"missing key {key!r}" + ("" if path else " at the top level"))
@@ -233,29 +251,42 @@ class _Validator:
         if self.doc.data is None:
             raise self.fail((), "the file is empty; expected a map with keys palette, line and offices")
         top = self.mapping(self.doc.data, (), _TOP_KEYS, _REQUIRED_TOP)
-        name = self.text(top.get("name", Path(self.doc.name).stem), ("name",))
-        description = self.text(top.get("description", ""), ("description",))
-        resolution = self.number(top.get("resolution", 0.005), ("resolution",), RESOLUTION)
-        floor = self.rgb(top.get("floor", [255, 255, 255]), ("floor",))
-        palette = self.palette(top["palette"])
-        line = self.mapping(top["line"], ("line",), _LINE_KEYS, ("width", "path"))
-        line_colour = self.rgb(line.get("colour", [0, 0, 0]), ("line", "colour"))
-        width = self.number(line["width"], ("line", "width"), POSITIVE)
-        radius = self.number(line.get("corner_radius", 0.0), ("line", "corner_radius"), NONNEGATIVE)
-        vertices = self.path(line["path"])
-        try:
-            loop = build_loop(vertices, radius)
-        except ValueError as exc:
-            raise self.fail(
-                ("line", "corner_radius") if "corner_radius" in str(exc) else ("line", "path"), str(exc)
-            ) from None
-        size = self.mapping(top.get("office_size", {}), ("office_size",), _SIZE_KEYS)
-        default_length = self.number(size.get("length", 0.5), ("office_size", "length"), POSITIVE)
-        default_width = self.number(size.get("width", 0.4), ("office_size", "width"), POSITIVE)
+        keep = self.keep
+        name = keep(lambda: self.text(top.get("name", Path(self.doc.name).stem), ("name",)), "")
+        description = keep(lambda: self.text(top.get("description", ""), ("description",)), "")
+        resolution = keep(lambda: self.number(top.get("resolution", 0.005), ("resolution",), RESOLUTION), 0.005)
+        floor = keep(lambda: self.rgb(top.get("floor", [255, 255, 255]), ("floor",)), (255, 255, 255))
+        palette = keep(lambda: self.palette(top["palette"]), None)
+        line = keep(lambda: self.mapping(top["line"], ("line",), _LINE_KEYS, ("width", "path")), None)
+        loop: Loop | None = None
+        line_colour: RGB = (0, 0, 0)
+        width, radius = 0.0, 0.0
+        vertices: list[tuple[float, float]] = []
+        if line is not None:
+            line_colour = keep(lambda: self.rgb(line.get("colour", [0, 0, 0]), ("line", "colour")), (0, 0, 0))
+            width = keep(lambda: self.number(line["width"], ("line", "width"), POSITIVE), 0.0)
+            radius = keep(
+                lambda: self.number(line.get("corner_radius", 0.0), ("line", "corner_radius"), NONNEGATIVE), -1.0
+            )
+            vertices = keep(lambda: self.path(line["path"]), [])
+            if vertices and radius >= 0:
+                loop = keep(lambda: self.loop(vertices, radius), None)
+        size: dict[str, Any] = keep(lambda: self.mapping(top.get("office_size", {}), ("office_size",), _SIZE_KEYS), {})
+        default_length = keep(lambda: self.number(size.get("length", 0.5), ("office_size", "length"), POSITIVE), 0.5)
+        default_width = keep(lambda: self.number(size.get("width", 0.4), ("office_size", "width"), POSITIVE), 0.4)
         doors = top.get("doors", "inside")
         if doors not in ("inside", "outside"):
-            raise self.fail(("doors",), f"expected 'inside' or 'outside'; got {_show(doors)}")
-        offices = self.offices(top["offices"], palette, loop, width, default_length, default_width)
+            self.note(self.fail(("doors",), f"expected 'inside' or 'outside'; got {_show(doors)}"))
+        no_offices: tuple[Office, ...] = ()
+        offices = keep(
+            lambda: self.offices(top["offices"], palette, loop, width, default_length, default_width), no_offices
+        )
+        no_defaults: tuple[Setting, ...] = ()
+        defaults = keep(lambda: self.defaults(top.get("defaults", {})), no_defaults)
+        if self.problems or palette is None or loop is None:  # (no palette or loop: a problem was noted)
+            first = self.problems[0]
+            first.problems = tuple(self.problems)
+            raise first
         cols, rows = floor_size(vertices, max(o.width for o in offices), resolution)
         if cols * rows > MAX_PIXELS:
             raise self.fail(
@@ -263,7 +294,6 @@ class _Validator:
                 f"the floor would be {cols} x {rows} pixels at {resolution:g} m per pixel; "
                 f"expected at most {MAX_PIXELS // 1_000_000} million: use a coarser resolution",
             )
-        defaults = self.defaults(top.get("defaults", {}))
         spec = MapSpec(
             name=name,
             description=description,
@@ -282,6 +312,14 @@ class _Validator:
         )
         spec.config()  # the defaults' map-dependent values, e.g. start.at, checked with their lines
         return spec
+
+    def loop(self, vertices: list[tuple[float, float]], radius: float) -> Loop:
+        try:
+            return build_loop(vertices, radius)
+        except ValueError as exc:
+            raise self.fail(
+                ("line", "corner_radius") if "corner_radius" in str(exc) else ("line", "path"), str(exc)
+            ) from None
 
     def palette(self, value: Any) -> dict[str, RGB]:
         path: KeyPath = ("palette",)
@@ -328,35 +366,61 @@ class _Validator:
         return points
 
     def offices(
-        self, value: Any, palette: Mapping[str, RGB], loop: Loop, line_width: float, length: float, width: float
+        self,
+        value: Any,
+        palette: Mapping[str, RGB] | None,
+        loop: Loop | None,
+        line_width: float,
+        length: float,
+        width: float,
     ) -> tuple[Office, ...]:
+        """The offices, each checked on its own; their order only once every one is valid (and the
+        colours and places only against a valid palette and loop)."""
         path: KeyPath = ("offices",)
         if not isinstance(value, list) or not value:
             raise self.fail(path, f"expected a list of offices in travel order; got {_show(value)}")
-        offices: list[Office] = []
-        for i, item in enumerate(value):
-            ipath: KeyPath = (*path, i)
-            entry = self.mapping(item, ipath, _OFFICE_KEYS, ("colour", "at"))
-            colour = entry["colour"]
-            if not isinstance(colour, str):
-                raise self.fail(
-                    (*ipath, "colour"),
-                    f"expected a palette colour name, one of {', '.join(palette)}; got {_show(colour)}",
-                )
-            if colour not in palette:
-                hint = did_you_mean(str(colour), palette) or f" Palette colours: {', '.join(palette)}."
-                raise self.fail((*ipath, "colour"), f"unknown colour {colour!r}.{hint}")
-            x, y = self.point(entry["at"], (*ipath, "at"))
+        offices = [
+            self.keep(lambda i=i, item=item: self.office(i, item, palette, loop, line_width, length, width), None)  # type: ignore[misc]
+            for i, item in enumerate(value)
+        ]
+        if any(o is None for o in offices) or loop is None or palette is None:
+            return ()
+        checked = [o for o in offices if o is not None]
+        self.check_order(checked, loop)
+        return tuple(checked)
+
+    def office(
+        self,
+        i: int,
+        item: Any,
+        palette: Mapping[str, RGB] | None,
+        loop: Loop | None,
+        line_width: float,
+        length: float,
+        width: float,
+    ) -> Office:
+        ipath: KeyPath = ("offices", i)
+        entry = self.mapping(item, ipath, _OFFICE_KEYS, ("colour", "at"))
+        colour = entry["colour"]
+        names = palette or {}
+        if not isinstance(colour, str):
+            raise self.fail(
+                (*ipath, "colour"), f"expected a palette colour name, one of {', '.join(names)}; got {_show(colour)}"
+            )
+        if palette is not None and colour not in palette:
+            hint = did_you_mean(str(colour), palette) or f" Palette colours: {', '.join(palette)}."
+            raise self.fail((*ipath, "colour"), f"unknown colour {colour!r}.{hint}")
+        x, y = self.point(entry["at"], (*ipath, "at"))
+        s = 0.0
+        if loop is not None:
             s, _, dist = loop.project(x, y)
             if dist > line_width:
                 raise self.fail(
                     (*ipath, "at"), f"[{x:g}, {y:g}] is {dist:.3g} m from the line; expected a point on the line"
                 )
-            office_length = self.number(entry.get("length", length), (*ipath, "length"), POSITIVE)
-            office_width = self.number(entry.get("width", width), (*ipath, "width"), POSITIVE)
-            offices.append(Office(i, colour, s, office_length, office_width))
-        self.check_order(offices, loop)
-        return tuple(offices)
+        office_length = self.number(entry.get("length", length), (*ipath, "length"), POSITIVE)
+        office_width = self.number(entry.get("width", width), (*ipath, "width"), POSITIVE)
+        return Office(i, colour, s, office_length, office_width)
 
     def check_order(self, offices: list[Office], loop: Loop) -> None:
         """Offices must follow each other along the travel direction, within one lap, not touching."""
