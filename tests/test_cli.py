@@ -15,7 +15,9 @@ from PIL import Image
 from support import GALBRAITH, SMALL_MAP, CliResult
 
 from mailsim import __version__
-from mailsim.errors import OutputError
+from mailsim.episode import check_targets
+from mailsim.errors import OutputError, UsageError
+from mailsim.sim import World
 
 Cli = Callable[..., CliResult]
 DEMO = ("run", "--map", GALBRAITH, "--deliver", "7", "9", "0")
@@ -467,3 +469,27 @@ def test_maps_check_reports_every_problem_of_a_file(cli: Cli, write_map: Callabl
     one = cli("run", "--map", path, "--deliver", "0")
     assert one.err.splitlines() == [result.err.splitlines()[0]]
 
+
+def test_localize_takes_moves_back_anywhere_without_a_double_dash(cli: Cli) -> None:
+    plain = cli("localize", "--map", GALBRAITH, "orange", "+green", "=green", "-orange", "--json")
+    dashed = cli("localize", "--map", GALBRAITH, "--json", "--", "orange", "+green", "=green", "-orange")
+    assert plain.code == 0, plain.err
+    assert plain.out == dashed.out
+    moves = [step["move"] for step in json.loads(plain.out)["steps"]]
+    assert moves == ["forward", "forward", "stay", "back"]
+    assert cli("localize", "--map", GALBRAITH, "-orage").err.endswith("Did you mean 'orange'?\n")
+
+
+@pytest.mark.parametrize("command", [(), ("run",), ("localize",), ("sweep",), ("maps", "check"), ("maps", "new")])
+def test_help_shows_no_value_after_a_flag(cli: Cli, command: tuple[str, ...]) -> None:
+    result = cli(*command, "--help")
+    assert result.code == 0
+    assert "<bool>" not in result.out
+    assert "--help" in result.out
+
+
+@pytest.mark.parametrize("given", ["seven", 7.0, True])
+def test_library_targets_that_are_not_office_ids_are_named(galbraith: World, given: object) -> None:
+    with pytest.raises(UsageError) as info:
+        check_targets(galbraith, [given])  # type: ignore[list-item]
+    assert str(info.value) == f"targets {given!r}: expected office ids, whole numbers 0-10"

@@ -20,13 +20,15 @@ from mailsim.errors import ContractError, MailsimError
 
 __all__ = ["app", "main"]
 
+HELP_NAMES = ["-h", "--help"]
+
 app = typer.Typer(
     name="mailsim",
     help="The ROB301 mail-delivery robot, simulated: line following, Bayes localization, delivery.",
     no_args_is_help=True,
     add_completion=True,  # --install-completion and --show-completion, Typer's own
     pretty_exceptions_enable=False,
-    context_settings={"help_option_names": ["-h", "--help"]},
+    context_settings={"help_option_names": HELP_NAMES},
 )
 
 
@@ -39,7 +41,8 @@ def _version(value: bool) -> None:
 @app.callback()
 def _root(
     version: Annotated[
-        bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
+        bool,
+        typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit."),
     ] = False,
 ) -> None:
     """mailsim: the seed report's mail robot without ROS."""
@@ -100,10 +103,22 @@ def expand_multi(args: Sequence[str]) -> list[str]:
     return out
 
 
+def _plain_flags(command: typer.core.TyperCommand | typer.core.TyperGroup, parent: typer.Context | None = None) -> None:
+    """Show every flag (``--json``, ``-h, --help``) without a value in the help: Typer labels each
+    ``<bool>``, as if it took one."""
+    ctx = typer.Context(command, parent=parent, help_option_names=HELP_NAMES)
+    for option in [*command.params, command.get_help_option(ctx)]:
+        if getattr(option, "is_flag", False) and option is not None and option.metavar is None:
+            option.metavar = ""
+    for sub in getattr(command, "commands", {}).values():
+        _plain_flags(sub, ctx)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
-    args = expand_multi(sys.argv[1:] if argv is None else argv)
+    args = localize.observations_last(expand_multi(sys.argv[1:] if argv is None else argv))
     command = typer.main.get_command(app)
+    _plain_flags(command)  # type: ignore[arg-type]
     try:
         status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
     except ContractError as exc:  # the code being run is at fault, not the command line's input

@@ -26,6 +26,35 @@ def parse_observation(text: str, spec: MapSpec) -> tuple[Move, int]:
     return move, names.index(name)
 
 
+VALUED = frozenset({"--map", "--set"})
+"""localize's options that take a value"""
+
+
+def observations_last(args: list[str]) -> list[str]:
+    """``localize``'s observations moved after a ``--``, so that ``-orange`` (moved back) is not read as
+    options ``-o range``; other commands' arguments are returned as they are.
+
+    >>> observations_last(["localize", "--map", "m.yaml", "orange", "-green", "--json", "=green"])
+    ['localize', '--map', 'm.yaml', '--json', '--', 'orange', '-green', '=green']
+    """
+    if not args or args[0] != "localize":
+        return args
+    options: list[str] = []
+    observations: list[str] = []
+    rest = iter(args[1:])
+    for arg in rest:
+        if arg == "--":
+            observations.extend(rest)
+        elif arg in VALUED:
+            value = next(rest, None)
+            options += [arg] if value is None else [arg, value]
+        elif arg.startswith("--") or arg in ("-h",):
+            options.append(arg)  # an option, or a misspelt one for click to name
+        else:
+            observations.append(arg)
+    return ["localize", *options, *(["--", *observations] if observations else [])]
+
+
 def localize(
     map_path: MapOption,
     observations: Annotated[
@@ -33,7 +62,7 @@ def localize(
         typer.Argument(
             metavar="OBS...",
             help="Observed colours in order, each optionally prefixed + (moved forward, the default), "
-            "= (stayed) or - (moved back); put -- before the first if it starts with -.",
+            "= (stayed) or - (moved back), e.g. orange +green =green -orange.",
             show_default=False,
         ),
     ],

@@ -55,7 +55,9 @@ def repeats(result: EpisodeResult) -> list[str]:
     notes, made, i = [], result.deliveries, 0
     while i < len(made):
         j = i
-        while j + 1 < len(made) and made[j + 1].target == made[i].target and made[j + 1].t - made[j].t < 1.5 * result.dt:
+        while (
+            j + 1 < len(made) and made[j + 1].target == made[i].target and made[j + 1].t < made[j].t + 1.5 * result.dt
+        ):
             j += 1
         if j > i:
             notes.append(
