@@ -8,6 +8,7 @@ knows nothing of how the robot is driven: the :class:`~mailsim.episode.Episode` 
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -104,13 +105,22 @@ def check_targets(targets: Sequence[int], n_offices: int, source: str) -> tuple[
     """``targets`` as a tuple of distinct office ids of a map with ``n_offices`` offices.
 
     Raises:
-        UsageError: (``param="targets"``) no target, an id the map (named ``source``) lacks, or one
-            listed twice.
+        UsageError: (``param="targets"``) no target, one that is not a whole number, an id the map
+            (named ``source``) lacks, or one listed twice.
     """
     if not targets:
         raise UsageError("expected at least one office id", param="targets")
     seen: set[int] = set()
-    for target in targets:
+    checked = []
+    for given in targets:
+        try:  # numpy integers are office ids too; "7", 7.0 or True are not
+            target = operator.index(given) if not isinstance(given, bool) else None
+        except TypeError:
+            target = None
+        if target is None:
+            raise UsageError(
+                f"expected office ids, whole numbers 0-{n_offices - 1}", param="targets", value=repr(given)
+            )
         if not 0 <= target < n_offices:
             raise UsageError(
                 f"office {target} is not in {source} (its offices are 0-{n_offices - 1})", param="targets", value=target
@@ -118,7 +128,8 @@ def check_targets(targets: Sequence[int], n_offices: int, source: str) -> tuple[
         if target in seen:
             raise UsageError(f"office {target} is listed twice", param="targets")
         seen.add(target)
-    return tuple(targets)
+        checked.append(target)
+    return tuple(checked)
 
 
 class DeliveryTask:
