@@ -239,7 +239,7 @@ def flatten(options: Options) -> list[str]:
 
 SPEC_BASE: Options = {"--deliver": ["7", "9", "0"], "--episodes": ["2"], "--seed": ["1"], "--max-time": ["5"]}
 SPEC_CHANGES: list[tuple[Options, str]] = [
-    ({"--episodes": ["3"]}, "episodes was 2, now 3"),
+    ({"--episodes": ["1"]}, "episodes was 2, now 1"),
     ({"--seed": ["2"]}, "seed was 1, now 2"),
     ({"--deliver": ["7", "9"]}, "deliver was [7,9,0], now [7,9]"),
     ({"--vary": ["camera.rgb_noise=2,4"]}, 'vary was {}, now {"camera.rgb_noise":[2.0,4.0]}'),
@@ -262,6 +262,18 @@ def test_resume_refuses_a_different_spec(cli: Cli, tmp_path: Path, change: Optio
     assert result.err.endswith(f"or remove {out} and t.csv.spec.json to start over\n")
     assert len(result.err.splitlines()) == 1
     assert out.read_bytes() == content
+
+
+def test_resume_with_more_episodes_extends_a_finished_sweep(cli: Cli, tmp_path: Path, reference: Path) -> None:
+    out = tmp_path / "grown.csv"
+    first = [*DEMO, *GRID, "--seed", "11", "--workers", "1", "--out", out, "-q"]
+    assert cli("sweep", *first, "--episodes", "2").code == 0
+    grown = cli("sweep", *first, "--episodes", "4", "--resume", "--json")
+    assert grown.code == 0, grown.err
+    doc = json.loads(grown.out)
+    assert (doc["ran"], doc["resumed"], doc["complete"], doc["spec"]["episodes"]) == (4, 4, True, 4)
+    assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
+    assert json.loads(Path(f"{out}.spec.json").read_text())["spec"]["episodes"] == 4
 
 
 def test_resume_refuses_a_changed_map(cli: Cli, tmp_path: Path) -> None:

@@ -56,14 +56,20 @@ def read_sidecar(out: Path) -> tuple[dict[str, Any], bool]:
 
 
 def check_same(stored: dict[str, Any], now: dict[str, Any], out: Path) -> None:
-    """Refuse to resume ``out`` with a spec that differs from the one it was started with.
+    """Refuse to resume ``out`` with a spec that differs from the one it was started with, but for more
+    episodes per cell: a cell's episode seeds do not depend on how many there are, so a larger
+    ``episodes`` extends the sweep with new episodes and leaves the stored ones as they are.
 
     >>> check_same({"episodes": 4, "seed": 1}, {"episodes": 8, "seed": 1}, Path("t.csv"))
+    >>> check_same({"episodes": 8, "seed": 1}, {"episodes": 4, "seed": 1}, Path("t.csv"))
     Traceback (most recent call last):
     ...
-    mailsim.errors.OutputError: resume: t.csv was started by a different sweep: episodes was 4, now 8; \
+    mailsim.errors.OutputError: resume: t.csv was started by a different sweep: episodes was 8, now 4; \
 rerun with the options it was started with, or remove t.csv and t.csv.spec.json to start over
     """
+    before, after = stored.get("episodes"), now.get("episodes")
+    if isinstance(before, int) and isinstance(after, int) and before < after:
+        stored = {**stored, "episodes": after}
     diff = _first_difference(stored, now, ())
     if diff is not None:
         field, old, new = diff
