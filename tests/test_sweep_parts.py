@@ -336,3 +336,26 @@ def test_docstring_examples(name: str) -> None:
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0
     assert result.failed == 0
+
+
+def test_plot_keeps_identical_series_and_points_at_one_visible(tmp_path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mailsim.sweep.plot import draw_panel
+
+    same = [(2.0, 10, 10), (4.0, 10, 10)]  # two series, equal and at 1.0
+    fig, ax = plt.subplots()
+    try:
+        draw_panel(ax, "camera.rgb_noise", [("planner = a", same), ("planner = b", same)])
+        fig.canvas.draw()
+        a, b = (c.lines[0].get_xdata() for c in ax.containers)  # each errorbar's data line
+        assert all(x < y for x, y in zip(a, b, strict=True))  # side by side, not on top of each other
+        assert ax.containers[0].lines[0].get_marker() != ax.containers[1].lines[0].get_marker()
+        legend = ax.get_legend().get_window_extent()
+        assert legend.y1 < ax.get_window_extent().y0  # below the plot: it covers no point
+        assert ax.get_ylim()[1] > 1.02
+    finally:
+        plt.close(fig)

@@ -95,18 +95,11 @@ def plot_sweep(path: Path, grid: Grid, stats: Sequence[CellStats], title: str = 
         if grid.axes
         else [("all episodes", [("", [("all", sum(s.successes for s in stats), sum(s.n for s in stats))])])]
     )
-    fig, axes = plt.subplots(1, len(panels), figsize=(max(5.0, 4.2 * len(panels)), 3.8), squeeze=False, sharey=True)
+    fig, axes = plt.subplots(1, len(panels), figsize=(max(5.0, 4.2 * len(panels)), 4.4), squeeze=False, sharey=True)
     titles = []
     try:
         for ax, (key, lines) in zip(axes[0], panels, strict=True):
-            for label, points in lines:
-                _draw_line(ax, points, label)
-            if any(label for label, _ in lines):
-                ax.legend(fontsize=8)
-            ax.set_xlabel(key)
-            ax.set_ylim(-0.02, 1.02)
-            ax.grid(True, alpha=0.3)
-            ax.set_title(key)
+            draw_panel(ax, key, lines)
             titles.append(key)
         axes[0][0].set_ylabel("success rate (95% Wilson CI)")
         if title:
@@ -118,9 +111,39 @@ def plot_sweep(path: Path, grid: Grid, stats: Sequence[CellStats], title: str = 
     return titles
 
 
-def _draw_line(ax: Any, points: Points, label: str) -> None:
+MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
+
+
+def shifts(count: int, span: float) -> list[float]:
+    """Sideways offsets of ``count`` series over an x range ``span`` wide, centred on 0, so that series
+    with the same values sit side by side instead of on top of each other (2% of the span apart).
+
+    >>> shifts(1, 10.0), shifts(3, 10.0)
+    ([0.0], [-0.2, 0.0, 0.2])
+    """
+    step = 0.02 * span
+    return [round((k - (count - 1) / 2) * step, 12) for k in range(count)]
+
+
+def draw_panel(ax: Any, key: str, lines: list[tuple[str, Points]]) -> None:
+    """One key's panel: every series visible (shifted sideways, each with its own marker) and the
+    legend below the plot, where it covers no point."""
+    numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for _, pts in lines for v, _, _ in pts)
+    xs = [float(v) for _, pts in lines for v, _, _ in pts] if numeric else [0.0, float(max(len(p) for _, p in lines))]
+    span = (max(xs) - min(xs)) or 1.0
+    for (label, points), shift, marker in zip(lines, shifts(len(lines), span), MARKERS * len(lines), strict=False):
+        _draw_line(ax, points, label, shift, marker)
+    if any(label for label, _ in lines):
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=min(3, len(lines)), frameon=False)
+    ax.set_xlabel(key)
+    ax.set_ylim(-0.04, 1.04)
+    ax.grid(True, alpha=0.3)
+    ax.set_title(key)
+
+
+def _draw_line(ax: Any, points: Points, label: str, shift: float = 0.0, marker: str = "o") -> None:
     numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v, _, _ in points)
-    xs = [float(v) for v, _, _ in points] if numeric else list(range(len(points)))
+    xs = [float(v) + shift for v, _, _ in points] if numeric else [k + shift for k in range(len(points))]
     rates, lo_err, hi_err = [], [], []
     for _, k, n in points:
         rate = k / n if n else float("nan")
@@ -128,6 +151,6 @@ def _draw_line(ax: Any, points: Points, label: str) -> None:
         rates.append(rate)
         lo_err.append(rate - lo if n else 0.0)
         hi_err.append(hi - rate if n else 0.0)
-    ax.errorbar(xs, rates, yerr=[lo_err, hi_err], marker="o", capsize=4, linestyle="-", label=label or None)
+    ax.errorbar(xs, rates, yerr=[lo_err, hi_err], marker=marker, capsize=4, linestyle="-", label=label or None)
     if not numeric:
-        ax.set_xticks(xs, [format_value(v) for v, _, _ in points])
+        ax.set_xticks(range(len(points)), [format_value(v) for v, _, _ in points])
