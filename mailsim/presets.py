@@ -6,7 +6,8 @@ A preset is a list of settings of the noise keys, applied after a map's defaults
 - ``default``: mailsim's defaults (small frame noise on both camera topics and on the wheels).
 - ``seed``: the default noise plus visit-to-visit light on the office patches, tuned so the robot
   measures about 90% of colours right, as the seed report found ("around 90% of the time").
-- ``harsh``: every source on, at levels where the seed's controller starts to fail.
+- ``harsh``: every source on, at levels where the seed's controller fails most episodes (5 of 20
+  succeeded from random starts on Galbraith).
 
 A FILE is a YAML config fragment (``camera: {rgb_noise: 5}``) applied the same way; it may set any key.
 """

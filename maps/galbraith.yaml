@@ -12,8 +12,8 @@
 # detection interval ended; 1.1 m (14 s) leaves a second of slack, so a robot that detected one office
 # late does not stay locked onto late detections for the rest of the side. Each patch is 0.5 m long:
 # long enough to roll 0.3 m into it and measure, short enough to be left well before the 9 s straight
-# drive ends. The 0.5 m corner radius keeps the line's grey reading above the 210 office threshold while
-# the robot follows the curve.
+# drive ends. The 0.5 m corner radius keeps the line's grey reading well above the 210 office threshold
+# while the robot follows the curve (0.2 m still does; at 0.15 m a corner reads 209, a phantom office).
 name: galbraith
 description: ROB301 mail-delivery loop, Galbraith Building (seed report, Figure 1)
 resolution: 0.005            # metres per pixel of the rasterised floor

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 from PIL import Image
-from support import GALBRAITH, SMALL_MAP, CliResult
+from support import GALBRAITH, ROOT, SMALL_MAP, CliResult
 
 from mailsim import __version__
 from mailsim.episode import check_targets
@@ -493,3 +493,17 @@ def test_library_targets_that_are_not_office_ids_are_named(galbraith: World, giv
     with pytest.raises(UsageError) as info:
         check_targets(galbraith, [given])  # type: ignore[list-item]
     assert str(info.value) == f"targets {given!r}: expected office ids, whole numbers 0-10"
+
+
+@pytest.mark.parametrize(("radius", "warnings"), [("0.2", 0), ("0.15", 4)])
+def test_the_corner_radius_where_maps_check_starts_to_warn_is_the_documented_one(
+    cli: Cli, tmp_path: Path, radius: str, warnings: int
+) -> None:
+    # docs/maps.md and the Galbraith map's comment: 0.2 m still checks ok, 0.15 m reads a phantom office
+    copy = tmp_path / f"galbraith-{radius}.yaml"
+    copy.write_text(GALBRAITH.read_text(encoding="utf-8").replace("corner_radius: 0.5", f"corner_radius: {radius}"))
+    result = cli("maps", "check", copy)
+    assert result.code == 0
+    assert result.out.startswith(f"ok  {copy}")
+    assert result.err.count("mailsim: warning:") == warnings
+    assert radius in (ROOT / "docs" / "maps.md").read_text(encoding="utf-8")
