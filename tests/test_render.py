@@ -500,3 +500,27 @@ def test_the_summary_plots_the_belief_in_the_true_office(demo: EpisodeResult, ga
         p = m.data["belief"][m.data["true_office"]]
         x, y = summary.plot.point(m.t + 8.0, p)  # the step line after the measurement, past its disc
         assert at(image, (x, y)) == GOOD or at(image, (x, y + 1)) == GOOD
+
+
+def test_render_grid_shows_metres_a_scale_bar_and_office_points(
+    cli: Callable[..., CliResult], galbraith: World, tmp_path: Path
+) -> None:
+    plain, gridded = tmp_path / "plain.png", tmp_path / "grid.png"
+    assert cli("render", "--map", GALBRAITH, "--out", plain).code == 0
+    assert cli("render", "--map", GALBRAITH, "--out", gridded, "--grid").code == 0
+    with Image.open(plain) as a, Image.open(gridded) as b:
+        before, after = a.convert("RGB"), b.convert("RGB")
+    view = MapView.full(galbraith)
+    from mailsim.render.mapimage import GRID, GRID_MAJOR
+
+    col = math.floor(view.to_image(2.0, 0.0)[0])  # the x = 2 m line, down the empty middle of the loop
+    middle = view.to_image(2.0, 2.3)[1]
+    assert at(after, (col + 0.5, middle)) == GRID_MAJOR
+    assert at(before, (col + 0.5, middle)) != GRID_MAJOR
+    assert at(after, (math.floor(view.to_image(2.5, 0.0)[0]) + 0.5, middle)) == GRID
+    bar = np.asarray(after)[round(view.size[1] - 14)]
+    dark = np.flatnonzero(np.all(bar == (40, 40, 40), axis=1))
+    assert dark.max() - dark.min() == pytest.approx(view.meters(1.0), abs=3)  # the 1 m scale bar
+    x, y, _ = galbraith.spec.loop.at(galbraith.spec.offices[3].s)
+    c, r = view.to_image(x, y)
+    assert at(after, (c + 3, r)) == (40, 40, 40)  # the cross at office 3's centre

@@ -132,6 +132,9 @@ def render(
     map_path: MapOption,
     out: Annotated[Path, typer.Option("--out", metavar="FILE.png", help="Picture to write.", show_default=False)],
     scale: Annotated[float, typer.Option("--scale", min=0.1, max=8.0, help="Image pixels per floor pixel.")] = 1.0,
+    grid: Annotated[
+        bool, typer.Option("--grid", help="Add a 0.5 m grid with coordinates, a scale bar and each office's [x, y].")
+    ] = False,
 ) -> int:
     """Draw the rasterised map with its office ids and default start."""
     from mailsim.render.mapimage import draw_map  # drawing code loads only for this command
@@ -139,7 +142,7 @@ def render(
     check_output(out, (".png",), "--out")
     world = World.load(map_path)
     start = world.config().start.at
-    image = draw_map(world, scale=scale, start_at=start if isinstance(start, float) else None)
+    image = draw_map(world, scale=scale, start_at=start if isinstance(start, float) else None, grid=grid)
     save_atomic(out, lambda tmp: image.save(tmp, format="PNG"), "--out")
     print(f"wrote {out} ({image.width}x{image.height})")
     return 0

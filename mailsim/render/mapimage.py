@@ -141,15 +141,59 @@ class MapView:
         draw.polygon(self.polygon((tip, left, right)), fill=START)
 
 
-def draw_map(world: World, *, scale: float = 1.0, start_at: float | None = None) -> Image.Image:
+GRID = (170, 190, 215)
+GRID_MAJOR = (110, 135, 175)
+
+
+def draw_grid(draw: ImageDraw.ImageDraw, view: MapView) -> None:
+    """For map authors: grid lines every 0.5 m (every metre darker) with their coordinates in metres
+    along the top and left edges, a 1 m scale bar, and each office's centre on the line with its
+    ``[x, y]``, the point to write as its ``at``."""
+    w, h = view.size
+    x0, y1 = view.x_min, view.y_max
+    x1, y0 = x0 + w / view.px_per_m, y1 - h / view.px_per_m
+    small = font(max(11, round(0.065 * view.px_per_m)))
+    for k in range(math.ceil(2 * x0), math.floor(2 * x1) + 1):
+        col = view.to_image(k / 2, 0.0)[0]
+        major = k % 2 == 0
+        draw.line([(col, 0), (col, h)], fill=GRID_MAJOR if major else GRID, width=1)
+        if major:
+            draw.text((col + 2, 2), f"{k // 2} m", fill=GRID_MAJOR, font=small)
+    for k in range(math.ceil(2 * y0), math.floor(2 * y1) + 1):
+        row = view.to_image(0.0, k / 2)[1]
+        major = k % 2 == 0
+        draw.line([(0, row), (w, row)], fill=GRID_MAJOR if major else GRID, width=1)
+        if major:
+            draw.text((2, row - 2), f"{k // 2} m", fill=GRID_MAJOR, font=small, anchor="lb")
+    bar = view.meters(1.0)
+    left, base = 12.0, h - 14.0
+    draw.line([(left, base), (left + bar, base)], fill=INK, width=3)
+    for end in (left, left + bar):
+        draw.line([(end, base - 5), (end, base + 5)], fill=INK, width=2)
+    draw.text((left + bar / 2, base - 6), "1 m", fill=INK, font=small, anchor="mb")
+    spec = view.world.spec
+    for office in spec.offices:
+        x, y, _ = spec.loop.at(office.s)
+        c, r = view.to_image(x, y)
+        draw.line([(c - 5, r), (c + 5, r)], fill=INK, width=1)
+        draw.line([(c, r - 5), (c, r + 5)], fill=INK, width=1)
+        draw.text(
+            (c + 4, r + 4), f"[{x:.2f}, {y:.2f}]", fill=INK, font=small, stroke_width=2, stroke_fill=(255, 255, 255)
+        )
+
+
+def draw_map(world: World, *, scale: float = 1.0, start_at: float | None = None, grid: bool = False) -> Image.Image:
     """The floor at ``scale`` pixels per raster pixel, with each office's id on its door side.
 
-    ``start_at`` (office units) marks a start position with an arrow in the travel direction.
+    ``start_at`` (office units) marks a start position with an arrow in the travel direction;
+    ``grid`` adds :func:`draw_grid`'s coordinates, for placing offices.
     """
     spec = world.spec
     view = MapView.full(world, scale)
     image = view.base()
     draw = ImageDraw.Draw(image)
+    if grid:
+        draw_grid(draw, view)
     if start_at is not None:
         view.draw_arrow(draw, *spec.loop.at(spec.position_s(start_at)))
     title = f"{spec.name}: {len(spec.offices)} offices, {spec.loop.length:.1f} m loop, doors {spec.doors}"
