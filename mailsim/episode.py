@@ -12,11 +12,12 @@ over it.
 from __future__ import annotations
 
 import math
+import operator
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, NoReturn
 
 import numpy as np
 
@@ -24,8 +25,19 @@ from mailsim._version import __version__
 from mailsim.camera import single_threaded_blas
 from mailsim.config import Config, to_dict
 from mailsim.control.base import Controller, ControllerContext
+from mailsim.errors import ContractError
 from mailsim.localize import most_likely
-from mailsim.messages import Action, CameraReading, Delivery, Direction, Event, EventKind, OfficeSpot, Outcome
+from mailsim.messages import (
+    Action,
+    CameraReading,
+    Delivery,
+    Direction,
+    EndReason,
+    Event,
+    EventKind,
+    OfficeSpot,
+    Outcome,
+)
 from mailsim.rng import SeedLike, stream
 from mailsim.robot import Pose
 from mailsim.sim import Lockstep, Simulation, World
@@ -65,6 +77,24 @@ class EpisodeResult:
     trajectory: np.ndarray
     """(steps + 1, 3) poses x, y, theta at every step, or empty when not recorded"""
     dt: float
+    ended: EndReason = EndReason.DONE
+    """why the episode stopped: the controller said done, the time limit, or the robot left the map"""
+    delivery_confidence: float | None = None
+    """the belief at which the controller said it delivers (its ``delivery_confidence``), or None
+    when it did not say; pictures draw this threshold and no other"""
+
+    @property
+    def finish_time_s(self) -> float | None:
+        """When the task was finished, simulated seconds; None unless the episode succeeded.
+
+        The time the controller said done; for a controller that never says done (the episode ran to
+        ``sim.max_time``), the time of its last delivery.
+        """
+        if not self.success:
+            return None
+        if self.ended is EndReason.DONE:
+            return self.sim_time_s
+        return max(d.t for d in self.deliveries if d.correct)
 
     @property
     def success(self) -> bool:
@@ -120,6 +150,8 @@ class EpisodeResult:
             "steps": self.steps,
             "config": to_dict(self.config),
             "events": [e.to_json() for e in self.events],
+            "end_reason": str(self.ended),
+            "finish_time_s": None if (finish := self.finish_time_s) is None else round(finish, 6),
         }
 
 
@@ -143,15 +175,34 @@ def draw_targets(world: World, targets: Targets, seed: SeedLike) -> tuple[int, .
 class _Log:
     """The episode's :class:`~mailsim.control.base.Recorder`: events with ground truth added."""
 
-    def __init__(self, sim: Simulation) -> None:
+    def __init__(self, sim: Simulation, controller_name: str = "") -> None:
         self.sim = sim
         self.events: list[Event] = []
+        self.controller_name = controller_name
         self._colour_of = [o.colour for o in sim.world.spec.offices]
+        self._names = sim.world.spec.colour_names
 
     def detected(self, t: float) -> None:
         self.events.append(Event(t, EventKind.DETECTED, {"true_office": self.sim.camera_office()}))
 
+    def _broken(self, call: str, what: str, expected: str) -> NoReturn:
+        raise ContractError(f"controller {self.controller_name!r}: recorder.{call} {what}; expected {expected}")
+
     def measured(self, t: float, colour: str, rgb: Sequence[float], belief: np.ndarray) -> None:
+        if not (isinstance(colour, str) and colour in self._names):
+            index: Any = colour  # an int by mistake: say which colour it indexes
+            hint = f" (palette index {index} is {self._names[index]!r})" if _is_index(index, self._names) else ""
+            self._broken(
+                f"measured(t={t:.2f}, colour={colour!r}, ...)",
+                f"got a colour that is not the map's{hint}",
+                f"a colour name, one of {', '.join(self._names)}: ctx.colour_names[index]",
+            )
+        if len(belief) != len(self._colour_of):
+            self._broken(
+                f"measured(t={t:.2f}, ..., belief=...)",
+                f"got {len(belief)} probabilities",
+                f"one per office, {len(self._colour_of)}, in map order",
+            )
         true = self.sim.camera_office()
         true_colour = self._colour_of[true] if true is not None else None
         office, confidence = most_likely(belief)
@@ -177,6 +228,13 @@ class _Log:
 
     def turned(self, t: float, direction: Direction) -> None:
         self.events.append(Event(t, EventKind.TURNED, {"direction": str(direction)}))
+
+
+def _is_index(colour: object, names: Sequence[str]) -> bool:
+    try:
+        return 0 <= operator.index(colour) < len(names)  # type: ignore[arg-type]
+    except TypeError:
+        return False
 
 
 def controller_context(sim: Simulation, targets: tuple[int, ...], recorder: _Log) -> ControllerContext:
@@ -251,7 +309,7 @@ class Episode:
         self.world, self.config, self.seed, self.controller_name = world, config, seed, controller_name
         self.sim = sim = Simulation(world, config) if lockstep is None else lockstep.simulation(config)
         self.reading = sim.reset(seed)
-        self._log = _Log(sim)
+        self._log = _Log(sim, controller_name)
         self.context = controller_context(sim, self.task.targets, self._log)
         self._poses: list[Pose] | None = [sim.pose] if record_trajectory else None
         self.terminated = sim.off_map  # a start past the floor's edge ends the episode before it begins
@@ -260,7 +318,13 @@ class Episode:
         """terminated or truncated: no more steps"""
         self._finished = False
         self._result: EpisodeResult | None = None
+        # No office patch hides the line for longer than its length plus the footprint's.
+        self._lost_after = max(o.length for o in world.spec.offices) + config.camera.length
+        self._line_seen_t = 0.0
+        self._dark_m = 0.0
+        self._lost: Event | None = None
         self.controller = controller
+        self._delivery_confidence: float | None = None
         if controller is not None:
             try:
                 controller.reset(self.context)
@@ -282,22 +346,34 @@ class Episode:
         reward, ended = self._begin(action)
         if ended is not None:
             return ended
-        return self._moved(self.sim.step(action), reward)
+        return self._moved(self.sim.step(action), reward, action)
 
     def _begin(self, action: Action) -> tuple[float, Step | None]:
         """The first half of a step: the delivery's reward, and the step itself if the action ends the episode."""
         if self.done:
             raise RuntimeError("the episode is over; its result() is ready")
+        if action.__class__ is not Action:
+            self._check_type(action)
+        try:
+            finite = -math.inf < action.v < math.inf and -math.inf < action.w < math.inf
+        except TypeError:
+            finite = False
+        if not finite:
+            self._broken(f"returned v={action.v!r}, w={action.w!r}", "finite numbers (m/s, rad/s)")
         reward = 0.0 if action.deliver is None else self._score(action.deliver)
         if action.done:
             self._finished = self.terminated = self.done = True
             return reward, Step(self.reading, reward, True, False)
         return reward, None
 
-    def _moved(self, reading: CameraReading, reward: float) -> Step:
+    def _moved(self, reading: CameraReading, reward: float, action: Action) -> Step:
         """The second half of a step, once the simulation has moved and read ``reading``."""
         sim = self.sim
         self.reading = reading
+        if reading.line_idx == 0:
+            self._dark(abs(action.v) * sim.dt)
+        elif self._dark_m:
+            self._line_found()
         if self._poses is not None:
             self._poses.append(sim.pose)
         if sim.off_map:
@@ -308,8 +384,56 @@ class Episode:
             return Step(reading, reward, False, True)
         return Step(reading, reward, False, False)
 
-    def _score(self, claim: Delivery) -> float:
+    def _dark(self, driven_m: float) -> None:
+        """A step without the line: once driven farther than a patch hides it, the line is lost."""
+        if not self._dark_m:
+            self._line_seen_t = self.sim.t - self.sim.dt
+        self._dark_m += driven_m
+        if self._lost is None and self._dark_m > self._lost_after:
+            self._lost = Event(
+                self.sim.t,
+                EventKind.LINE_LOST,
+                {"since": round(self._line_seen_t, 6), "distance_m": round(self._dark_m, 3), "found_at": None},
+            )
+            self._log.events.append(self._lost)
+
+    def _line_found(self) -> None:
+        self._dark_m = 0.0
+        if self._lost is not None:
+            self._lost.data["found_at"] = round(self.sim.t, 6)
+            self._lost = None
+
+    def _who(self) -> str:
+        """Who answered the step: the controller by name, or the caller of :meth:`step`."""
+        if self.controller is None:
+            return "Episode.step: the action"
+        return f"controller {self.controller_name!r}: act"
+
+    def _broken(self, what: str, expected: str) -> NoReturn:
+        raise ContractError(f"{self._who()}(reading, t={self.sim.t:.2f}) {what}; expected {expected}")
+
+    def _check_type(self, action: object) -> None:
+        if not isinstance(action, Action):
+            got = type(action).__name__
+            self._broken(
+                f"returned {got} {action!r}"[:200],
+                "an Action(v, w, deliver=None, done=False) from mailsim.messages",
+            )
+
+    def _score(self, claim: object) -> float:
         """Score a delivery claimed now; its reward."""
+        n = len(self.world.spec.offices)
+        if not isinstance(claim, Delivery):
+            self._broken(
+                f"returned deliver={claim!r}"[:200],
+                "deliver=Delivery(target, believed, confidence) from mailsim.messages, or None",
+            )
+        try:
+            inside = 0 <= operator.index(claim.target) < n
+        except TypeError:
+            inside = False
+        if not inside:
+            self._broken(f"delivered for office {claim.target!r}", f"an office id of {self.world.spec.name}, 0-{n - 1}")
         sim, task = self.sim, self.task
         t = sim.t
         record = task.score(claim, sim.true_office(), t)
@@ -345,11 +469,22 @@ class Episode:
             steps=sim.steps,
             trajectory=np.asarray(poses, dtype=float).reshape(-1, 3),
             dt=sim.dt,
+            delivery_confidence=self._told_confidence(),
+            ended=EndReason.LEFT_MAP if sim.off_map else EndReason.DONE if self._finished else EndReason.TIME_LIMIT,
         )
         return self._result
 
+    def _told_confidence(self) -> float | None:
+        """The controller's ``delivery_confidence``, if it has a number there (read before it is closed)."""
+        if self.controller is not None:
+            told = getattr(self.controller, "delivery_confidence", None)
+            ok = isinstance(told, int | float) and not isinstance(told, bool) and 0 <= told <= 1
+            self._delivery_confidence = float(told) if ok else None  # type: ignore[arg-type]
+        return self._delivery_confidence
+
     def close(self) -> None:
         """Close the controller (its ``close()``, if it has one); once, however the episode ended."""
+        self._told_confidence()
         self.sim.release()
         controller, self.controller = self.controller, None
         close = getattr(controller, "close", None)
@@ -423,25 +558,21 @@ def step_together(lockstep: Lockstep, episodes: Sequence[Episode], actions: Sequ
     leave the lockstep's space. Each gets the step it would have got alone, to the bit.
     """
     steps: list[Step | None] = []
-    moving: list[Episode] = []
-    rewards: list[float] = []
+    moving: list[tuple[Episode, Action, float]] = []
     for episode, action in zip(episodes, actions, strict=True):
         reward, ended = episode._begin(action)
         steps.append(ended)
         if ended is None:
-            moving.append(episode)
-            rewards.append(reward)
+            moving.append((episode, action, reward))
         else:
             episode.sim.release()
-    readings = iter(
-        lockstep.step([e.sim for e in moving], [a for a, s in zip(actions, steps, strict=True) if s is None])
-    )
-    moved = iter(zip(moving, rewards, strict=True))
+    readings = lockstep.step([e.sim for e, _, _ in moving], [a for _, a, _ in moving])
+    moved = iter(zip(moving, readings, strict=True))
     out = []
     for step in steps:
         if step is None:
-            episode, reward = next(moved)
-            step = episode._moved(next(readings), reward)
+            (episode, action, reward), reading = next(moved)
+            step = episode._moved(reading, reward, action)
             if episode.done:
                 episode.sim.release()
         out.append(step)

@@ -12,10 +12,12 @@ from pathlib import Path
 
 import pytest
 from PIL import Image
-from support import GALBRAITH, SMALL_MAP, CliResult
+from support import GALBRAITH, ROOT, SMALL_MAP, CliResult
 
 from mailsim import __version__
-from mailsim.errors import OutputError
+from mailsim.episode import check_targets
+from mailsim.errors import OutputError, UsageError
+from mailsim.sim import World
 
 Cli = Callable[..., CliResult]
 DEMO = ("run", "--map", GALBRAITH, "--deliver", "7", "9", "0")
@@ -444,3 +446,64 @@ def test_maps_check_warns_where_the_line_would_read_as_an_office(cli: Cli, write
         "a larger line.corner_radius (or a thinner line) avoids it"
     )
     assert cli("maps", "check", GALBRAITH).err == ""
+
+
+def test_maps_check_reports_every_problem_of_a_file(cli: Cli, write_map: Callable[..., Path]) -> None:
+    broken = (
+        SMALL_MAP.replace("resolution: 0.01", "resolution: 0.01\nflor: [1, 2, 3]")
+        .replace("colour: blue, at: [2, 0]", "colour: bleu, at: [2, 0]")
+        .replace("colour: red, at: [3, 1]", "colour: red, at: [5, 5]")
+        .replace("colour: blue, at: [1.5, 2]", "colour: blue, at: [1.5, 2], length: -1")
+    )
+    path = write_map(broken, "broken.yaml")
+    result = cli("maps", "check", path)
+    assert result.code == 2
+    assert result.out == ""
+    assert result.err.splitlines() == [
+        f"mailsim: error: {path}:3: flor: unknown key 'flor'. Did you mean 'floor'?",
+        f"mailsim: error: {path}:13: offices[1].colour: unknown colour 'bleu'. Did you mean 'blue'?",
+        f"mailsim: error: {path}:14: offices[2].at: [5, 5] is 3.72 m from the line; expected a point on the line",
+        f"mailsim: error: {path}:15: offices[3].length: expected a number > 0; got -1",
+    ]
+    # run and the library still stop at the first
+    one = cli("run", "--map", path, "--deliver", "0")
+    assert one.err.splitlines() == [result.err.splitlines()[0]]
+
+
+def test_localize_takes_moves_back_anywhere_without_a_double_dash(cli: Cli) -> None:
+    plain = cli("localize", "--map", GALBRAITH, "orange", "+green", "=green", "-orange", "--json")
+    dashed = cli("localize", "--map", GALBRAITH, "--json", "--", "orange", "+green", "=green", "-orange")
+    assert plain.code == 0, plain.err
+    assert plain.out == dashed.out
+    moves = [step["move"] for step in json.loads(plain.out)["steps"]]
+    assert moves == ["forward", "forward", "stay", "back"]
+    assert cli("localize", "--map", GALBRAITH, "-orage").err.endswith("Did you mean 'orange'?\n")
+
+
+@pytest.mark.parametrize("command", [(), ("run",), ("localize",), ("sweep",), ("maps", "check"), ("maps", "new")])
+def test_help_shows_no_value_after_a_flag(cli: Cli, command: tuple[str, ...]) -> None:
+    result = cli(*command, "--help")
+    assert result.code == 0
+    assert "<bool>" not in result.out
+    assert "--help" in result.out
+
+
+@pytest.mark.parametrize("given", ["seven", 7.0, True])
+def test_library_targets_that_are_not_office_ids_are_named(galbraith: World, given: object) -> None:
+    with pytest.raises(UsageError) as info:
+        check_targets(galbraith, [given])  # type: ignore[list-item]
+    assert str(info.value) == f"targets {given!r}: expected office ids, whole numbers 0-10"
+
+
+@pytest.mark.parametrize(("radius", "warnings"), [("0.2", 0), ("0.15", 4)])
+def test_the_corner_radius_where_maps_check_starts_to_warn_is_the_documented_one(
+    cli: Cli, tmp_path: Path, radius: str, warnings: int
+) -> None:
+    # docs/maps.md and the Galbraith map's comment: 0.2 m still checks ok, 0.15 m reads a phantom office
+    copy = tmp_path / f"galbraith-{radius}.yaml"
+    copy.write_text(GALBRAITH.read_text(encoding="utf-8").replace("corner_radius: 0.5", f"corner_radius: {radius}"))
+    result = cli("maps", "check", copy)
+    assert result.code == 0
+    assert result.out.startswith(f"ok  {copy}")
+    assert result.err.count("mailsim: warning:") == warnings
+    assert radius in (ROOT / "docs" / "maps.md").read_text(encoding="utf-8")

@@ -21,12 +21,13 @@ import typer
 
 from mailsim._version import __version__
 from mailsim.cli.common import cli_message
-from mailsim.errors import MailsimError
+from mailsim.errors import ContractError, MailsimError
 
 __all__ = ["COMMANDS", "app", "build_app", "main"]
 
 COMMANDS = {"run": "run", "localize": "localize", "maps": "maps", "config": "config_cmd", "sweep": "sweep"}
 """Each command's name and its module in this package, in the order ``--help`` lists them."""
+HELP_NAMES = ["-h", "--help"]
 
 
 def _version(value: bool) -> None:
@@ -37,7 +38,8 @@ def _version(value: bool) -> None:
 
 def _root(
     version: Annotated[
-        bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
+        bool,
+        typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit."),
     ] = False,
     no_cache: Annotated[
         bool,
@@ -61,7 +63,7 @@ def build_app(only: str | None = None) -> typer.Typer:
         no_args_is_help=True,
         add_completion=True,  # --install-completion and --show-completion, Typer's own
         pretty_exceptions_enable=False,
-        context_settings={"help_option_names": ["-h", "--help"]},
+        context_settings={"help_option_names": HELP_NAMES},
     )
     app.callback()(_root)
     for name, module in COMMANDS.items():
@@ -136,12 +138,32 @@ def expand_multi(args: Sequence[str]) -> list[str]:
     return out
 
 
+def _plain_flags(command: typer.core.TyperCommand | typer.core.TyperGroup, parent: typer.Context | None = None) -> None:
+    """Show every flag (``--json``, ``-h, --help``) without a value in the help: Typer labels each
+    ``<bool>``, as if it took one."""
+    ctx = typer.Context(command, parent=parent, help_option_names=HELP_NAMES)
+    for option in [*command.params, command.get_help_option(ctx)]:
+        if getattr(option, "is_flag", False) and option is not None and option.metavar is None:
+            option.metavar = ""
+    for sub in getattr(command, "commands", {}).values():
+        _plain_flags(sub, ctx)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
     args = expand_multi(sys.argv[1:] if argv is None else argv)
-    command = typer.main.get_command(build_app(_command_named(args)))
+    only = _command_named(args)
+    if only == "localize":  # its observations may start with '-': they go after every option
+        from mailsim.cli.localize import observations_last
+
+        args = observations_last(args)
+    command = typer.main.get_command(build_app(only))
+    _plain_flags(command)  # type: ignore[arg-type]
     try:
         status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
+    except ContractError as exc:  # the code being run is at fault, not the command line's input
+        print(f"mailsim: error: {cli_message(exc)} (exit status 3)", file=sys.stderr)
+        return 3
     except MailsimError as exc:
         print(f"mailsim: error: {cli_message(exc)}", file=sys.stderr)
         return 2
