@@ -12,6 +12,10 @@ The sequence at an office is the seed's, timed by the ``controller.*`` config ke
           just measured is not detected again as it is left: no detection for controller.roll_time
       --> following again; the PID stays off until 9 s after the detection (+ the delivery time)
 
+A planner's question is the last thing an ``act`` call does before it changes state for the answer: if
+the planner raises, the same ``act(reading, t)`` called again asks it again, without measuring twice.
+That is how a planner whose answers come from outside (a Gymnasium agent) pauses the controller.
+
 The direction of travel flips with every U-turn; the localizer predicts with the move of the direction
 driven (forward: 0.95 next; back: the report's back model), and deliveries turn towards the doors of
 that direction.
@@ -50,6 +54,8 @@ class Phase(Enum):
     ROLLING = "rolling"
     """driving on into a detected office before stopping"""
     MEASURING = "measuring"
+    DECIDING = "deciding"
+    """measured: waiting for the planner's answer, within the same step unless the planner raises"""
     TURNING_IN = "turning_in"
     PAUSING = "pausing"
     TURNING_BACK = "turning_back"
@@ -62,12 +68,13 @@ class Phase(Enum):
         return _STATE_NAMES[self]
 
 
-FOLLOWING, CROSSING, ROLLING, MEASURING, TURNING_IN, PAUSING, TURNING_BACK, UTURNING, DONE = Phase
+FOLLOWING, CROSSING, ROLLING, MEASURING, DECIDING, TURNING_IN, PAUSING, TURNING_BACK, UTURNING, DONE = Phase
 _STATE_NAMES = {
     FOLLOWING: "following",
     CROSSING: "crossing",
     ROLLING: "crossing",
     MEASURING: "measuring",
+    DECIDING: "measuring",
     TURNING_IN: "delivering",
     PAUSING: "delivering",
     TURNING_BACK: "delivering",
@@ -142,6 +149,8 @@ class SeedController:
             if elapsed < cfg.measure_time:
                 return Action(0.0, 0.0)
             return self._measure(reading, t)
+        if phase is DECIDING:
+            return self._decide(reading, t)
         turn = self.ctx.inward_for(self.direction) * cfg.turn_rate
         if phase is TURNING_IN:
             if elapsed < cfg.turn_time:
@@ -204,6 +213,7 @@ class SeedController:
         belief = self.localizer.step(_MOVES[self.direction], colour)
         ctx.recorder.measured(t, ctx.colour_names[colour], reading.rgb, belief)
         self._belief, self._colour = belief, colour
+        self._enter(DECIDING, t)
         return self._decide(reading, t)
 
     def _decide(self, reading: CameraReading, t: float) -> Action:
