@@ -32,7 +32,7 @@ LAYERS: list[set[str]] = [
     {"task"},
     {"episode"},
     {"render", "sweep"},
-    {"cli"},
+    {"cli", "gym"},
     {"__main__"},
 ]
 """Bottom up; units in one layer do not import each other."""
