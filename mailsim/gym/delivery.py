@@ -19,6 +19,7 @@ from mailsim.episode import Episode, EpisodeResult
 from mailsim.gym.agent import AgentAction, AgentPlanner, AwaitingAction
 from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup
 from mailsim.messages import Direction
+from mailsim.plan import Situation
 from mailsim.task import RandomTargets
 
 __all__ = ["MailDeliveryEnv"]
@@ -176,6 +177,11 @@ class MailDeliveryEnv(gym.Env[Any, np.int64]):
     def episode(self) -> Episode | None:
         """The episode being stepped (None before the first reset)."""
         return self._episode
+
+    @property
+    def situation(self) -> Situation | None:
+        """What the planner was last told (the belief in full precision), for planners run as agents."""
+        return self._planner.situation
 
     def _advance(self) -> None:
         """Step the episode until the planner asks for an action, or the episode ends."""
