@@ -99,8 +99,8 @@ class LineFollowEnv(gym.Env[np.ndarray, np.ndarray]):
         )
         self._readings.clear()
         self._readings.extend([episode.reading] * self.history)
-        self._s = self._arc_length()
-        return self._observation(), self._info()
+        self._s, offset = self._place()
+        return self._observation(), self._info(self._s, offset)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Hold (v, w) for ``frame_skip`` physics steps (fewer if the episode ends)."""
@@ -115,13 +115,13 @@ class LineFollowEnv(gym.Env[np.ndarray, np.ndarray]):
             episode.step(command)
             steps += 1
         self._readings.append(episode.reading)
-        s, length = self._arc_length(), self.world.spec.loop.length
+        (s, offset), length = self._place(), self.world.spec.loop.length
         progress = (s - self._s + length / 2) % length - length / 2  # wrapped: the loop is closed
         self._s = s
         reward = progress / (robot.max_speed * self._config.sim.dt * self.frame_skip)
         if episode.reading.line_idx == 0 and episode.sim.camera_office() is None:
             reward -= self.lost_penalty
-        return self._observation(), float(reward), episode.terminated, episode.truncated, self._info()
+        return self._observation(), float(reward), episode.terminated, episode.truncated, self._info(s, offset)
 
     def render(self) -> np.ndarray | None:
         """The robot and its camera's footprint on the map, as an RGB array."""
@@ -152,24 +152,23 @@ class LineFollowEnv(gym.Env[np.ndarray, np.ndarray]):
             self._episode.close()
             self._episode = None
 
-    def _arc_length(self) -> float:
+    def _place(self) -> tuple[float, float]:
+        """(arc length along the line, signed offset from it) of the axle, metres: ground truth."""
         assert self._episode is not None
         x, y, _ = self._episode.sim.pose
-        s, _, _ = self.world.spec.loop.project(x, y)
-        return s
+        s, offset, _ = self.world.spec.loop.project(x, y)
+        return s, offset
 
     def _observation(self) -> np.ndarray:
         return np.array([(*r.rgb, r.line_idx) for r in self._readings], dtype=np.float32).reshape(-1)
 
-    def _info(self) -> dict[str, Any]:
+    def _info(self, s: float, offset: float) -> dict[str, Any]:
         episode = self._episode
         assert episode is not None
-        x, y, _ = episode.sim.pose
-        s, offset, _ = self.world.spec.loop.project(x, y)
         return {
             "s": s,
             "offset": offset,
-            "true_office": episode.sim.true_office(),
+            "true_office": self.world.spec.office_at(s, offset),  # as sim.true_office(), without projecting again
             "t": episode.t,
             **self._seeds.info(),
         }
