@@ -54,11 +54,11 @@ def state(obs: dict[str, np.ndarray]) -> int:
 
 
 def train(
-    episodes: int, seed: int, *, alpha: float = 0.1, epsilon: float = 0.2
+    episodes: int, seed: int, *, alpha: float = 0.1, epsilon: float = 0.2, **env_kwargs: Any
 ) -> tuple[np.ndarray, list[float], list[bool], float]:
     """Q-learning (undiscounted, epsilon-greedy with epsilon falling to 0.02); the table, each training
-    episode's simulated time and success, and the wall seconds it took."""
-    env = gym.make("mailsim/MailDelivery-v0", targets=1, noise="default")
+    episode's simulated time and success, and the wall seconds it took. ``env_kwargs`` go to ``gym.make``."""
+    env = gym.make("mailsim/MailDelivery-v0", targets=1, noise="default", **env_kwargs)
     rng = np.random.default_rng(seed)
     q = np.zeros((N_STATES, len(AgentAction)))  # 0 is optimistic: every reward but a delivery's is negative
     times, wins = [], []

@@ -236,3 +236,19 @@ def test_a_config_the_map_cannot_carry_is_mailsims_own_error() -> None:
 
     with pytest.raises(MailsimError, match=r"camera\.rgb_nosie.*Did you mean 'camera\.rgb_noise'"):
         MailDeliveryEnv(settings=("camera.rgb_nosie=1",))
+
+
+def test_the_examples_run_as_their_docstrings_say() -> None:
+    import runpy
+
+    from support import ROOT
+
+    random_agent = runpy.run_path(str(ROOT / "examples" / "gym_random.py"))
+    ((_, steps, info),) = random_agent["run"]("mailsim/LineFollow-v0", 1, 0, max_time=1.0)
+    assert steps == 50
+    assert info["t"] == pytest.approx(1.0)
+    tabular = runpy.run_path(str(ROOT / "examples" / "gym_tabular.py"))
+    q, times, wins, _ = tabular["train"](2, seed=0, max_time=60.0)
+    assert q.shape == (88, 3)
+    assert np.count_nonzero(q) > 0  # the table learned from the episodes' rewards
+    assert len(times) == len(wins) == 2
