@@ -119,22 +119,26 @@ def evaluate(policy: Policy, episodes: int, seed: int) -> dict[str, float]:
     return {"mean_s": float(np.mean(times)), "success": wins / episodes, "wrong": wrong / episodes}
 
 
-def plot(times: list[float], lines: dict[str, float], path: str) -> None:
+def plot(times: list[float], wins: list[bool], lines: dict[str, float], path: str) -> None:
+    """The training curve: time to finish and success rate (moving means), with the evaluated means."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     window = max(1, len(times) // 20)
+    x = np.arange(window, len(times) + 1)
     smooth = np.convolve(times, np.ones(window) / window, mode="valid")
-    fig, ax = plt.subplots(figsize=(7, 3.6), dpi=110)
-    ax.plot(np.arange(window, len(times) + 1), smooth, label=f"Q-learning, training (mean of {window})")
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7, 5), dpi=110, sharex=True)
+    ax.plot(x, smooth, label=f"Q-learning, training episodes (mean of {window})")
     for (name, value), style in zip(lines.items(), ("--", ":", "-."), strict=False):
         ax.axhline(value, linestyle=style, color="k" if name.startswith("loop") else "grey", label=name)
-    ax.set_xlabel("training episode")
-    ax.set_ylabel("simulated seconds to finish")
+    ax.set_ylabel("simulated s per episode")
     ax.set_title("MailDelivery-v0, Galbraith, one random target, default noise")
     ax.legend(fontsize=8)
+    bx.plot(x, np.convolve(np.asarray(wins, float), np.ones(window) / window, mode="valid"))
+    bx.set_ylabel("success rate")
+    bx.set_xlabel("training episode (exploring; short early episodes are wrong deliveries)")
     fig.tight_layout()
     fig.savefig(path)
 
@@ -163,7 +167,7 @@ def main() -> None:
             f"success {r['success']:.1%}  wrong {r['wrong']:.1%}   over {args.eval} episodes"
         )
     if args.plot:
-        plot(times, {f"{name}, evaluated": r["mean_s"] for name, r in results.items()}, args.plot)
+        plot(times, wins, {f"{name}, evaluated": r["mean_s"] for name, r in results.items()}, args.plot)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
             json.dump({"train_wall_s": wall, "train_times": times, "train_success": wins, "eval": results}, f)
