@@ -307,7 +307,8 @@ def test_the_planner_is_told_the_situation_at_each_measured_office() -> None:
 
 def test_phases_share_the_state_names_the_log_has_always_shown() -> None:
     assert [p.state for p in Phase] == [
-        "following", "crossing", "crossing", "measuring", "measuring", "delivering", "delivering", "delivering", "turning", "done"
+        "following", "crossing", "crossing", "measuring", "measuring",
+        "delivering", "delivering", "delivering", "turning", "done",
     ]  # fmt: skip
 
 
