@@ -28,6 +28,7 @@ __all__ = [
     "LocalizerConfig",
     "MotionConfig",
     "RobotConfig",
+    "RosConfig",
     "Setting",
     "SimConfig",
     "StartConfig",
@@ -269,6 +270,46 @@ class ControllerConfig:
 
 
 @dataclass(frozen=True)
+class RosConfig:
+    """The ROS bridge: how a rospy node's world behaves (``ros:NODE.py`` controllers only)."""
+
+    camera_rate: float = _key(
+        8.0,
+        Number(lo=0.0, lo_open=True, hi=50.0),
+        "how often the camera topics are published; the course's camera nodes ran a Python pass per frame",
+        "Hz",
+    )
+    cmd_timeout: float | None = _key(
+        None,
+        Number(lo=0.0, lo_open=True, optional=True),
+        "stop the robot when no cmd_vel came for this long; null = hold the last one, as Gazebo does",
+        "s",
+    )
+    stand_speed: float = _key(0.01, Number(lo=0.0), "a delivery manoeuvre is made standing: |v| at most this", "m/s")
+    deliver_turn: float = _key(
+        math.pi / 4, Number(lo=0.0, lo_open=True), "a delivery turns in place at least this far, then back", "rad"
+    )
+    back_within: float = _key(
+        math.pi / 12, Number(lo=0.0), "the turn back ends within this of the heading the robot stood with", "rad"
+    )
+    settle_time: float = _key(
+        2.0, Number(lo=0.0), "after the last target's delivery, end the episode once this has passed", "s"
+    )
+    grace: float = _key(
+        5.0, Number(lo=0.0), "simulated time a node gets to shut down (finally blocks, hooks) before it is ended", "s"
+    )
+    wall_guard: float = _key(
+        10.0,
+        Number(lo=0.1),
+        "wall-clock seconds a node thread may run without waiting on ROS time, a queue or the keyboard",
+        "s",
+    )
+    python: str = _key(
+        "current", Name(), "interpreter that runs the nodes: 'current' (mailsim's own) or a path to a python"
+    )
+
+
+@dataclass(frozen=True)
 class Timings:
     """What the seed controller's moves cost in simulated time, as a planner prices a plan.
 
@@ -310,6 +351,12 @@ class Config:
     start: StartConfig = field(default_factory=StartConfig)
     localizer: LocalizerConfig = field(default_factory=LocalizerConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
+    ros: RosConfig = field(default_factory=RosConfig)
+
+
+OWNED_SECTIONS = {"ros": "ros:"}
+"""Sections only some controllers read, by the prefix of those controllers' names: a result's config
+lists such a section only when its controller is one of them, so other results stay as they were."""
 
 
 # --- reading and writing keys ---------------------------------------------------------------------------
@@ -425,10 +472,14 @@ def get_value(config: Config, key: str) -> Any:
     return getattr(getattr(config, info.section), info.name)
 
 
-def to_dict(config: Config) -> dict[str, dict[str, Any]]:
-    """The tree as nested plain dicts (tuples become lists), for JSON."""
+def to_dict(config: Config, controller: str | None = None) -> dict[str, dict[str, Any]]:
+    """The tree as nested plain dicts (tuples become lists), for JSON; given the ``controller``'s name,
+    without the :data:`OWNED_SECTIONS` it does not read."""
     out: dict[str, dict[str, Any]] = {}
     for section in dataclasses.fields(config):
+        owner = OWNED_SECTIONS.get(section.name)
+        if controller is not None and owner is not None and not controller.startswith(owner):
+            continue
         values = dataclasses.asdict(getattr(config, section.name))
         out[section.name] = {k: list(v) if isinstance(v, tuple) else v for k, v in values.items()}
     return out

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import TracebackType
@@ -107,7 +108,7 @@ class EpisodeResult:
             "sim_time_s": round(self.sim_time_s, 6),
             "wall_time_s": self.wall_time_s,
             "steps": self.steps,
-            "config": to_dict(self.config),
+            "config": to_dict(self.config, self.controller),
             "events": [e.to_json() for e in self.events],
         }
 
@@ -167,6 +168,9 @@ class _Log:
     def turned(self, t: float, direction: Direction) -> None:
         self.events.append(Event(t, EventKind.TURNED, {"direction": str(direction)}))
 
+    def log(self, t: float, node: str, level: str, text: str) -> None:
+        self.events.append(Event(t, EventKind.LOG, {"node": node, "level": level, "text": text}))
+
 
 def controller_context(sim: Simulation, targets: tuple[int, ...], recorder: _Log) -> ControllerContext:
     """What a controller is told about ``sim``'s map and task at the start of an episode."""
@@ -184,6 +188,16 @@ def controller_context(sim: Simulation, targets: tuple[int, ...], recorder: _Log
         offices=tuple(OfficeSpot(o.s, o.length, c) for o, c in zip(spec.offices, colours, strict=True)),
         loop_length=spec.loop.length,
     )
+
+
+RECENT_STEPS = 6000
+"""Poses an episode keeps for claims recognised after the fact (two minutes at 0.02 s)."""
+
+
+def _loop_gap(s: float, other: float, length: float) -> float:
+    """Distance along a closed loop of ``length`` between arc lengths ``s`` and ``other``, metres."""
+    d = abs(s - other) % length
+    return min(d, length - d)
 
 
 class Step(NamedTuple):
@@ -241,6 +255,7 @@ class Episode:
         self._log = _Log(sim)
         self.context = controller_context(sim, self.task.targets, self._log)
         self._poses: list[Pose] | None = [sim.pose] if record_trajectory else None
+        self._recent: deque[Pose] = deque([sim.pose], maxlen=RECENT_STEPS)
         self.terminated = sim.off_map  # a start past the floor's edge ends the episode before it begins
         self.truncated = False
         self.done = self.terminated
@@ -274,6 +289,7 @@ class Episode:
             return Step(self.reading, reward, True, False)
         sim = self.sim
         self.reading = reading = sim.step(action)
+        self._recent.append(sim.pose)
         if self._poses is not None:
             self._poses.append(sim.pose)
         if sim.off_map:
@@ -288,7 +304,16 @@ class Episode:
         """Score a delivery claimed now; its reward."""
         sim, task = self.sim, self.task
         t = sim.t
-        record = task.score(claim, sim.true_office(), t)
+        if claim.at is None and claim.target is not None:
+            record = task.score(claim, sim.true_office(), t)
+        else:  # recognised after the fact: where the robot stood then, on the footprint rule
+            back = min(len(self._recent) - 1, max(0, round((t - (t if claim.at is None else claim.at)) / sim.dt)))
+            pose = self._recent[-1 - back]
+            spec = self.world.spec
+            s, _, _ = spec.loop.project(pose.x, pose.y)
+            candidates = task.pending() or task.targets
+            nearest = min(candidates, key=lambda i: (_loop_gap(s, spec.offices[i].s, spec.loop.length), i))
+            record = task.score(claim, self.world.footprint_office(pose), t, target=nearest)
         self._log.events.append(Event(t, EventKind.DELIVERED, record.fields()))
         return task.reward(record)
 
@@ -377,4 +402,5 @@ def run_episode(
         act, step = controller.act, episode.step
         while not episode.done:
             step(act(episode.reading, episode.t))
+        episode.close()  # before scoring, so that what the controller reports as it closes is in the result
         return episode.result()

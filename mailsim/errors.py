@@ -35,6 +35,7 @@ from collections.abc import Iterable, Mapping
 
 __all__ = [
     "ConfigError",
+    "ControllerCrash",
     "ControllerError",
     "MailsimError",
     "MapError",
@@ -104,6 +105,18 @@ class UsageError(MailsimError):
 
 class ControllerError(MailsimError):
     """A controller name or ``module:Class`` spec that cannot be resolved."""
+
+
+class ControllerCrash(Exception):
+    """A controller's own code failed while it ran: not bad input, not a mailsim bug.
+
+    ``report`` is what to show in place of mailsim's traceback: a ROS node's traceback as Python
+    printed it, or what stopped the node. The command line prints it and exits with status 3.
+    """
+
+    def __init__(self, report: str) -> None:
+        super().__init__(report)
+        self.report = report
 
 
 class OutputError(MailsimError):

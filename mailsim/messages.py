@@ -69,14 +69,23 @@ class CameraReading(NamedTuple):
 
 
 class Delivery(NamedTuple):
-    """A controller's claim that it is delivering ``target``'s mail here and now."""
+    """A controller's claim that it is delivering ``target``'s mail here and now.
 
-    target: int
-    """office id of the mail being delivered"""
-    believed: int
-    """office the controller believes it is at"""
-    confidence: float
-    """its belief in that office, 0-1"""
+    A claim recognised after the fact (a ROS node's delivery manoeuvre) gives ``at``, the moment the
+    delivery was made, and may leave ``target`` to the scoring: then the mail is the nearest pending
+    target's, and the office is the one whose patch the robot's footprint covers most at ``at``.
+    """
+
+    target: int | None
+    """office id of the mail being delivered; None: the nearest pending target"""
+    believed: int | None
+    """office the controller believes it is at (None: it does not say)"""
+    confidence: float | None
+    """its belief in that office, 0-1 (None: it does not say)"""
+    at: float | None = None
+    """simulated time the delivery was made, when earlier than the claim; None: now"""
+    turn: str | None = None
+    """which way the robot turned to deliver (``left``/``right``), when a manoeuvre was recognised"""
 
 
 class Action(NamedTuple):
@@ -177,6 +186,8 @@ class EventKind(StrEnum):
     - ``delivered``: ``target``, ``office``, ``believed``, ``confidence``, ``correct``
     - ``turned``: ``direction``, the direction of travel after a U-turn
     - ``end``: ``outcome``
+    - ``log``: ``node``, ``level``, ``text``: a line a ROS node logged or printed (``level`` ``stdout`` or
+      ``stderr`` for printed text), or the bridge's own remark (``node`` ``mailsim``)
     """
 
     DETECTED = "detected"
@@ -185,6 +196,7 @@ class EventKind(StrEnum):
     DELIVERED = "delivered"
     TURNED = "turned"
     END = "end"
+    LOG = "log"
 
 
 @dataclass(frozen=True)

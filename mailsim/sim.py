@@ -16,7 +16,7 @@ from mailsim.camera import Camera, CameraNoise, CameraReading
 from mailsim.config import Config, Setting
 from mailsim.errors import ConfigError, UsageError
 from mailsim.rng import Gaussian, SeedLike, Uniform, streams
-from mailsim.robot import Pose, Robot, Velocity
+from mailsim.robot import AXLE_TO_CENTRE, FOOTPRINT, Pose, Robot, Velocity
 from mailsim.world.mapspec import MapSpec, load_map
 from mailsim.world.raster import Floor, rasterise
 
@@ -98,6 +98,25 @@ class World:
         if len(stretches) > 1 and first_starts_at_0 and last == n - 1:  # one stretch across s = 0
             stretches[0] += stretches.pop()
         return [min(stretch, key=lambda p: p[2]) for stretch in stretches]
+
+    def footprint_office(self, pose: Pose, samples: int = 9) -> int | None:
+        """Ground truth: the office whose patch the robot's footprint covers most at ``pose``, or None.
+
+        The footprint (the Waffle Pi's rectangle) is sampled on a ``samples`` x ``samples`` grid; ties
+        go to the lower office id.
+        """
+        x, y, th = pose
+        c, s = math.cos(th), math.sin(th)
+        length, width = FOOTPRINT
+        counts: dict[int, int] = {}
+        for i in range(samples):
+            a = AXLE_TO_CENTRE + length * ((i + 0.5) / samples - 0.5)
+            for j in range(samples):
+                b = width * ((j + 0.5) / samples - 0.5)
+                office = self.office_under(x + a * c - b * s, y + a * s + b * c)
+                if office is not None:
+                    counts[office] = counts.get(office, 0) + 1
+        return min(counts, key=lambda o: (-counts[o], o)) if counts else None
 
     def office_under(self, x: float, y: float) -> int | None:
         """Ground truth: the id of the office whose patch holds point (x, y), or None."""

@@ -31,21 +31,26 @@ class DeliveryRecord:
     target: int
     office: int | None
     """office truly under the robot's axle at that moment, or None"""
-    believed: int
-    confidence: float
+    believed: int | None
+    confidence: float | None
     t: float
     correct: bool
     """at the target's office, and the first delivery of that target"""
+    turn: str | None = None
+    """which way a recognised delivery manoeuvre turned (``left``/``right``), or None"""
 
     def fields(self) -> dict[str, Any]:
         """Everything but the time, as a ``delivered`` event carries it."""
-        return {
+        fields: dict[str, Any] = {
             "target": self.target,
             "office": self.office,
             "believed": self.believed,
             "confidence": self.confidence,
             "correct": self.correct,
         }
+        if self.turn is not None:
+            fields["turn"] = self.turn
+        return fields
 
     def to_json(self) -> dict[str, Any]:
         return {**self.fields(), "t": round(self.t, 6)}
@@ -139,13 +144,20 @@ class DeliveryTask:
         self.deliveries: list[DeliveryRecord] = []
         self.delivered: set[int] = set()
 
-    def score(self, claim: Delivery, office: int | None, t: float) -> DeliveryRecord:
-        """Score ``claim``, made at time ``t`` with the robot's axle on ``office`` (ground truth)."""
-        target = claim.target
+    def pending(self) -> tuple[int, ...]:
+        """The targets not yet delivered right."""
+        return tuple(t for t in self.targets if t not in self.delivered)
+
+    def score(self, claim: Delivery, office: int | None, t: float, target: int | None = None) -> DeliveryRecord:
+        """Score ``claim``, made at time ``t`` with the robot on ``office`` (ground truth); ``target``
+        is the mail delivered when the claim leaves it to the scoring."""
+        target = claim.target if claim.target is not None else target
+        if target is None:
+            raise ValueError("a claim without a target needs the target it is attributed to")
         correct = office == target and target in self.targets and target not in self.delivered
         if correct:
             self.delivered.add(target)
-        record = DeliveryRecord(target, office, claim.believed, claim.confidence, t, correct)
+        record = DeliveryRecord(target, office, claim.believed, claim.confidence, t, correct, claim.turn)
         self.deliveries.append(record)
         return record
 

@@ -29,7 +29,7 @@ LAYERS: list[set[str]] = [
     {"localize"},
     {"plan"},
     {"control"},
-    {"task"},
+    {"task", "ros"},
     {"episode"},
     {"render", "sweep"},
     {"cli"},
@@ -126,6 +126,10 @@ DISTRIBUTIONS = {"PIL": "pillow", "yaml": "pyyaml", "distributed": "dask", "imag
 OPTIONAL = {"click"}
 """Imported only inside ``try: ... except ImportError``: Typer's usage errors come from click where it has it."""
 
+SIMULATED_ROS = ROOT / "mailsim" / "ros" / "sim"
+"""The simulated rospy a node imports: its packages import each other by their top-level names (and a node's
+own imports are the node's business), so its files are not read for third-party imports."""
+
 
 def test_every_package_the_code_imports_is_declared() -> None:
     import tomllib
@@ -138,6 +142,8 @@ def test_every_package_the_code_imports_is_declared() -> None:
     stdlib = set(sys.stdlib_module_names)
     missing = set()
     for path in PACKAGE.rglob("*.py"):
+        if SIMULATED_ROS in path.parents:
+            continue
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             names = [a.name for a in node.names] if isinstance(node, ast.Import) else []
             if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:

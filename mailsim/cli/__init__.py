@@ -16,7 +16,7 @@ import typer
 from mailsim._version import __version__
 from mailsim.cli import config_cmd, localize, maps, run, sweep
 from mailsim.cli.common import cli_message
-from mailsim.errors import MailsimError
+from mailsim.errors import ControllerCrash, MailsimError
 
 __all__ = ["app", "main"]
 
@@ -124,6 +124,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("mailsim: interrupted", file=sys.stderr)
         return 130
+    except ControllerCrash as exc:  # the controller's own failure: its report, not mailsim's traceback
+        print(exc.report, file=sys.stderr)
+        print("mailsim: error: the controller crashed (exit status 3)", file=sys.stderr)
+        return 3
     except Exception as exc:  # not bad input: a bug, or a controller that crashed; keep the whole traceback
         traceback.print_exc()
         print(f"mailsim: error: crashed with the {type(exc).__name__} above (exit status 3)", file=sys.stderr)

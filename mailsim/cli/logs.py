@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from mailsim.episode import EpisodeResult, Event
+from mailsim.episode import DeliveryRecord, EpisodeResult, Event
 
 
 def event_line(event: Event) -> str | None:
@@ -18,7 +18,11 @@ def event_line(event: Event) -> str | None:
             f"  most likely office {d['office']}, p = {d['confidence']:.3f}"
         )
     if event.kind == "delivered":
+        if d["believed"] is None:
+            return f"{stamp} delivery manoeuvre (turned {d.get('turn', '?')} and back): mail for office {d['target']}"
         return f"{stamp} delivering mail for office {d['target']} (believed {d['believed']}, p = {d['confidence']:.3f})"
+    if event.kind == "log":
+        return str(d["text"]) if d["node"] != "mailsim" else f"{stamp} mailsim: {d['text']}"
     if event.kind == "turned":
         return f"{stamp} turned around: now travelling {d['direction']} along the loop"
     if event.kind == "end":
@@ -36,6 +40,13 @@ VERDICTS = {
 """The summary's last line for each of :data:`~mailsim.episode.OUTCOMES`."""
 
 
+def _believed(d: DeliveryRecord) -> str:
+    """The believed office and its confidence, or dashes for a controller that does not say (a ROS node)."""
+    if d.believed is None or d.confidence is None:
+        return f"{'-':>8}  {'-':>5}"
+    return f"{d.believed:>8}  {d.confidence:5.3f}"
+
+
 def summary_lines(result: EpisodeResult) -> list[str]:
     """A plain-text summary: one row per target, then the verdict."""
     rows = [f"{'target':>6}  {'delivered at':>12}  {'believed':>8}  {'p':>5}  {'t (s)':>7}  result"]
@@ -47,12 +58,10 @@ def summary_lines(result: EpisodeResult) -> list[str]:
         for d in made:
             office = "none" if d.office is None else str(d.office)
             verdict = "right office" if d.correct else "WRONG office"
-            rows.append(f"{target:>6}  {office:>12}  {d.believed:>8}  {d.confidence:5.3f}  {d.t:7.2f}  {verdict}")
+            rows.append(f"{target:>6}  {office:>12}  {_believed(d)}  {d.t:7.2f}  {verdict}")
     for d in result.deliveries:
         if d.target not in result.targets:
-            rows.append(
-                f"{d.target:>6}  {d.office!s:>12}  {d.believed:>8}  {d.confidence:5.3f}  {d.t:7.2f}  not a target"
-            )
+            rows.append(f"{d.target:>6}  {d.office!s:>12}  {_believed(d)}  {d.t:7.2f}  not a target")
     verdict = VERDICTS[result.outcome].format(targets=len(result.targets), max_time=result.config.sim.max_time)
     rows.append("")
     rows.append(

@@ -42,6 +42,8 @@ __all__ = [
 ]
 
 ENTRY_POINT_GROUP = "mailsim.controllers"
+SCHEME_GROUP = "mailsim.schemes"
+"""Entry points naming ``scheme:argument`` makers (mailsim's own ``ros`` among them), registered on first use."""
 
 Factory = Callable[[], Controller]
 
@@ -87,7 +89,7 @@ class ControllerSpec:
             ControllerError: ``module:`` or ``:Class`` with a part missing.
         """
         head, sep, rest = text.partition(":")
-        if sep and head in _SCHEMES:
+        if sep and _scheme(head):
             return cls(text, "scheme", head, rest)
         if ":" not in text:
             return cls(text, "name", text, "")
@@ -129,6 +131,16 @@ class ControllerSpec:
     def reusable(controller: Controller) -> bool:
         """Whether one ``controller`` made from this spec may run many episodes (``reusable = True``)."""
         return getattr(controller, "reusable", False) is True
+
+
+def _scheme(name: str) -> bool:
+    """Whether ``name`` is a scheme, registering it from the :data:`SCHEME_GROUP` entry points if need be."""
+    if name not in _SCHEMES:
+        for ep in entry_points(group=SCHEME_GROUP):
+            if ep.name == name:
+                register_scheme(name, ep.load())
+                break
+    return name in _SCHEMES
 
 
 def available() -> dict[str, str]:

@@ -236,7 +236,8 @@ class Summary:
         for d in result.deliveries[:6]:
             (tick if d.correct else cross)(draw, (x + 6, y + 7), 6, GOOD if d.correct else BAD)
             where = "off any office" if d.office is None else f"at office {d.office}"
-            line = f"{d.t:.1f} s  mail for {d.target} {where} (believed {d.believed}, p {d.confidence:.3f})"
+            said = f"believed {d.believed}, p {d.confidence:.3f}" if d.confidence is not None else f"turned {d.turn}"
+            line = f"{d.t:.1f} s  mail for {d.target} {where} ({said})"
             draw.text((x + 20, y + 7), line, fill=INK, font=small, anchor="lm")
             y += 19
         if not result.deliveries:

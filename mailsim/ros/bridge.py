@@ -1,0 +1,299 @@
+"""A ROS node as a controller: ``ros:NODE.py`` runs a rospy node file, unmodified, as the robot's mind.
+
+:class:`RosNodes` is one more implementation of the :class:`~mailsim.control.base.Controller` protocol.
+At :meth:`~RosNodes.reset` each node file starts in a child process of its own
+(:class:`~mailsim.ros.process.NodeProcess`) against the simulated rospy, its clock at simulated time 0.
+At every step :meth:`~RosNodes.act` holds the last ``cmd_vel`` the node published, as Gazebo's
+differential-drive plugin does; at each camera frame (``ros.camera_rate`` Hz, on the steps that frame
+times fall on) it sends the node the reading on the camera topics it subscribes to, in the types it
+subscribes with (:mod:`mailsim.ros.topics`), and lets it run up to the next frame. The node's clock
+advances only when every one of its threads waits, so a node and a seed give the same run to the bit.
+A delivery is recognised from the manoeuvre (:mod:`mailsim.ros.manoeuvre`) and claimed for the
+scoring to attribute. When the episode ends, :meth:`~RosNodes.close` does what a person does: types
+Ctrl-C at the node's terminal, sends SIGINT, lets the node's ``finally`` blocks and shutdown hooks run
+for ``ros.grace`` simulated seconds, and then ends it.
+
+With several node files (a launch file's worth), topics between them are routed at each step's time.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import shlex
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+from mailsim.config import RosConfig
+from mailsim.control.base import Controller, ControllerContext, Recorder
+from mailsim.errors import ControllerCrash, ControllerError
+from mailsim.messages import Action, CameraReading, Delivery
+from mailsim.ros.manoeuvre import ManoeuvreDetector
+from mailsim.ros.process import NodeProcess, Reply
+from mailsim.ros.topics import CMD_VEL, OFFERED, TWISTS, camera_message, camera_types, velocity
+
+__all__ = ["RosNodes", "check_node_file", "node_spec", "parse_node_spec", "scheme"]
+
+EPS = 1e-9
+CTRL_C = b"\x03"
+
+
+def node_spec(files: Sequence[str], args: Sequence[str] = ()) -> str:
+    """The controller name of ``files`` run together with ``args``: ``ros:a.py,b.py ARGS...``.
+
+    >>> node_spec(["nodes/drive.py"], ["camera_rgb:=colour", "_speed:=0.1"])
+    'ros:nodes/drive.py camera_rgb:=colour _speed:=0.1'
+    """
+    return "ros:" + ",".join(files) + ("" if not args else " " + shlex.join(args))
+
+
+def parse_node_spec(argument: str) -> tuple[list[str], list[str]]:
+    """The files and arguments of a ``ros:`` controller's argument (what :func:`node_spec` wrote).
+
+    >>> parse_node_spec("a.py,b.py _rate:=5 name:=other")
+    (['a.py', 'b.py'], ['_rate:=5', 'name:=other'])
+    """
+    head, _, rest = argument.strip().partition(" ")
+    files = [f for f in head.split(",") if f]
+    return files, shlex.split(rest)
+
+
+def check_node_file(path: Path) -> None:
+    """Refuse, in one line, a node file that is missing, not Python or does not compile.
+
+    Raises:
+        ControllerError: naming the file (and line).
+    """
+    if not path.is_file():
+        raise ControllerError(f"{path}: no such node file" if not path.exists() else f"{path}: not a regular file")
+    if path.suffix != ".py":
+        raise ControllerError(f"{path}: expected a Python node file (NODE.py)")
+    try:
+        source = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ControllerError(f"{path}: not Python source: byte {exc.start} is not UTF-8 text") from None
+    try:
+        ast.parse(source, filename=str(path))
+    except SyntaxError as exc:
+        raise ControllerError(f"{path}:{exc.lineno}: syntax error: {exc.msg}") from None
+
+
+def scheme(argument: str) -> Callable[[], Controller]:
+    """The ``ros:`` scheme: ``ros:NODE.py[,NODE2.py...][ NODE_ARGS...]`` names the nodes run together."""
+    files, args = parse_node_spec(argument)
+    if not files:
+        raise ControllerError("expected ros:NODE.py", param="controller", value=f"ros:{argument}")
+    for given in files:
+        check_node_file(Path(given))
+    paths = [Path(f).resolve() for f in files]
+    return lambda: RosNodes(paths, args)
+
+
+class RosNodes:
+    """The nodes in ``paths``, run with ``args``, as one controller (see the module's description)."""
+
+    def __init__(self, paths: Sequence[Path], args: Sequence[str] = ()) -> None:
+        self.paths, self.args = list(paths), list(args)
+        self.procs: list[NodeProcess] = []
+
+    # --- the protocol --------------------------------------------------------------------------
+
+    def reset(self, ctx: ControllerContext) -> None:
+        self.close()
+        cfg: RosConfig = ctx.config.ros
+        self.cfg, self.dt, self.recorder = cfg, ctx.config.sim.dt, ctx.recorder
+        self.n_targets = len(ctx.targets)
+        python = sys.executable if cfg.python == "current" else cfg.python
+        self.names = [p.stem for p in self.paths]
+        self.subs: list[dict[str, str]] = [{} for _ in self.paths]
+        self.published: set[str] = set(OFFERED)
+        self.state = ["running" for _ in self.paths]
+        self.queue: list[tuple[float, int, int, list[Any]]] = []
+        self.routed: list[list[list[Any]]] = [[] for _ in self.paths]
+        self.seq = 0
+        self.v = self.w = 0.0
+        self.last_cmd = 0.0
+        self.warned: set[str] = set()
+        self.detector = ManoeuvreDetector(
+            stand_speed=cfg.stand_speed, min_turn=cfg.deliver_turn, back_within=cfg.back_within
+        )
+        self.claims, self.last_claim = 0, math.inf
+        self.frame = 0
+        self.next_frame = 0.0
+        self.next_contact = 0.0
+        self.t = 0.0
+        self.next_wake: list[float | None] = [None] * len(self.paths)
+        for path in self.paths:
+            self.procs.append(NodeProcess(path, self.args, python, cfg.wall_guard, self.dt))
+        for i, proc in enumerate(self.procs):
+            self._take(i, proc.receive())
+
+    def act(self, reading: CameraReading, t: float) -> Action:
+        self.t = t
+        self._flush(t)
+        if t >= self.next_contact - EPS and any(s == "running" for s in self.state):
+            self._contact(reading, t)
+            self._flush(t)
+        v, w = self.v, self.w
+        timeout = self.cfg.cmd_timeout
+        if timeout is not None and t - self.last_cmd > timeout + EPS:
+            v = w = 0.0
+        deliver = None
+        found = self.detector.update(t, v, w, self.dt)
+        if found is not None:
+            deliver = Delivery(None, None, None, at=found.at, turn=found.side)
+            self.claims += 1
+            self.last_claim = t
+            self._remark(
+                t, "INFO", f"delivery manoeuvre recognised: turned {math.degrees(found.turn):+.0f} deg and back"
+            )
+        done = all(s != "running" for s in self.state) or (
+            self.claims >= self.n_targets and t - self.last_claim >= self.cfg.settle_time - EPS
+        )
+        return Action(v, w, deliver, done)
+
+    def close(self) -> None:
+        """Shut the nodes down as a person would (Ctrl-C, SIGINT), give them ``ros.grace``, end them."""
+        procs, self.procs = self.procs, []
+        if not procs:
+            return
+        try:
+            t_end = self.t
+            for i, proc in enumerate(procs):
+                if self.state[i] != "running":
+                    continue
+                proc.type_keys(CTRL_C)
+                self._take(i, proc.send({"op": "input"}))
+                if self.state[i] == "running":
+                    self._take(i, proc.send({"op": "signal", "until": t_end + self.cfg.grace}))
+                if self.state[i] == "running":
+                    proc.kill()
+                    self.state[i] = "ended"
+                    self._remark(
+                        t_end + self.cfg.grace,
+                        "WARN",
+                        f"{self.names[i]} had not exited {self.cfg.grace:g} s after Ctrl-C and SIGINT; ended it",
+                    )
+            self._flush(math.inf)
+            self._warn_unpublished(t_end)
+        finally:
+            for proc in procs:
+                proc.close()
+
+    # --- talking to the nodes ------------------------------------------------------------------
+
+    def _contact(self, reading: CameraReading, t: float) -> None:
+        if t >= self.next_frame - EPS:
+            for i, subs in enumerate(self.subs):
+                for topic, type_name in subs.items():
+                    if topic in OFFERED:
+                        msg = camera_message(topic, type_name, reading)
+                        if msg is not None:
+                            self.routed[i].append([topic, type_name, msg])
+            self.frame += 1
+            # the first step at or after the frame's time: frames fall on steps
+            self.next_frame = math.ceil(self.frame / self.cfg.camera_rate / self.dt - 1e-6) * self.dt
+        single = len(self.procs) == 1
+        until = self.next_frame if single else t
+        while True:
+            for i, proc in enumerate(self.procs):
+                if self.state[i] != "running":
+                    continue
+                msgs, self.routed[i] = self.routed[i], []
+                self._take(i, proc.send({"op": "advance", "now": t, "until": until, "msgs": msgs}))
+            if single or not any(self.routed[i] for i in range(len(self.procs)) if self.state[i] == "running"):
+                break
+        nexts = [r for r in self.next_wake if r is not None]
+        self.next_contact = min([self.next_frame, *nexts])
+
+    def _take(self, i: int, reply: Reply) -> None:
+        """Act on a node's reply: bookkeeping now, velocities and log lines when their time comes."""
+        self.next_wake[i] = reply.next
+        for record in reply.out:
+            kind = record[0]
+            if kind == "init":
+                self.names[i] = str(record[2]).lstrip("/")
+            elif kind == "sub":
+                self._subscribed(i, record[2], record[3])
+            elif kind == "unsub":
+                self.subs[i].pop(record[2], None)
+            elif kind == "adv":
+                self._advertised(i, record[2], record[3])
+            else:
+                if kind == "pub" and len(self.procs) > 1:
+                    for j, subs in enumerate(self.subs):
+                        if j != i and subs.get(record[2]) == record[3]:
+                            self.routed[j].append([record[2], record[3], record[4]])
+                self.seq += 1
+                self.queue.append((float(record[1]), i, self.seq, record))
+        self.queue.sort(key=lambda item: (item[0], item[2]))
+        if reply.state == "running":
+            return
+        self.state[i] = reply.state
+        failure = reply.failure or {}
+        text = str(failure.get("text", ""))
+        if reply.state == "unsupported":
+            where = failure.get("where")
+            raise ControllerError(f"{where or self.paths[i]}: {text}")
+        if reply.state == "crashed":
+            raise ControllerCrash(text.rstrip("\n"))
+        if reply.state == "busy":
+            raise ControllerCrash(f"mailsim: stopped node {self.names[i]}: {text}")
+        if reply.state == "exited":
+            self._flush(self.t)
+
+    def _subscribed(self, i: int, topic: str, type_name: str) -> None:
+        if topic in OFFERED and type_name not in TWISTS and camera_message(topic, type_name, _PROBE) is None:
+            raise ControllerError(
+                f"{self.paths[i]}: subscribes to {topic.lstrip('/')} as {type_name}; "
+                f"mailsim publishes {topic.lstrip('/')} as {camera_types(topic)}"
+            )
+        self.subs[i][topic] = type_name
+
+    def _advertised(self, i: int, topic: str, type_name: str) -> None:
+        if topic == CMD_VEL and type_name not in TWISTS:
+            raise ControllerError(
+                f"{self.paths[i]}: publishes cmd_vel as {type_name}; mailsim drives the robot from "
+                "geometry_msgs/Twist or TwistStamped"
+            )
+        self.published.add(topic)
+
+    def _flush(self, t: float) -> None:
+        """Apply what the nodes did up to time ``t``: velocities held, lines logged."""
+        queue = self.queue
+        k = 0
+        while k < len(queue) and queue[k][0] <= t + EPS:
+            stamp, i, _, record = queue[k]
+            k += 1
+            kind = record[0]
+            if kind == "pub" and record[2] == CMD_VEL and record[3] in TWISTS:
+                self.v, self.w, others = velocity(record[4])
+                self.last_cmd = stamp
+                if others and "others" not in self.warned:
+                    self.warned.add("others")
+                    self._remark(stamp, "WARN", "cmd_vel: only linear.x and angular.z drive the robot; others ignored")
+            elif kind in ("log", "print"):
+                self.recorder.log(stamp, self.names[i], str(record[2]), str(record[3]))
+        del queue[:k]
+
+    def _remark(self, t: float, level: str, text: str) -> None:
+        recorder: Recorder = self.recorder
+        recorder.log(t, "mailsim", level, text)
+
+    def _warn_unpublished(self, t: float) -> None:
+        for i, subs in enumerate(self.subs):
+            silent = sorted(topic for topic in subs if topic not in self.published)
+            if silent:
+                offered = ", ".join(topic.lstrip("/") for topic in OFFERED)
+                names = ", ".join(topic.lstrip("/") for topic in silent)
+                self._remark(
+                    t,
+                    "WARN",
+                    f"{self.names[i]} subscribes to {names}, which nothing published; mailsim publishes {offered} "
+                    "(remap a name with name:=camera_rgb)",
+                )
+
+
+_PROBE = CameraReading((0.0, 0.0, 0.0), 0)

@@ -1,0 +1,66 @@
+"""What mailsim does not simulate: a node that reaches for it stops with one line saying so."""
+
+from __future__ import annotations
+
+import importlib.abc
+import sys
+
+CAMERA = (
+    "mailsim publishes the camera as camera_rgb / mean_img_rgb / color_rgb (String or a *MultiArray) and "
+    "line_idx (String or an integer), and drives the robot from cmd_vel (Twist)"
+)
+
+INSTEAD = {
+    "sensor_msgs": "no camera images are simulated; " + CAMERA,
+    "cv_bridge": "no camera images are simulated; " + CAMERA,
+    "image_transport": "no camera images are simulated; " + CAMERA,
+    "actionlib": "actions are not simulated; publish and subscribe to topics instead",
+    "rosservice": "services are not simulated; publish and subscribe to topics instead",
+    "std_srvs": "services are not simulated; publish and subscribe to topics instead",
+    "tf": "no transforms are simulated; " + CAMERA,
+    "tf2_ros": "no transforms are simulated; " + CAMERA,
+    "nav_msgs": "no odometry or maps are simulated; " + CAMERA,
+}
+
+ROS_PACKAGES = {
+    "actionlib_msgs", "diagnostic_msgs", "dynamic_reconfigure", "gazebo_msgs", "genpy", "message_filters",
+    "rosbag", "rosgraph", "rosgraph_msgs", "rosnode", "rosparam", "rospkg", "rostopic", "tf2_msgs",
+    "tf_conversions", "trajectory_msgs", "turtlesim", "visualization_msgs",
+}  # fmt: skip
+"""ROS 1 Python packages that exist in a ROS install and not here."""
+
+SIMULATED = "rospy, std_msgs.msg, geometry_msgs.msg and roslib"
+
+
+class Unsupported(BaseException):
+    """The node used something mailsim does not simulate (a BaseException: a node's ``except
+    Exception`` must not swallow it)."""
+
+
+def unsupported(what, instead=None):
+    """Stop the node: ``what`` is not simulated."""
+    raise Unsupported(f"{what} is not simulated by mailsim ({instead or 'mailsim simulates ' + SIMULATED})")
+
+
+class _Finder(importlib.abc.MetaPathFinder):
+    def find_spec(self, fullname, path, target=None):
+        top = fullname.split(".")[0]
+        if (
+            top in INSTEAD
+            or top in ROS_PACKAGES
+            or (
+                top.endswith(("_msgs", "_srvs"))
+                and top
+                not in (
+                    "std_msgs",
+                    "geometry_msgs",
+                )
+            )
+        ):
+            unsupported(f"import {fullname}", INSTEAD.get(top))
+        return
+
+
+def install():
+    """Refuse every import of a ROS package mailsim does not simulate."""
+    sys.meta_path.insert(0, _Finder())
