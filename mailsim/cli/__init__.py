@@ -14,7 +14,7 @@ from typing import Annotated
 import typer
 
 from mailsim._version import __version__
-from mailsim.cli import config_cmd, localize, maps, run, sweep
+from mailsim.cli import config_cmd, localize, maps, ros, run, sweep
 from mailsim.cli.common import cli_message
 from mailsim.errors import ControllerCrash, MailsimError
 
@@ -45,7 +45,7 @@ def _root(
     """mailsim: the seed report's mail robot without ROS."""
 
 
-for module in (run, localize, maps, config_cmd, sweep):
+for module in (run, ros, localize, maps, config_cmd, sweep):
     module.register(app)
 
 
@@ -102,7 +102,7 @@ def expand_multi(args: Sequence[str]) -> list[str]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
-    args = expand_multi(sys.argv[1:] if argv is None else argv)
+    args = expand_multi(ros.split_node_args(sys.argv[1:] if argv is None else argv))
     command = typer.main.get_command(app)
     try:
         status = command.main(args=args, prog_name="mailsim", standalone_mode=False)

@@ -1,0 +1,88 @@
+"""``mailsim ros NODE.py ... [-- NODE_ARGS]``: a student's rospy node, unmodified, as the robot's controller.
+
+The same episode, output, JSON and exit statuses as ``mailsim run --controller ros:NODE.py``, which is what
+this command runs: the nodes and their arguments become that controller's name.
+"""
+
+from __future__ import annotations
+
+import shlex
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from mailsim.cli import run as run_cmd
+from mailsim.cli.common import DeliverOption, JsonOption, MapOption, MaxTimeOption, NoiseOption, SetOption
+from mailsim.ros.bridge import node_spec
+
+NODE_ARGS = "--node-args"
+"""The hidden option that carries what followed ``--`` (see :func:`split_node_args`)."""
+
+
+def split_node_args(args: Sequence[str]) -> list[str]:
+    """``ros a.py --map m -- x:=y _p:=1`` -> ``ros a.py --map m --node-args 'x:=y _p:=1'``: click would
+    mix what follows ``--`` into the node files.
+
+    >>> split_node_args(["ros", "a.py", "--", "camera_rgb:=colour", "_rate:=5"])
+    ['ros', 'a.py', '--node-args', 'camera_rgb:=colour _rate:=5']
+    """
+    args = list(args)
+    if not args or args[0] != "ros" or "--" not in args:
+        return args
+    cut = args.index("--")
+    return [*args[:cut], NODE_ARGS, shlex.join(args[cut + 1 :])]
+
+
+def ros(
+    nodes: Annotated[
+        list[Path],
+        typer.Argument(
+            metavar="NODE.py...", help="Node files, run together as a launch file would.", show_default=False
+        ),
+    ],
+    map_path: MapOption,
+    deliver: DeliverOption,
+    seed: Annotated[int | None, typer.Option("--seed", min=0, help="Seed of the episode's noise.")] = None,
+    start: Annotated[
+        str | None, typer.Option("--start", metavar="SPEC", help="Start position in office units, or 'random'.")
+    ] = None,
+    noise: NoiseOption = None,
+    sets: SetOption = None,
+    json_out: JsonOption = False,
+    max_time: MaxTimeOption = None,
+    python: Annotated[
+        str | None,
+        typer.Option(
+            "--python",
+            metavar="PATH",
+            help="Run the nodes under this interpreter (sets ros.python), e.g. an old venv's.",
+        ),
+    ] = None,
+    render: Annotated[
+        Path | None, typer.Option("--render", metavar="OUT.png|OUT.gif", help="Also draw the episode, as for run.")
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No log lines on stderr.")] = False,
+    node_args: Annotated[str, typer.Option(NODE_ARGS, hidden=True)] = "",
+) -> int:
+    """Run ROS node files against the simulator; everything after -- is the nodes' own arguments
+    (name:=value remappings, _param:=value parameters). Exit 0 if every delivery was right, else 1."""
+    settings = [*(sets or ()), *([f"ros.python={python}"] if python is not None else [])]
+    return run_cmd.run(
+        map_path,
+        deliver,
+        seed=seed,
+        start=start,
+        noise=noise,
+        sets=settings,
+        json_out=json_out,
+        max_time=max_time,
+        controller=node_spec([str(n) for n in nodes], shlex.split(node_args)),
+        render=render,
+        quiet=quiet,
+    )
+
+
+def register(app: typer.Typer) -> None:
+    app.command("ros")(ros)
