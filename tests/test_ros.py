@@ -1,0 +1,200 @@
+"""``mailsim ros``: course-style rospy nodes run unmodified, scored, deterministic; their mistakes reported."""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from support import ROOT, CliResult
+
+EXAMPLES = ROOT / "examples" / "ros"
+
+NODES = {
+    "2020": [EXAMPLES / "node_2020.py"],
+    "2021": [EXAMPLES / "node_2021.py"],
+    "2022": [EXAMPLES / "node_2022.py"],
+    "pair": [EXAMPLES / "pair_localizer.py", EXAMPLES / "pair_driver.py"],
+}
+"""The examples of each era; office 7 is the fourth office after the start, so one target is quick."""
+
+QUICK = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "140", "--json"]
+
+
+def _log_texts(data: dict[str, object]) -> list[str]:
+    return [e["text"] for e in data["events"] if e["kind"] == "log"]  # type: ignore[attr-defined, index]
+
+
+@pytest.mark.parametrize("era", NODES)
+def test_each_era_s_node_delivers_at_the_right_office(era: str, cli: Callable[..., CliResult]) -> None:
+    result = cli("ros", *NODES[era], *QUICK, "--", "_targets:=7")
+    assert result.code == 0, result.err
+    data = json.loads(result.out)  # stdout holds exactly the one JSON object
+    assert data["outcome"] == "success"
+    assert [(d["target"], d["office"], d["turn"]) for d in data["deliveries"]] == [(7, 7, "left")]
+    assert data["controller"].startswith("ros:") and data["config"]["ros"]["camera_rate"] == 8.0
+    logs = _log_texts(data)
+    assert any(line.startswith("[INFO] [") for line in logs)  # rospy's own format, with simulated time
+    if era == "2020":  # Ctrl-C typed at its terminal ended the termios loop; the finally block ran
+        assert any(line.endswith("]: Finished!") for line in logs)
+        assert any("Final belief" in line for line in logs)
+
+
+def test_the_same_node_and_seed_give_the_same_json(cli: Callable[..., CliResult]) -> None:
+    runs = []
+    for _ in range(2):
+        result = cli("ros", *NODES["2020"], *QUICK, "--", "_targets:=7")
+        data = json.loads(result.out)
+        del data["wall_time_s"]
+        runs.append(json.dumps(data, sort_keys=True))
+    assert runs[0] == runs[1]
+
+
+QUEUE_NODE = """\
+import sys
+import time
+import rospy
+from std_msgs.msg import String
+
+size = None if sys.argv[1] == "none" else int(sys.argv[1])
+got = []
+
+def on_line(msg):
+    got.append(rospy.get_time())
+    if len(got) == 1:
+        rospy.sleep(1.0)  # blocks this subscriber's thread; its messages wait
+
+rospy.init_node("queue")
+rospy.Subscriber("line_idx", String, on_line, queue_size=size)
+t0 = rospy.get_time()
+while rospy.get_time() - t0 < 1.5:  # busy-polling ROS time must let the clock move
+    pass
+rospy.loginfo("got %s; time.time %.3f", [round(t, 3) for t in got], time.time() - 1600000000.0)
+rospy.spin()
+"""
+
+
+@pytest.mark.parametrize(
+    ("size", "times"),
+    [
+        # 8 Hz frames fall on 0.02 s steps: 0, 0.14, 0.26, 0.38, ... ; a sleeping callback's queue keeps
+        ("none", [0.0, *[1.0] * 8, 1.14, 1.26, 1.38, 1.5]),  # everything, handled at once when it wakes
+        ("2", [0.0, 1.0, 1.0, 1.14, 1.26, 1.38, 1.5]),  # the newest two
+    ],
+)
+def test_queue_size_decides_what_waits_for_a_sleeping_callback(
+    size: str, times: list[float], cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    node = tmp_path / "queue.py"
+    node.write_text(QUEUE_NODE, encoding="utf-8")
+    result = cli(
+        "ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "2", "--json", "--", size
+    )
+    assert result.code == 1  # nothing delivered
+    [line] = [t for t in _log_texts(json.loads(result.out)) if "got" in t]
+    assert line == f"[INFO] [1600000001.500000, 1.500000]: got {times}; time.time 1.500"
+
+
+def _node(tmp_path: Path, name: str, source: str) -> Path:
+    path = tmp_path / name
+    path.write_text(source, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("name", "source", "message"),
+    [
+        ("missing.py", None, "missing.py: no such node file"),
+        ("typo.py", "import rospy\ndef main(:\n", "typo.py:2: syntax error: invalid syntax"),
+        ("notes.txt", "hello", "notes.txt: expected a Python node file (NODE.py)"),
+        (
+            "camera.py",
+            "import rospy\nfrom sensor_msgs.msg import Image\n",
+            "camera.py:2: import sensor_msgs is not simulated by mailsim (no camera images are simulated;",
+        ),
+        (
+            "service.py",
+            "import rospy\nrospy.init_node('s')\nrospy.ServiceProxy('add', None)\n",
+            "service.py:3: rospy.ServiceProxy is not simulated by mailsim (services are not simulated; use topics)",
+        ),
+        (
+            "wrongtype.py",
+            "import rospy\nfrom std_msgs.msg import Int32\nrospy.init_node('w')\n"
+            "rospy.Subscriber('camera_rgb', Int32, print)\nrospy.spin()\n",
+            "wrongtype.py: subscribes to camera_rgb as std_msgs/Int32; mailsim publishes camera_rgb as String,",
+        ),
+    ],
+)
+def test_a_node_mailsim_cannot_run_is_one_line_and_exit_2(
+    name: str, source: str | None, message: str, cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    path = tmp_path / name if source is None else _node(tmp_path, name, source)
+    result = cli("ros", path, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "2", "--json")
+    assert result.code == 2
+    assert result.out == ""
+    [line] = result.err.splitlines()
+    assert line.startswith("mailsim: error: ") and message in line and str(tmp_path) in line
+
+
+def test_a_node_that_raises_shows_its_traceback_and_exits_3(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(
+        tmp_path, "boom.py", "import rospy\nrospy.init_node('b')\n\ndef f():\n    raise ValueError('no mail')\n\nf()\n"
+    )
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "2")
+    assert result.code == 3
+    lines = result.err.splitlines()
+    assert lines[0] == "Traceback (most recent call last):"  # as Python prints it, from the node's own frames
+    assert lines[1] == f'  File "{node}", line 7, in <module>'
+    assert "ValueError: no mail" in lines
+    assert "_mailsim_ros" not in result.err
+
+
+def test_a_busy_loop_is_stopped_by_the_wall_guard_naming_where(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "busy.py", "import rospy\nrospy.init_node('busy')\nx = 0\nwhile True:\n    x += 1\n")
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--set", "ros.wall_guard=1")
+    assert result.code == 3
+    # where the loop was caught: its test (line 4) or its body (line 5)
+    assert re.search(
+        f"thread 'MainThread' ran 1 s without waiting, at {re.escape(str(node))}:[45] in <module>", result.err
+    )
+
+
+CALLBACK_NODE = """\
+import rospy
+from std_msgs.msg import String
+seen = []
+def on_line(msg):
+    seen.append(msg.data)
+    if len(seen) == 1:
+        raise RuntimeError("first frame")
+    if len(seen) == 3:
+        rospy.loginfo("still going")
+rospy.init_node("cb")
+rospy.Subscriber("line_idx", String, on_line)
+rospy.Subscriber("camera_rbg", String, on_line)
+rospy.spin()
+"""
+
+
+def test_a_callback_that_raises_is_logged_and_a_silent_topic_named(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    node = _node(tmp_path, "cb.py", CALLBACK_NODE)
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "1", "--json")
+    logs = [e for e in json.loads(result.out)["events"] if e["kind"] == "log"]
+    assert logs[0]["level"] == "ERROR" and logs[0]["text"].startswith("[ERROR] [1600000000.000000, 0.000000]: bad")
+    assert "RuntimeError: first frame" in logs[0]["text"]
+    assert logs[1]["text"] == "[INFO] [1600000000.260000, 0.260000]: still going"
+    assert logs[-1]["node"] == "mailsim" and "cb subscribes to camera_rbg, which nothing published" in logs[-1]["text"]
+
+
+def test_a_sweep_runs_a_node_as_its_controller(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "stand.py", "import rospy\nrospy.init_node('stand')\nrospy.spin()\n")
+    out = tmp_path / "sweep.jsonl"
+    args = ["--deliver", "7", "--episodes", "2", "--seed", "3", "--max-time", "1", "--workers", "1"]
+    result = cli("sweep", "--map", "galbraith", *args, "--controller", f"ros:{node}", "--out", out, "-q")
+    assert result.code == 0, result.err
+    rows = [json.loads(line) for line in out.read_text(encoding="utf-8").splitlines()]
+    assert [row["outcome"] for row in rows] == ["timeout", "timeout"]
