@@ -34,7 +34,8 @@ def test_each_era_s_node_delivers_at_the_right_office(era: str, cli: Callable[..
     data = json.loads(result.out)  # stdout holds exactly the one JSON object
     assert data["outcome"] == "success"
     assert [(d["target"], d["office"], d["turn"]) for d in data["deliveries"]] == [(7, 7, "left")]
-    assert data["controller"].startswith("ros:") and data["config"]["ros"]["camera_rate"] == 8.0
+    assert data["controller"].startswith("ros:")
+    assert data["config"]["ros"]["camera_rate"] == 8.0
     logs = _log_texts(data)
     assert any(line.startswith("[INFO] [") for line in logs)  # rospy's own format, with simulated time
     if era == "2020":  # Ctrl-C typed at its terminal ended the termios loop; the finally block ran
@@ -135,7 +136,9 @@ def test_a_node_mailsim_cannot_run_is_one_line_and_exit_2(
     assert result.code == 2
     assert result.out == ""
     [line] = result.err.splitlines()
-    assert line.startswith("mailsim: error: ") and message in line and str(tmp_path) in line
+    assert line.startswith("mailsim: error: ")
+    assert message in line
+    assert str(tmp_path) in line
 
 
 def test_a_node_that_raises_shows_its_traceback_and_exits_3(cli: Callable[..., CliResult], tmp_path: Path) -> None:
@@ -184,10 +187,12 @@ def test_a_callback_that_raises_is_logged_and_a_silent_topic_named(
     node = _node(tmp_path, "cb.py", CALLBACK_NODE)
     result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "1", "--json")
     logs = [e for e in json.loads(result.out)["events"] if e["kind"] == "log"]
-    assert logs[0]["level"] == "ERROR" and logs[0]["text"].startswith("[ERROR] [1600000000.000000, 0.000000]: bad")
+    assert logs[0]["level"] == "ERROR"
+    assert logs[0]["text"].startswith("[ERROR] [1600000000.000000, 0.000000]: bad")
     assert "RuntimeError: first frame" in logs[0]["text"]
     assert logs[1]["text"] == "[INFO] [1600000000.260000, 0.260000]: still going"
-    assert logs[-1]["node"] == "mailsim" and "cb subscribes to camera_rbg, which nothing published" in logs[-1]["text"]
+    assert logs[-1]["node"] == "mailsim"
+    assert "cb subscribes to camera_rbg, which nothing published" in logs[-1]["text"]
 
 
 def test_a_sweep_runs_a_node_as_its_controller(cli: Callable[..., CliResult], tmp_path: Path) -> None:
