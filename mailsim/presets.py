@@ -7,6 +7,8 @@ A preset is a list of settings of the noise keys, applied after a map's defaults
 - ``seed``: the default noise plus visit-to-visit light on the office patches, tuned so the robot
   measures about 90% of colours right, as the seed report found ("around 90% of the time").
 - ``harsh``: every source on, at levels where the seed's controller starts to fail.
+- ``course2020``: the default noise with the course's 2020 Gazebo camera node's N(0, 3) on each channel of
+  the mean colour, every frame: the conditions the report's node was written under.
 
 A FILE is a YAML config fragment (``camera: {rgb_noise: 5}``) applied the same way; it may set any key.
 """
@@ -41,6 +43,8 @@ PRESETS: dict[str, dict[str, float]] = {
     "none": dict.fromkeys(NOISE_KEYS, 0.0),
     "default": dict(_DEFAULTS),
     "seed": {**_DEFAULTS, "camera.patch_noise": 30.0},
+    # The 2020 camera node added numpy's normal(0, 3) to each channel of the mean colour of every frame.
+    "course2020": {**_DEFAULTS, "camera.rgb_noise": 3.0},
     "harsh": {
         "camera.rgb_noise": 3.0,
         "camera.line_noise": 4.0,

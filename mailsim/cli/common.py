@@ -34,7 +34,9 @@ SetOption = Annotated[
 NoiseOption = Annotated[
     str | None,
     typer.Option(
-        "--noise", metavar="NAME|FILE", help="Noise preset (none, default, seed, harsh) or a YAML config file."
+        "--noise",
+        metavar="NAME|FILE",
+        help="Noise preset (none, default, seed, harsh, course2020) or a YAML config file.",
     ),
 ]
 DeliverOption = Annotated[

@@ -1,0 +1,57 @@
+"""How fast a ROS node runs under mailsim: the 2020-style example node's real-time factor, and its cost
+against the built-in seed controller on the same episodes.
+
+    python benchmarks/bench_ros.py [--repeat 5]
+
+Runs the Galbraith demo (deliver 7 9 0, seeds 1..repeat) alternately with ``ros:examples/ros/node_2020.py``
+and with the seed controller, in this process with the map loaded once, and prints each one's median
+real-time factor (simulated seconds per wall second, the node's start and shutdown included) and the ratio
+of the node's wall time to the seed controller's. Gazebo runs the same node at 1x.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+MAP = ROOT / "maps" / "galbraith.yaml"
+NODE = ROOT / "examples" / "ros" / "node_2020.py"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5)
+    repeat = parser.parse_args().repeat
+
+    from mailsim import SeedController, World, run_episode
+    from mailsim.ros.bridge import RosNodes
+
+    world = World.load(MAP)
+    config = world.config()
+    run_episode(world, config, [7, 9, 0], 0, SeedController())  # warm-up: builds the floor table
+    node_rtf, seed_rtf, ratios = [], [], []
+    for seed in range(1, repeat + 1):
+        ros = run_episode(world, config, [7, 9, 0], seed, RosNodes([NODE]), controller_name="ros:node_2020.py",
+                          record_trajectory=False)  # fmt: skip
+        base = run_episode(world, config, [7, 9, 0], seed, SeedController(), record_trajectory=False)
+        node_rtf.append(ros.real_time_factor)
+        seed_rtf.append(base.real_time_factor)
+        ratios.append(ros.wall_time_s / base.wall_time_s)
+        print(
+            f"seed {seed}: node {ros.outcome} {ros.sim_time_s:.1f} s in {ros.wall_time_s:.2f} s "
+            f"({ros.real_time_factor:.0f}x); seed controller {base.outcome} {base.sim_time_s:.1f} s in "
+            f"{base.wall_time_s:.2f} s ({base.real_time_factor:.0f}x)"
+        )
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"{repeat} episodes each, alternating; {os.cpu_count()} cores, load {load:.1f}, {platform.system().lower()}")
+    print(f"  2020-style node     real-time factor median {statistics.median(node_rtf):6.0f}x   (Gazebo: 1x)")
+    print(f"  seed controller     real-time factor median {statistics.median(seed_rtf):6.0f}x")
+    print(f"  node / seed controller wall time, median {statistics.median(ratios):.2f}x")
+
+
+if __name__ == "__main__":
+    main()
