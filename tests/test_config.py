@@ -112,7 +112,7 @@ def test_later_settings_win_and_others_are_kept() -> None:
         (
             "lens.zoom=3",
             "--set: lens.zoom: unknown key 'lens.zoom'. "
-            "Sections: camera, controller, localizer, motion, robot, sim, start.",
+            "Sections: camera, controller, localizer, motion, robot, ros, sim, start.",
         ),
         ("camera.rgb_noise=-1", "--set: camera.rgb_noise: expected a number >= 0; got -1"),
         ("camera.rgb_noise=true", "--set: camera.rgb_noise: expected a number >= 0; got True"),
