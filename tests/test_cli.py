@@ -244,8 +244,8 @@ def test_bad_maps_get_one_clear_line_and_exit_2(cli: Cli, tmp_path: Path, case: 
         ),
         (
             ("--deliver", "7", "--noise", "hrash"),
-            "mailsim: error: --noise hrash: unknown preset 'hrash'; expected one of none, default, seed, harsh "
-            "or a YAML file. Did you mean 'harsh'?",
+            "mailsim: error: --noise hrash: unknown preset 'hrash'; expected one of none, default, seed, "
+            "course2020, harsh or a YAML file. Did you mean 'harsh'?",
         ),
         (
             ("--deliver", "7", "--controller", "sed"),

@@ -154,4 +154,4 @@ def test_flatten_and_to_dict() -> None:
     ]
     tree = to_dict(Config())
     assert tree["localizer"]["forward"] == [0.0, 0.05, 0.95]
-    assert set(tree) == {"sim", "robot", "camera", "motion", "start", "localizer", "controller"}
+    assert set(tree) == {"sim", "robot", "camera", "motion", "start", "localizer", "controller", "ros"}

@@ -188,7 +188,8 @@ def test_a_callback_that_raises_is_logged_and_a_silent_topic_named(
     result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "1", "--json")
     logs = [e for e in json.loads(result.out)["events"] if e["kind"] == "log"]
     assert logs[0]["level"] == "ERROR"
-    assert logs[0]["text"].startswith("[ERROR] [1600000000.000000, 0.000000]: bad")
+    # named without its memory address, so that the log is the same run to run
+    assert logs[0]["text"].startswith("[ERROR] [1600000000.000000, 0.000000]: bad callback: <function on_line>\n")
     assert "RuntimeError: first frame" in logs[0]["text"]
     assert logs[1]["text"] == "[INFO] [1600000000.260000, 0.260000]: still going"
     assert logs[-1]["node"] == "mailsim"

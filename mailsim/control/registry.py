@@ -135,7 +135,7 @@ class ControllerSpec:
 
 def _scheme(name: str) -> bool:
     """Whether ``name`` is a scheme, registering it from the :data:`SCHEME_GROUP` entry points if need be."""
-    if name not in _SCHEMES:
+    if name not in _SCHEMES and name.isidentifier():  # a dotted module path is no scheme
         for ep in entry_points(group=SCHEME_GROUP):
             if ep.name == name:
                 register_scheme(name, ep.load())

@@ -22,6 +22,13 @@ wall clock follows simulated time, as Gazebo's clock does at a real-time factor 
 LEVELS = {"DEBUG": 10, "INFO": 20, "WARN": 30, "ERROR": 40, "FATAL": 50}
 
 
+def describe(callback):
+    """A callback as rospy's log names it, without the memory address (which would differ run to run)."""
+    name = getattr(callback, "__qualname__", None) or type(callback).__qualname__
+    kind = "bound method" if hasattr(callback, "__self__") else "function"
+    return f"<{kind} {name}>"
+
+
 class Subscription:
     """One ``rospy.Subscriber``: a queue and the thread its callbacks run on, one message at a time."""
 
@@ -62,7 +69,7 @@ class Subscription:
                 return
             except Exception:
                 if not node.shutdown:  # during shutdown rospy only writes it to its log file
-                    node.log("ERROR", f"bad callback: {self.callback!r}\n{traceback.format_exc()}")
+                    node.log("ERROR", f"bad callback: {describe(self.callback)}\n{traceback.format_exc()}")
 
 
 class Node:
