@@ -244,3 +244,7 @@ class BeliefPanel:
             draw.text(
                 (x + 22, mid), f"turned around: now travelling {d['direction']}", fill=INK, font=text, anchor="lm"
             )
+        elif event.kind == "log":  # a ROS node's line, without rospy's stamp (the row has the time)
+            said = str(d["text"]).split("\n", 1)[0].split("]: ", 1)[-1]
+            line = f"{d['node']}: {said}"
+            draw.text((x, mid), line if len(line) <= 48 else line[:47] + "…", fill=INK, font=text, anchor="lm")

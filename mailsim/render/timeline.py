@@ -71,7 +71,7 @@ class Timeline:
         self._measured_t = [e.t for e in self._measured]
         self._states = [e for e in result.events if e.kind == "state"]
         self._states_t = [e.t for e in self._states]
-        self._log = [e for e in result.events if e.kind in ("measured", "delivered", "turned")]
+        self._log = [e for e in result.events if e.kind in ("measured", "delivered", "turned", "log")]
         self._log_t = [e.t for e in self._log]
         self._turns = [e for e in result.events if e.kind == "turned"]
         self._turns_t = [e.t for e in self._turns]
