@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import platform
 import statistics
 from pathlib import Path
@@ -33,14 +34,18 @@ def main() -> None:
     world = World.load(MAP)
     config = world.config()
     run_episode(world, config, [7, 9, 0], 0, SeedController())  # warm-up: builds the floor table
-    node_rtf, seed_rtf, ratios = [], [], []
+    node_rtf, seed_rtf, ratios, cpu_ratios = [], [], [], []
     for seed in range(1, repeat + 1):
+        cpu0 = _cpu()
         ros = run_episode(world, config, [7, 9, 0], seed, RosNodes([NODE]), controller_name="ros:node_2020.py",
                           record_trajectory=False)  # fmt: skip
+        cpu1 = _cpu()
         base = run_episode(world, config, [7, 9, 0], seed, SeedController(), record_trajectory=False)
+        cpu2 = _cpu()
         node_rtf.append(ros.real_time_factor)
         seed_rtf.append(base.real_time_factor)
         ratios.append(ros.wall_time_s / base.wall_time_s)
+        cpu_ratios.append((cpu1 - cpu0) / (cpu2 - cpu1))
         print(
             f"seed {seed}: node {ros.outcome} {ros.sim_time_s:.1f} s in {ros.wall_time_s:.2f} s "
             f"({ros.real_time_factor:.0f}x); seed controller {base.outcome} {base.sim_time_s:.1f} s in "
@@ -51,6 +56,15 @@ def main() -> None:
     print(f"  2020-style node     real-time factor median {statistics.median(node_rtf):6.0f}x   (Gazebo: 1x)")
     print(f"  seed controller     real-time factor median {statistics.median(seed_rtf):6.0f}x")
     print(f"  node / seed controller wall time, median {statistics.median(ratios):.2f}x")
+    print(
+        f"  node / seed controller CPU time (mailsim and the node's process), median {statistics.median(cpu_ratios):.2f}x"
+    )
+
+
+def _cpu() -> float:
+    """User + system CPU seconds of this process and its finished children (the nodes' processes)."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 if __name__ == "__main__":
