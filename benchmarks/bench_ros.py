@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import argparse
 import os
-import resource
 import platform
+import resource
 import statistics
 from pathlib import Path
 
@@ -56,9 +56,7 @@ def main() -> None:
     print(f"  2020-style node     real-time factor median {statistics.median(node_rtf):6.0f}x   (Gazebo: 1x)")
     print(f"  seed controller     real-time factor median {statistics.median(seed_rtf):6.0f}x")
     print(f"  node / seed controller wall time, median {statistics.median(ratios):.2f}x")
-    print(
-        f"  node / seed controller CPU time (mailsim and the node's process), median {statistics.median(cpu_ratios):.2f}x"
-    )
+    print(f"  node / seed controller CPU time (both processes), median {statistics.median(cpu_ratios):.2f}x")
 
 
 def _cpu() -> float:
