@@ -1,0 +1,95 @@
+"""The ROS bridge's parts: recognising a manoeuvre, scoring it, the camera's payloads and remapped names."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+from support import CliResult
+
+from mailsim.messages import Action, Delivery, Pose
+from mailsim.ros.manoeuvre import ManoeuvreDetector
+from mailsim.sim import World
+
+DT = 0.02
+
+
+def _detect(commands: list[tuple[float, float, float]]) -> list[tuple[float, str]]:
+    """(v, w, seconds) segments through a detector; the (at, side) of each manoeuvre it recognised."""
+    detector = ManoeuvreDetector(stand_speed=0.01, min_turn=math.pi / 4, back_within=math.pi / 12)
+    found, t = [], 0.0
+    for v, w, seconds in commands:
+        for _ in range(round(seconds / DT)):
+            m = detector.update(t, v, w, DT)
+            if m is not None:
+                found.append((round(m.at, 6), m.side))
+            t += DT
+    return found
+
+
+def test_a_turn_in_place_and_back_is_a_delivery_either_way() -> None:
+    turn = math.pi / 12  # the report's 6 s quarter turns
+    assert _detect([(0.1, 0, 2), (0, -turn, 6), (0, turn, 6), (0.1, 0, 2)]) == [(8.0, "right")]
+
+
+def test_a_u_turn_a_small_turn_or_a_turn_while_driving_is_none() -> None:
+    assert _detect([(0, math.pi / 4, 4), (0.1, 0, 2)]) == []  # half a turn, not back
+    assert _detect([(0, math.pi / 12, 2), (0, -math.pi / 12, 2)]) == []  # 30 degrees only
+    assert _detect([(0.1, math.pi / 12, 6), (0.1, -math.pi / 12, 6)]) == []  # driving, not standing
+
+
+def test_the_footprint_names_the_office_it_covers_most(galbraith: World) -> None:
+    office = galbraith.spec.offices[7]
+    x, y, heading = galbraith.spec.loop.at(office.s)
+    assert galbraith.footprint_office(Pose(x, y, heading)) == 7
+    # the axle 0.27 m past the patch's centre (0.02 m beyond its end): the body still stands mostly on it
+    ahead = 0.27
+    assert galbraith.office_under(x + ahead * math.cos(heading), y + ahead * math.sin(heading)) is None
+    assert galbraith.footprint_office(Pose(x + ahead * math.cos(heading), y + ahead * math.sin(heading), heading)) == 7
+    assert galbraith.footprint_office(Pose(2.3, 2.3, 0.0)) is None  # the middle of the loop
+
+
+def test_a_claim_without_target_goes_to_the_nearest_pending_one(galbraith: World) -> None:
+    from mailsim.episode import Episode
+
+    with Episode(galbraith, galbraith.config(), [7, 1], seed=1) as episode:  # starts between offices 0 and 1
+        episode.step(Action(0.0, 0.0))
+        episode.step(Action(0.0, 0.0, deliver=Delivery(None, None, None, at=0.0, turn="left")))
+    [record] = episode.task.deliveries
+    assert (record.target, record.office, record.correct, record.turn) == (1, None, False, "left")
+
+
+REMAP_NODE = """\
+import rospy
+from std_msgs.msg import String, UInt32
+got = {}
+def keep(msg, name):
+    got.setdefault(name, msg.data)
+rospy.init_node("remap")
+rospy.Subscriber("my_colour", String, keep, callback_args="colour")
+rospy.Subscriber("line_idx", UInt32, keep, callback_args="line")
+rospy.sleep(0.1)
+rospy.loginfo("%s %s %s", got["colour"], got["line"], rospy.myargv())
+rospy.spin()
+"""
+
+
+def test_a_remapped_name_gets_the_camera_in_the_node_s_types(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = tmp_path / "remap.py"
+    node.write_text(REMAP_NODE, encoding="utf-8")
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "0.5", "--noise", "none", "--json"]
+    result = cli("ros", node, *args, "--", "my_colour:=camera_rgb", "plain")
+    logs = [e["text"] for e in json.loads(result.out)["events"] if e["kind"] == "log"]
+    # on the line at the start, with no noise: the line's grey as 'r:R, g:G, b:B', the line mid-view as an int
+    found = re.fullmatch(
+        r"\[INFO\] \[1600000000\.100000, 0\.100000\]: r:([\d.]+), g:([\d.]+), b:([\d.]+) (\d+) (.*)", logs[0]
+    )
+    assert found is not None, logs[0]
+    r, g, b, line, argv = found.groups()
+    assert float(r) == float(g) == float(b)
+    assert 222 < float(r) < 224
+    assert 300 < int(line) < 340
+    assert argv == f"['{node}', 'plain']"  # myargv() without the remapping
