@@ -37,6 +37,7 @@ from collections.abc import Iterable, Mapping
 __all__ = [
     "ConfigError",
     "ContractError",
+    "ControllerCrash",
     "ControllerError",
     "MailsimError",
     "MapError",
@@ -119,6 +120,17 @@ class ContractError(ControllerError):
     not bad input to the command line but a fault of the code being run: the command line reports it
     in one line and exits with status 3, as for a controller that raised.
     """
+
+class ControllerCrash(Exception):
+    """A controller's own code failed while it ran: not bad input, not a mailsim bug.
+
+    ``report`` is what to show in place of mailsim's traceback: a ROS node's traceback as Python
+    printed it, or what stopped the node. The command line prints it and exits with status 3.
+    """
+
+    def __init__(self, report: str) -> None:
+        super().__init__(report)
+        self.report = report
 
 
 class OutputError(MailsimError):

@@ -112,7 +112,7 @@ def test_later_settings_win_and_others_are_kept() -> None:
         (
             "lens.zoom=3",
             "--set: lens.zoom: unknown key 'lens.zoom'. "
-            "Sections: camera, controller, localizer, motion, robot, sim, start.",
+            "Sections: camera, controller, localizer, motion, robot, ros, sim, start.",
         ),
         ("camera.rgb_noise=-1", "--set: camera.rgb_noise: expected a number >= 0; got -1"),
         ("camera.rgb_noise=true", "--set: camera.rgb_noise: expected a number >= 0; got True"),
@@ -154,4 +154,4 @@ def test_flatten_and_to_dict() -> None:
     ]
     tree = to_dict(Config())
     assert tree["localizer"]["forward"] == [0.0, 0.05, 0.95]
-    assert set(tree) == {"sim", "robot", "camera", "motion", "start", "localizer", "controller"}
+    assert set(tree) == {"sim", "robot", "camera", "motion", "start", "localizer", "controller", "ros"}

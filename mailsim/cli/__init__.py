@@ -21,11 +21,18 @@ import typer
 
 from mailsim._version import __version__
 from mailsim.cli.common import cli_message
-from mailsim.errors import ContractError, MailsimError
+from mailsim.errors import ContractError, ControllerCrash, MailsimError
 
 __all__ = ["COMMANDS", "app", "build_app", "main"]
 
-COMMANDS = {"run": "run", "localize": "localize", "maps": "maps", "config": "config_cmd", "sweep": "sweep"}
+COMMANDS = {
+    "run": "run",
+    "ros": "ros",
+    "localize": "localize",
+    "maps": "maps",
+    "config": "config_cmd",
+    "sweep": "sweep",
+}
 """Each command's name and its module in this package, in the order ``--help`` lists them."""
 HELP_NAMES = ["-h", "--help"]
 
@@ -151,8 +158,13 @@ def _plain_flags(command: typer.core.TyperCommand | typer.core.TyperGroup, paren
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
-    args = expand_multi(sys.argv[1:] if argv is None else argv)
-    only = _command_named(args)
+    raw = list(sys.argv[1:] if argv is None else argv)
+    only = _command_named(raw)
+    if only == "ros":  # what follows '--' is the node's own argv, kept whole
+        from mailsim.cli.ros import split_node_args
+
+        raw = split_node_args(raw)
+    args = expand_multi(raw)
     if only == "localize":  # its observations may start with '-': they go after every option
         from mailsim.cli.localize import observations_last
 
@@ -182,6 +194,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("mailsim: interrupted", file=sys.stderr)
         return 130
+    except ControllerCrash as exc:  # the controller's own failure: its report, not mailsim's traceback
+        print(exc.report, file=sys.stderr)
+        print("mailsim: error: the controller crashed (exit status 3)", file=sys.stderr)
+        return 3
     except Exception as exc:  # not bad input: a bug, or a controller that crashed; keep the whole traceback
         traceback.print_exc()
         print(f"mailsim: error: crashed with the {type(exc).__name__} above (exit status 3)", file=sys.stderr)
