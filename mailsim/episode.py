@@ -444,12 +444,15 @@ class Episode:
                 f"returned deliver={claim!r}"[:200],
                 "deliver=Delivery(target, believed, confidence) from mailsim.messages, or None",
             )
-        try:
-            inside = 0 <= operator.index(claim.target) < n
+        try:  # None leaves the target to the scoring: the nearest pending one
+            inside = claim.target is None or 0 <= operator.index(claim.target) < n
         except TypeError:
             inside = False
         if not inside:
-            self._broken(f"delivered for office {claim.target!r}", f"an office id of {self.world.spec.name}, 0-{n - 1}")
+            self._broken(
+                f"delivered for office {claim.target!r}",
+                f"an office id of {self.world.spec.name}, 0-{n - 1}, or None for the nearest pending target",
+            )
         sim, task = self.sim, self.task
         t = sim.t
         if claim.at is None and claim.target is not None:

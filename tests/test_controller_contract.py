@@ -102,6 +102,13 @@ def test_numpy_numbers_keep_the_contract(galbraith: World) -> None:
     assert result.success
 
 
+def test_a_delivery_that_leaves_its_target_to_the_scoring_keeps_the_contract(galbraith: World) -> None:
+    config = apply_settings(galbraith.config(), [parse_setting("start.at=1")])
+    action = Action(0.0, 0.0, Delivery(None, None, None), done=True)  # a ROS node's manoeuvre is scored so
+    result = run_episode(galbraith, config, [1, 7], 0, Answers(lambda ctx: action, after=0))
+    assert [(d.target, d.office, d.correct) for d in result.deliveries] == [(1, 1, True)]
+
+
 def test_the_command_line_reports_a_broken_contract_in_one_line_with_status_3(
     cli: Callable[..., CliResult], tmp_path: Path
 ) -> None:
