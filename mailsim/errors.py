@@ -121,6 +121,7 @@ class ContractError(ControllerError):
     in one line and exits with status 3, as for a controller that raised.
     """
 
+
 class ControllerCrash(Exception):
     """A controller's own code failed while it ran: not bad input, not a mailsim bug.
 

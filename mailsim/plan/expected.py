@@ -125,4 +125,3 @@ def _transition(n: int, probs: tuple[float, float, float]) -> np.ndarray:
         m[i, i] += p_same
         m[(i + 1) % n, i] += p_next
     return m
-
