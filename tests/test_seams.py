@@ -18,7 +18,6 @@ from mailsim.layers import layered_settings
 from mailsim.presets import NOISE_KEYS
 from mailsim.sim import World
 from mailsim.sweep import worker
-from mailsim.sweep.worker import Job
 
 
 @pytest.mark.parametrize(
@@ -105,14 +104,18 @@ class _OneOff(SeedController):
 
 
 def test_a_sweep_worker_keeps_one_reusable_controller_and_makes_others_anew(galbraith: World) -> None:
-    def job(controller: str) -> Job:
-        return Job(map_text="", map_name="m", map_sha256="x", targets=(7,), controller=controller, configs=())
+    def used_twice(controller: str) -> tuple[object, object]:
+        controllers = worker._Controllers(controller)
+        first = controllers.take()
+        controllers.give_back(first)  # the episode it ran is over
+        return first, controllers.take()
 
-    factory = worker._factory(job("seed"))
-    assert factory() is factory()
+    first, again = used_twice("seed")
+    assert first is again
     registry.register("one-off", _OneOff)
     try:
-        factory = worker._factory(job("one-off"))
-        assert factory() is not factory()
+        first, again = used_twice("one-off")
+        assert first is not again
+        assert isinstance(again, _OneOff)
     finally:
         del registry._REGISTRY["one-off"]

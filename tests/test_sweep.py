@@ -203,7 +203,7 @@ def test_kill_9_then_resume_runs_only_the_missing_episodes(
 ) -> None:
     out = tmp_path / "killed.csv"
     args: list[str | Path] = [*DEMO, *GRID, "--episodes", "4", "--seed", "11", "--out", out]
-    proc = start_sweep([*args, "--workers", "2"], session_kill)
+    proc = start_sweep([*args, "--workers", "2", "--batch", "1"], session_kill)  # rows one by one
     wait_for_rows(out, 3, proc)
     proc.kill()
     proc.communicate(timeout=30)  # returns once the orphaned pool processes have exited too
@@ -229,8 +229,9 @@ def test_ctrl_c_exits_130_with_a_resume_hint(
     cli: Cli, tmp_path: Path, reference: Path, session_kill: list[subprocess.Popen[bytes]], workers: str
 ) -> None:
     out = tmp_path / "interrupted.csv"
+    # One episode at a time: a batch holding all eight would finish them together, before the signal.
     args: list[str | Path] = [*DEMO, *GRID, "--episodes", "4", "--seed", "11", "--out", out, "--workers", workers]
-    proc = start_sweep(args, session_kill)
+    proc = start_sweep([*args, "--batch", "1"], session_kill)
     wait_for_rows(out, 2, proc)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=30)
