@@ -177,12 +177,20 @@ def session_kill() -> Iterator[list[subprocess.Popen[bytes]]]:
             os.killpg(proc.pid, signal.SIGKILL)
 
 
+def _default_stop_signals() -> None:
+    """Start the sweep with Ctrl-C and SIGTERM at their defaults, as a shell starts a command: an ignored
+    signal is inherited, and a Python started with SIGINT ignored keeps ignoring it."""
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, signal.SIG_DFL)
+
+
 def start_sweep(args: list[str | Path], started: list[subprocess.Popen[bytes]]) -> subprocess.Popen[bytes]:
     proc = subprocess.Popen(
         [sys.executable, "-m", "mailsim", "sweep", *map(str, args)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         start_new_session=True,
+        preexec_fn=_default_stop_signals,
     )
     started.append(proc)
     return proc
