@@ -507,3 +507,32 @@ def test_the_corner_radius_where_maps_check_starts_to_warn_is_the_documented_one
     assert result.out.startswith(f"ok  {copy}")
     assert result.err.count("mailsim: warning:") == warnings
     assert radius in (ROOT / "docs" / "maps.md").read_text(encoding="utf-8")
+
+
+# --- an environment that lacks one of mailsim's dependencies --------------------------------------------
+
+
+def test_the_dependency_table_is_pyprojects() -> None:
+    import tomllib
+
+    from mailsim.cli import REQUIREMENTS
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
+    assert sorted(REQUIREMENTS.values()) == sorted(project["dependencies"])
+
+
+def test_a_missing_dependency_is_one_line_naming_it_and_the_fix(tmp_path: Path) -> None:
+    # As in an environment installed before threadpoolctl was a dependency: its import fails.
+    code = (
+        "import sys; sys.modules['threadpoolctl'] = None; from mailsim.cli import main; "
+        f"sys.exit(main(['run', '--map', {str(GALBRAITH)!r}, '--deliver', '7', '--seed', '1', '-q']))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=False)
+    assert done.returncode == 2
+    (line,) = done.stderr.strip().splitlines()
+    assert line == (
+        f"mailsim: error: mailsim needs threadpoolctl>=3.1, which is not installed in this Python ({sys.executable}); "
+        "install mailsim again (python -m pip install .) or the package alone "
+        "(python -m pip install 'threadpoolctl>=3.1')"
+    )
+    assert done.stdout == ""

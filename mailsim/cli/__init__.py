@@ -156,6 +156,25 @@ def _plain_flags(command: typer.core.TyperCommand | typer.core.TyperGroup, paren
         _plain_flags(sub, ctx)
 
 
+REQUIREMENTS = {
+    "numpy": "numpy>=1.26",
+    "pymunk": "pymunk>=6.6",
+    "typer": "typer>=0.12",
+    "yaml": "pyyaml>=6.0",
+    "PIL": "pillow>=10.1",
+    "rich": "rich>=13",
+    "threadpoolctl": "threadpoolctl>=3.1",
+}
+"""pyproject.toml's dependencies, by the name they are imported as (a test keeps the two the same). Kept
+here, not read from the installed metadata: an environment installed before a dependency was added (an
+editable install is not reinstalled when pyproject.toml changes) has metadata that does not list it."""
+
+
+def missing_requirement(exc: ModuleNotFoundError) -> str | None:
+    """The dependency (``"threadpoolctl>=3.1"``) whose module ``exc`` did not find, if it is one of mailsim's."""
+    return REQUIREMENTS.get((exc.name or "").split(".")[0])
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
     raw = list(sys.argv[1:] if argv is None else argv)
@@ -198,6 +217,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(exc.report, file=sys.stderr)
         print("mailsim: error: the controller crashed (exit status 3)", file=sys.stderr)
         return 3
+    except ModuleNotFoundError as exc:
+        requirement = missing_requirement(exc)
+        if requirement is None:  # not one of mailsim's own dependencies: a bug, keep the traceback
+            traceback.print_exc()
+            print(f"mailsim: error: crashed with the {type(exc).__name__} above (exit status 3)", file=sys.stderr)
+            return 3
+        print(
+            f"mailsim: error: mailsim needs {requirement}, which is not installed in this Python ({sys.executable});"
+            f" install mailsim again (python -m pip install .) or the package alone"
+            f" (python -m pip install '{requirement}')",
+            file=sys.stderr,
+        )
+        return 2
     except Exception as exc:  # not bad input: a bug, or a controller that crashed; keep the whole traceback
         traceback.print_exc()
         print(f"mailsim: error: crashed with the {type(exc).__name__} above (exit status 3)", file=sys.stderr)
