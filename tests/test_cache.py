@@ -38,12 +38,18 @@ def same_world(a: World, b: World) -> None:
         assert cam_a.sample(x, y, h) == cam_b.sample(x, y, h)
 
 
+def mapped(world: World) -> bool:
+    """The floor's table is a view of the cache file's mapped pages (as a plain ndarray)."""
+    table = world.floor.table
+    return type(table) is np.ndarray and isinstance(table.base, np.memmap)
+
+
 def test_a_cached_world_is_the_world_loaded_afresh(cache: Path, galbraith: World) -> None:
     first = World.load(GALBRAITH)
     entries = sorted(p.name for p in cache.iterdir())
     assert [n.split(".", 1)[1] for n in entries] == ["floor.npy", "map.pickle"]
     second = World.load(GALBRAITH)
-    assert isinstance(second.floor.table, np.memmap)  # it came from the cache
+    assert mapped(second)  # it came from the cache
     same_world(second, galbraith)
     same_world(first, galbraith)
 
@@ -54,9 +60,9 @@ def test_a_broken_entry_is_rebuilt_silently(cache: Path, galbraith: World) -> No
     table.write_bytes(table.read_bytes()[:1000])  # truncated
     meta.write_bytes(b"not a pickle")
     rebuilt = World.load(GALBRAITH)
-    assert not isinstance(rebuilt.floor.table, np.memmap)
+    assert not mapped(rebuilt)
     same_world(rebuilt, galbraith)
-    assert isinstance(World.load(GALBRAITH).floor.table, np.memmap)  # and written again
+    assert mapped(World.load(GALBRAITH))  # and written again
 
 
 def test_an_edited_map_gets_its_own_entry(cache: Path, tmp_path: Path) -> None:

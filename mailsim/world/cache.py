@@ -81,7 +81,8 @@ def _read(folder: Path, key: str) -> tuple[MapSpec, Floor] | None:
     try:
         with (folder / f"{key}.map.pickle").open("rb") as f:
             spec, shape, resolution, x0, y1 = pickle.load(f)
-        table = np.load(folder / f"{key}.floor.npy", mmap_mode="r", allow_pickle=False)
+        # A plain ndarray over the mapped pages: np.memmap's subclass hook would run on every camera gather.
+        table = np.load(folder / f"{key}.floor.npy", mmap_mode="r", allow_pickle=False).view(np.ndarray)
         h, w = shape
         if not isinstance(spec, MapSpec) or table.shape != (h * w, 6) or table.dtype != np.uint8:
             return None
