@@ -39,6 +39,26 @@ NoiseOption = Annotated[
         help="Noise preset (none, default, seed, harsh, course2020) or a YAML config file.",
     ),
 ]
+SeedOption = Annotated[
+    int | None, typer.Option("--seed", min=0, help="Seed of the episode's noise; drawn and printed when not given.")
+]
+StartOption = Annotated[
+    str | None,
+    typer.Option(
+        "--start",
+        metavar="SPEC",
+        help="Start position in office units (3.5 = midway between office 3 and 4) or 'random'.",
+    ),
+]
+RenderOption = Annotated[
+    Path | None,
+    typer.Option(
+        "--render",
+        metavar="OUT.png|OUT.gif",
+        help="Also draw the episode: a summary picture (.png) or a replay (.gif; .mp4 with the video extra).",
+    ),
+]
+QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="No log lines on stderr.")]
 DeliverOption = Annotated[
     list[str],
     typer.Option(

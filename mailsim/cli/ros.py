@@ -14,7 +14,18 @@ from typing import Annotated
 import typer
 
 from mailsim.cli import run as run_cmd
-from mailsim.cli.common import DeliverOption, JsonOption, MapOption, MaxTimeOption, NoiseOption, SetOption
+from mailsim.cli.common import (
+    DeliverOption,
+    JsonOption,
+    MapOption,
+    MaxTimeOption,
+    NoiseOption,
+    QuietOption,
+    RenderOption,
+    SeedOption,
+    SetOption,
+    StartOption,
+)
 from mailsim.ros.bridge import node_spec
 
 NODE_ARGS = "--node-args"
@@ -44,10 +55,8 @@ def ros(
     ],
     map_path: MapOption,
     deliver: DeliverOption,
-    seed: Annotated[int | None, typer.Option("--seed", min=0, help="Seed of the episode's noise.")] = None,
-    start: Annotated[
-        str | None, typer.Option("--start", metavar="SPEC", help="Start position in office units, or 'random'.")
-    ] = None,
+    seed: SeedOption = None,
+    start: StartOption = None,
     noise: NoiseOption = None,
     sets: SetOption = None,
     json_out: JsonOption = False,
@@ -60,10 +69,8 @@ def ros(
             help="Run the nodes under this interpreter (sets ros.python), e.g. an old venv's.",
         ),
     ] = None,
-    render: Annotated[
-        Path | None, typer.Option("--render", metavar="OUT.png|OUT.gif", help="Also draw the episode, as for run.")
-    ] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No log lines on stderr.")] = False,
+    render: RenderOption = None,
+    quiet: QuietOption = False,
     node_args: Annotated[str, typer.Option(NODE_ARGS, hidden=True)] = "",
 ) -> int:
     """Run ROS node files against the simulator; everything after -- is the nodes' own arguments

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -15,7 +14,11 @@ from mailsim.cli.common import (
     MaxTimeOption,
     NoiseOption,
     PlannerOption,
+    QuietOption,
+    RenderOption,
+    SeedOption,
     SetOption,
+    StartOption,
     err,
     print_json,
 )
@@ -36,36 +39,20 @@ RENDER_SUFFIXES = (".png", ".gif", ".mp4")
 def run(
     map_path: MapOption,
     deliver: DeliverOption,
-    seed: Annotated[
-        int | None, typer.Option("--seed", min=0, help="Seed of the episode's noise; drawn and printed when not given.")
-    ] = None,
-    start: Annotated[
-        str | None,
-        typer.Option(
-            "--start",
-            metavar="SPEC",
-            help="Start position in office units (3.5 = midway between office 3 and 4) or 'random'.",
-        ),
-    ] = None,
+    seed: SeedOption = None,
+    start: StartOption = None,
     noise: NoiseOption = None,
     sets: SetOption = None,
     json_out: JsonOption = False,
     max_time: MaxTimeOption = None,
     controller: ControllerOption = "seed",
     planner: PlannerOption = None,
-    render: Annotated[
-        Path | None,
-        typer.Option(
-            "--render",
-            metavar="OUT.png|OUT.gif",
-            help="Also draw the episode: a summary picture (.png) or a replay (.gif; .mp4 with the video extra).",
-        ),
-    ] = None,
+    render: RenderOption = None,
     fps: Annotated[float, typer.Option("--fps", min=0.1, max=60, help="Frames per second of a replay.")] = 10.0,
     speedup: Annotated[
         float, typer.Option("--speedup", min=0.1, help="Simulated seconds shown per second of a replay.")
     ] = 20.0,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No log lines on stderr.")] = False,
+    quiet: QuietOption = False,
 ) -> int:
     """Run one episode: follow the line, localize, deliver; exit 0 if every delivery was right, else 1."""
     if render is not None:  # refused before the episode runs, not after
