@@ -12,7 +12,8 @@ from pathlib import Path
 import pytest
 from support import ROOT
 
-pytestmark = pytest.mark.install
+# One worker builds the wheel once for the whole module.
+pytestmark = [pytest.mark.install, pytest.mark.xdist_group("wheel")]
 
 _IGNORE = shutil.ignore_patterns(
     ".git", "build", "dist", "*.egg-info", "__pycache__", ".*_cache", ".venv", "images", "results*", "out"
