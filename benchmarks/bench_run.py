@@ -17,6 +17,7 @@ Then the ratios that hold from machine to machine, each measured in this run:
 from __future__ import annotations
 
 import argparse
+import compileall
 import json
 import os
 import statistics
@@ -68,6 +69,9 @@ def _timed(command: list[str]) -> tuple[float, str, float]:
 
 
 def whole_command(repeat: int) -> None:
+    # `pip install .` leaves mailsim's modules byte-compiled; a checkout run with PYTHONDONTWRITEBYTECODE
+    # set would compile them at every start. Measure the installed case.
+    compileall.compile_dir(ROOT / "mailsim", quiet=1)
     subprocess.run([*DEMO, "--json"], check=False, capture_output=True)  # warms the map cache
     walls, overheads, imports, peaks = [], [], [], []
     for _ in range(repeat):  # interleaved, so that a change in the machine's load hits both alike
@@ -77,7 +81,7 @@ def whole_command(repeat: int) -> None:
         overheads.append(wall - json.loads(out)["wall_time_s"])
         imports.append(_timed([sys.executable, "-c", "import numpy, pymunk"])[0])
     peak_mb = max(peaks)
-    print(f"whole `mailsim run` command ({repeat} runs, fresh process each, map cache warm):")
+    print(f"whole `mailsim run` command ({repeat} runs, fresh process each, map cache warm, modules byte-compiled):")
     print(f"  wall               median {statistics.median(walls):8.3f} s   (min {min(walls):.3f} s)")
     print(f"  start-up overhead  median {statistics.median(overheads):8.3f} s   (wall minus the episode's wall_time_s)")
     print(f"  import numpy, pymunk median {statistics.median(imports):6.3f} s")

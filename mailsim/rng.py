@@ -7,7 +7,7 @@ source's draws unchanged. Nothing here touches numpy's global RNG.
 
 from __future__ import annotations
 
-import secrets
+import os
 
 import numpy as np
 
@@ -58,7 +58,7 @@ def stream(seed: SeedLike, name: str) -> np.random.Generator:
 
 def fresh_seed() -> int:
     """A new seed from the OS, small enough to read and type back (32 bits)."""
-    return secrets.randbits(32)
+    return int.from_bytes(os.urandom(4), "little")
 
 
 class _Buffered:

@@ -52,7 +52,7 @@ def test_entry_point_group(monkeypatch: pytest.MonkeyPatch) -> None:
         assert group == "mailsim.controllers"
         return [_EntryPoint("plugin", "mailsim.control.seed:SeedController")]
 
-    monkeypatch.setattr(registry, "entry_points", fake_entry_points)
+    monkeypatch.setattr(registry, "_entry_points", fake_entry_points)
     assert registry.load_controller("plugin") is SeedController
     assert registry.available()["plugin"] == "mailsim.control.seed:SeedController"
 

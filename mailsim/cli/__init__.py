@@ -95,15 +95,13 @@ def _command_named(args: Sequence[str]) -> str | None:
 
 
 def _cli_errors() -> tuple[type[Exception], ...]:
-    """Typer's usage-error base: its own since Typer vendored click, click's before."""
+    """Typer's usage-error base: its own since Typer vendored click, click's before (a Typer that uses
+    click has imported it by now; importing it here would cost every start where it is merely installed)."""
     errors: list[type[Exception]] = []
     if hasattr(typer, "TyperException"):
         errors.append(typer.TyperException)
-    try:
-        import click
-    except ImportError:
-        pass
-    else:
+    click = sys.modules.get("click")
+    if click is not None:
         errors.append(click.ClickException)
     return tuple(errors)
 
@@ -159,7 +157,7 @@ def _plain_flags(command: typer.core.TyperCommand | typer.core.TyperGroup, paren
 REQUIREMENTS = {
     "numpy": "numpy>=1.26",
     "pymunk": "pymunk>=6.6",
-    "typer": "typer>=0.12",
+    "typer": "typer>=0.12,<0.29",
     "yaml": "pyyaml>=6.0",
     "PIL": "pillow>=10.1",
     "rich": "rich>=13",

@@ -74,7 +74,9 @@ def run(
     if seed is None:
         seed = fresh_seed()
         err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")
-    result = run_episode(world, config, targets, seed, robot_controller, controller_name=controller)
+    result = run_episode(
+        world, config, targets, seed, robot_controller, controller_name=controller, record_trajectory=render is not None
+    )
     if not quiet:
         err(f"mailsim: {map_path} deliver {' '.join(map(str, result.targets))} from {result.start_at:g}, seed {seed}")
         for event in result.events:

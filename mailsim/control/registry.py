@@ -22,13 +22,15 @@ import importlib.util
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
-from importlib.metadata import entry_points
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 from mailsim.control.base import Controller
 from mailsim.errors import ControllerError, did_you_mean
 from mailsim.plan import PLANNERS, Planner, PlanningContext
+
+if TYPE_CHECKING:
+    from importlib.metadata import EntryPoint
 
 __all__ = [
     "ENTRY_POINT_GROUP",
@@ -133,10 +135,18 @@ class ControllerSpec:
         return getattr(controller, "reusable", False) is True
 
 
+def _entry_points(group: str) -> list[EntryPoint]:
+    """The installed packages' entry points in ``group`` (importlib.metadata is imported only when asked:
+    a built-in controller's run does not pay for it)."""
+    from importlib.metadata import entry_points
+
+    return list(entry_points(group=group))
+
+
 def _scheme(name: str) -> bool:
     """Whether ``name`` is a scheme, registering it from the :data:`SCHEME_GROUP` entry points if need be."""
     if name not in _SCHEMES and name.isidentifier():  # a dotted module path is no scheme
-        for ep in entry_points(group=SCHEME_GROUP):
+        for ep in _entry_points(SCHEME_GROUP):
             if ep.name == name:
                 register_scheme(name, ep.load())
                 break
@@ -146,7 +156,7 @@ def _scheme(name: str) -> bool:
 def available() -> dict[str, str]:
     """Every controller name, built-in or from an installed package, with where it comes from."""
     names = {name: f if isinstance(f, str) else f"{f.__module__}:{f.__qualname__}" for name, f in _REGISTRY.items()}
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
+    for ep in _entry_points(ENTRY_POINT_GROUP):
         names.setdefault(ep.name, ep.value)
     return names
 
@@ -161,7 +171,7 @@ def _load_name(spec: str) -> Factory:
     if spec in _REGISTRY:
         target = _REGISTRY[spec]
         return target if not isinstance(target, str) else _import(target, spec)
-    for ep in entry_points(group=ENTRY_POINT_GROUP):
+    for ep in _entry_points(ENTRY_POINT_GROUP):
         if ep.name == spec:
             try:
                 return ep.load()  # type: ignore[no-any-return]
