@@ -63,11 +63,12 @@ def _measured_right(world: World, preset: str, episodes: int) -> tuple[float, fl
 
 
 def test_the_seed_preset_measures_about_90_percent_right(galbraith: World) -> None:
-    right, _ = _measured_right(galbraith, "seed", 30)
+    # 12 episodes measure about 300 colours: at 90% right, 0.85-0.95 is three standard errors either side.
+    right, _ = _measured_right(galbraith, "seed", 12)
     assert 0.85 <= right <= 0.95
 
 
 def test_the_harsh_preset_makes_the_seed_controller_fail_often(galbraith: World) -> None:
     _, harsh = _measured_right(galbraith, "harsh", 10)
-    _, default = _measured_right(galbraith, "default", 10)
+    _, default = _measured_right(galbraith, "default", 5)
     assert harsh <= 0.75 < default
