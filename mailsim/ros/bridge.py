@@ -110,6 +110,8 @@ class RosNodes:
         self.subs: list[dict[str, str]] = [{} for _ in self.paths]
         self.published: set[str] = set(OFFERED)
         self.state = ["running" for _ in self.paths]
+        self.running = True
+        """some node is still running"""
         self.queue: list[tuple[float, int, int, list[Any]]] = []
         self.routed: list[list[list[Any]]] = [[] for _ in self.paths]
         self.seq = 0
@@ -132,8 +134,10 @@ class RosNodes:
 
     def act(self, reading: CameraReading, t: float) -> Action:
         self.t = t
-        self._flush(t)
-        if t >= self.next_contact - EPS and any(s == "running" for s in self.state):
+        queue = self.queue
+        if queue and queue[0][0] <= t + EPS:
+            self._flush(t)
+        if t >= self.next_contact - EPS and self.running:
             self._contact(reading, t)
             self._flush(t)
         v, w = self.v, self.w
@@ -149,9 +153,7 @@ class RosNodes:
             self._remark(
                 t, "INFO", f"delivery manoeuvre recognised: turned {math.degrees(found.turn):+.0f} deg and back"
             )
-        done = all(s != "running" for s in self.state) or (
-            self.claims >= self.n_targets and t - self.last_claim >= self.cfg.settle_time - EPS
-        )
+        done = not self.running or (self.claims >= self.n_targets and t - self.last_claim >= self.cfg.settle_time - EPS)
         return Action(v, w, deliver, done)
 
     def close(self) -> None:
@@ -170,7 +172,7 @@ class RosNodes:
                     self._take(i, proc.send({"op": "signal", "until": t_end + self.cfg.grace}))
                 if self.state[i] == "running":
                     proc.kill()
-                    self.state[i] = "ended"
+                    self._set_state(i, "ended")
                     self._remark(
                         t_end + self.cfg.grace,
                         "WARN",
@@ -211,6 +213,7 @@ class RosNodes:
     def _take(self, i: int, reply: Reply) -> None:
         """Act on a node's reply: bookkeeping now, velocities and log lines when their time comes."""
         self.next_wake[i] = reply.next
+        queue, ordered = self.queue, True
         for record in reply.out:
             kind = record[0]
             if kind == "init":
@@ -227,11 +230,15 @@ class RosNodes:
                         if j != i and subs.get(record[2]) == record[3]:
                             self.routed[j].append([record[2], record[3], record[4]])
                 self.seq += 1
-                self.queue.append((float(record[1]), i, self.seq, record))
-        self.queue.sort(key=lambda item: (item[0], item[2]))
+                stamp = float(record[1])
+                if queue and stamp < queue[-1][0]:
+                    ordered = False
+                queue.append((stamp, i, self.seq, record))
+        if not ordered:  # several nodes' records interleave; one node's come in time order
+            queue.sort(key=lambda item: (item[0], item[2]))
         if reply.state == "running":
             return
-        self.state[i] = reply.state
+        self._set_state(i, reply.state)
         failure = reply.failure or {}
         text = str(failure.get("text", ""))
         if reply.state == "unsupported":
@@ -243,6 +250,10 @@ class RosNodes:
             raise ControllerCrash(f"mailsim: stopped node {self.names[i]}: {text}")
         if reply.state == "exited":
             self._flush(self.t)
+
+    def _set_state(self, i: int, state: str) -> None:
+        self.state[i] = state
+        self.running = any(s == "running" for s in self.state)
 
     def _subscribed(self, i: int, topic: str, type_name: str) -> None:
         if topic in OFFERED and type_name not in TWISTS and camera_message(topic, type_name, _PROBE) is None:

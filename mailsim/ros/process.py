@@ -24,6 +24,9 @@ from mailsim.ros.sim import PATH as SIM_PATH
 
 __all__ = ["NodeProcess", "Reply"]
 
+_encode = json.JSONEncoder(separators=(",", ":")).encode
+"""``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
+
 
 @dataclass
 class Reply:
@@ -81,7 +84,7 @@ class NodeProcess:
 
     def send(self, obj: dict[str, Any]) -> Reply:
         """Send one command and wait for the answer (a :class:`Reply` with state ``busy`` if none comes)."""
-        data = (json.dumps(obj, separators=(",", ":")) + "\n").encode()
+        data = (_encode(obj) + "\n").encode()
         try:
             while data:
                 data = data[os.write(self._w, data) :]

@@ -19,7 +19,6 @@ import signal
 import sys
 import threading
 import time
-import traceback
 
 from .node import NODE, NODE_FILES
 from .sched import EPS, POLL_STEP, SCHED
@@ -134,6 +133,10 @@ class _Lines:
 # --- talking to mailsim -------------------------------------------------------------------------
 
 
+_encode = json.JSONEncoder(separators=(",", ":")).encode
+"""``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
+
+
 class Channel:
     def __init__(self, fd_in, fd_out):
         self.fd_in, self.fd_out, self.pending = fd_in, fd_out, b""
@@ -148,7 +151,7 @@ class Channel:
         return json.loads(line)
 
     def write(self, obj):
-        data = (json.dumps(obj, separators=(",", ":")) + "\n").encode()
+        data = (_encode(obj) + "\n").encode()
         while data:
             data = data[os.write(self.fd_out, data) :]
 
@@ -254,6 +257,8 @@ class Runtime:
 
 def _traceback(exc):
     """The node's traceback as Python prints it, without this runner's frames."""
+    import traceback  # only once the node has failed: a run that goes well never loads it
+
     tb = exc.__traceback__
     while tb is not None and tb.tb_frame.f_code.co_filename not in NODE_FILES:
         tb = tb.tb_next

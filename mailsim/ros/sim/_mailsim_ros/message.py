@@ -16,17 +16,18 @@ INTEGER = {"int8", "int16", "int32", "int64", "uint8", "uint16", "uint32", "uint
 FLOAT = {"float32", "float64"}
 
 
+_SCALAR_DEFAULTS = {**dict.fromkeys(INTEGER, 0), **dict.fromkeys(FLOAT, 0.0), "string": "", "bool": False}
+"""The (immutable) default of each scalar field type."""
+
+_MISSING = object()
+
+
 def _default(slot_type):
+    value = _SCALAR_DEFAULTS.get(slot_type, _MISSING)
+    if value is not _MISSING:
+        return value
     if slot_type.endswith("[]"):
         return []
-    if slot_type in INTEGER:
-        return 0
-    if slot_type in FLOAT:
-        return 0.0
-    if slot_type == "string":
-        return ""
-    if slot_type == "bool":
-        return False
     if slot_type == "time":
         return Time()
     if slot_type == "duration":
@@ -45,19 +46,25 @@ class Message:
     _slot_types = []
 
     def __init__(self, *args, **kwds):
-        if args and kwds:
-            raise TypeError(f"{self._type}: give fields either positionally or by keyword, not both")
-        if len(args) > len(self.__slots__):
-            raise TypeError(f"{self._type} takes {len(self.__slots__)} fields, got {len(args)}")
-        for name, value in zip(self.__slots__, args):
-            setattr(self, name, value)
-        for name in kwds:
-            if name not in self.__slots__:
-                raise AttributeError(f"{self._type} has no field {name!r}; its fields: {', '.join(self.__slots__)}")
-        for name, slot_type in zip(self.__slots__, self._slot_types):
-            if name in kwds:
-                setattr(self, name, kwds[name])
-            elif len(args) <= self.__slots__.index(name):
+        slots, slot_types = self.__slots__, self._slot_types
+        if args:
+            if kwds:
+                raise TypeError(f"{self._type}: give fields either positionally or by keyword, not both")
+            n = len(args)
+            if n > len(slots):
+                raise TypeError(f"{self._type} takes {len(slots)} fields, got {n}")
+            for name, value in zip(slots, args):
+                setattr(self, name, value)
+            for name, slot_type in zip(slots[n:], slot_types[n:]):
+                setattr(self, name, _default(slot_type))
+        elif kwds:
+            for name in kwds:
+                if name not in slots:
+                    raise AttributeError(f"{self._type} has no field {name!r}; its fields: {', '.join(slots)}")
+            for name, slot_type in zip(slots, slot_types):
+                setattr(self, name, kwds[name] if name in kwds else _default(slot_type))
+        else:
+            for name, slot_type in zip(slots, slot_types):
                 setattr(self, name, _default(slot_type))
 
     def __eq__(self, other):
@@ -111,10 +118,19 @@ def message(type_name, fields, module):
     return cls
 
 
+_PLAIN = frozenset({str, int, float, bool, type(None)})
+"""Types that are their own wire form (exactly these: a subclass, such as numpy's float64, is converted)."""
+
+
 def to_wire(value):
     """A message (or field value) as JSON-ready data."""
+    if type(value) in _PLAIN:
+        return value
     if isinstance(value, Message):
-        return {"_t": value._type, **{n: to_wire(getattr(value, n)) for n in value.__slots__}}
+        wire = {"_t": value._type}
+        for name in value.__slots__:
+            wire[name] = to_wire(getattr(value, name))
+        return wire
     if isinstance(value, Time):
         return {"_time": value.to_nsec()}
     if isinstance(value, Duration):
@@ -130,14 +146,19 @@ def to_wire(value):
 
 def from_wire(data):
     """The message (or value) :func:`to_wire` made."""
-    if isinstance(data, dict):
+    kind = type(data)
+    if kind is dict:
         if "_t" in data:
             cls = TYPES[data["_t"]]
-            return cls(**{n: from_wire(data[n]) for n in cls.__slots__})
+            msg = cls.__new__(cls)  # every field is set here: what __init__ would do with them all as keywords
+            for name in cls.__slots__:
+                setattr(msg, name, from_wire(data[name]))
+            return msg
         if "_time" in data:
             return Time(0, data["_time"])
         if "_dur" in data:
             return Duration(0, data["_dur"])
-    if isinstance(data, list):
+        return data
+    if kind is list:
         return [from_wire(v) for v in data]
     return data

@@ -8,7 +8,6 @@ node's own publishers directly.
 
 from __future__ import annotations
 
-import traceback
 from collections import deque
 
 from .message import from_wire, to_wire
@@ -20,6 +19,14 @@ EPOCH = 1_600_000_000.0
 wall clock follows simulated time, as Gazebo's clock does at a real-time factor of 1."""
 
 LEVELS = {"DEBUG": 10, "INFO": 20, "WARN": 30, "ERROR": 40, "FATAL": 50}
+
+
+def format_exc():
+    """``traceback.format_exc()``; ``traceback`` (and what it imports) is loaded only once a node's code has
+    failed, which most runs never do."""
+    import traceback
+
+    return traceback.format_exc()
 
 
 def describe(callback):
@@ -69,7 +76,7 @@ class Subscription:
                 return
             except Exception:
                 if not node.shutdown:  # during shutdown rospy only writes it to its log file
-                    node.log("ERROR", f"bad callback: {describe(self.callback)}\n{traceback.format_exc()}")
+                    node.log("ERROR", f"bad callback: {describe(self.callback)}\n{format_exc()}")
 
 
 class Node:
@@ -176,7 +183,7 @@ class Node:
                     except Unsupported as exc:
                         self.fail("unsupported", str(exc), exc)
                     except Exception:
-                        self.log("ERROR", f"signal_shutdown hook error:\n{traceback.format_exc()}")
+                        self.log("ERROR", f"signal_shutdown hook error:\n{format_exc()}")
 
             SCHED.spawn("shutdown hooks", run_hooks)
         SCHED.wake_all("shutdown")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.abc
 import sys
 
 CAMERA = (
@@ -42,7 +41,10 @@ def unsupported(what, instead=None):
     raise Unsupported(f"{what} is not simulated by mailsim ({instead or 'mailsim simulates ' + SIMULATED})")
 
 
-class _Finder(importlib.abc.MetaPathFinder):
+class _Finder:
+    """A meta path finder (``find_spec`` is all the import system asks of one; the ``importlib.abc`` base
+    class would cost the node's start-up a dozen modules it may never use)."""
+
     def find_spec(self, fullname, path, target=None):
         top = fullname.split(".")[0]
         if (

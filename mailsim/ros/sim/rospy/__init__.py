@@ -6,9 +6,8 @@ Anything of rospy's that is not here (services, actions, ...) stops the node wit
 from __future__ import annotations
 
 import sys
-import traceback
 
-from _mailsim_ros.node import LEVELS, NODE, describe
+from _mailsim_ros.node import LEVELS, NODE, describe, format_exc
 from _mailsim_ros.rostime import Duration as _Duration
 from _mailsim_ros.rostime import Time as _Time
 from _mailsim_ros.sched import EPS, SCHED
@@ -286,7 +285,7 @@ class Timer:
             try:
                 self._callback(event)
             except Exception:
-                logerr("bad callback: %s\n%s", describe(self._callback), traceback.format_exc())
+                logerr("bad callback: %s\n%s", describe(self._callback), format_exc())
             last_expected, last_real, last_duration = Time.from_sec(expected), now, 0.0
             n += 1
             if self._oneshot:
