@@ -27,9 +27,19 @@ def _log_texts(data: dict[str, object]) -> list[str]:
     return [e["text"] for e in data["events"] if e["kind"] == "log"]  # type: ignore[attr-defined, index]
 
 
+_QUICK_RUNS: dict[str, CliResult] = {}
+"""Each era's quick run, made once: the delivery test and the same-JSON test look at the same run."""
+
+
+def _quick_run(era: str, cli: Callable[..., CliResult]) -> CliResult:
+    if era not in _QUICK_RUNS:
+        _QUICK_RUNS[era] = cli("ros", *NODES[era], *QUICK, "--", "_targets:=7")
+    return _QUICK_RUNS[era]
+
+
 @pytest.mark.parametrize("era", NODES)
 def test_each_era_s_node_delivers_at_the_right_office(era: str, cli: Callable[..., CliResult]) -> None:
-    result = cli("ros", *NODES[era], *QUICK, "--", "_targets:=7")
+    result = _quick_run(era, cli)
     assert result.code == 0, result.err
     data = json.loads(result.out)  # stdout holds exactly the one JSON object
     assert data["outcome"] == "success"
@@ -45,8 +55,7 @@ def test_each_era_s_node_delivers_at_the_right_office(era: str, cli: Callable[..
 
 def test_the_same_node_and_seed_give_the_same_json(cli: Callable[..., CliResult]) -> None:
     runs = []
-    for _ in range(2):
-        result = cli("ros", *NODES["2020"], *QUICK, "--", "_targets:=7")
+    for result in (_quick_run("2020", cli), cli("ros", *NODES["2020"], *QUICK, "--", "_targets:=7")):
         data = json.loads(result.out)
         del data["wall_time_s"]
         runs.append(json.dumps(data, sort_keys=True))
