@@ -6,7 +6,10 @@ against the built-in seed controller on the same episodes.
 Runs the Galbraith demo (deliver 7 9 0, seeds 1..repeat) alternately with ``ros:examples/ros/node_2020.py``
 and with the seed controller, in this process with the map loaded once, and prints each one's median
 real-time factor (simulated seconds per wall second, the node's start and shutdown included) and the ratio
-of the node's wall time to the seed controller's. Gazebo runs the same node at 1x.
+of the node's wall time to the seed controller's. Gazebo runs the same node at 1x. Two more figures say
+what the machine was like: how long the node's process takes to start (to its first wait, numpy imported),
+and a pure-Python loop of 2M additions, timed before and after (about 0.14 s on a free core of the 2-core
+Xeon the figures in docs/ros.md come from), so that runs on a loaded machine can be told apart.
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ import os
 import platform
 import resource
 import statistics
+import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -31,6 +36,7 @@ def main() -> None:
     from mailsim import SeedController, World, run_episode
     from mailsim.ros.bridge import RosNodes
 
+    spin_before = _spin()
     world = World.load(MAP)
     config = world.config()
     run_episode(world, config, [7, 9, 0], 0, SeedController())  # warm-up: builds the floor table
@@ -51,12 +57,37 @@ def main() -> None:
             f"({ros.real_time_factor:.0f}x); seed controller {base.outcome} {base.sim_time_s:.1f} s in "
             f"{base.wall_time_s:.2f} s ({base.real_time_factor:.0f}x)"
         )
+    starts = [_node_start() for _ in range(3)]
+    spin_after = _spin()
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"{repeat} episodes each, alternating; {os.cpu_count()} cores, load {load:.1f}, {platform.system().lower()}")
     print(f"  2020-style node     real-time factor median {statistics.median(node_rtf):6.0f}x   (Gazebo: 1x)")
     print(f"  seed controller     real-time factor median {statistics.median(seed_rtf):6.0f}x")
     print(f"  node / seed controller wall time, median {statistics.median(ratios):.2f}x")
     print(f"  node / seed controller CPU time (both processes), median {statistics.median(cpu_ratios):.2f}x")
+    print(f"  the node's process starting (to its first wait), median of 3 {statistics.median(starts):.2f} s")
+    print(f"  pure-Python loop of 2M additions: {spin_before:.2f} s before, {spin_after:.2f} s after")
+
+
+def _spin() -> float:
+    """Seconds for a pure-Python loop of 2M additions: how much of a core this process gets."""
+    t = time.perf_counter()
+    s = 0
+    for i in range(2_000_000):
+        s += i
+    return time.perf_counter() - t
+
+
+def _node_start() -> float:
+    """Wall seconds from starting the node's process to its first answer (when all its threads wait)."""
+    from mailsim.ros.process import NodeProcess
+
+    t = time.perf_counter()
+    proc = NodeProcess(NODE, [], sys.executable, 10.0, 0.02)
+    proc.receive()
+    elapsed = time.perf_counter() - t
+    proc.close()
+    return elapsed
 
 
 def _cpu() -> float:
