@@ -181,7 +181,9 @@ class RosNodes:
             self._flush(math.inf)
             self._warn_unpublished(t_end)
         finally:
-            for proc in procs:
+            for i, proc in enumerate(procs):
+                if self.state[i] == "busy":  # its threads never wait, so nothing in it reads "quit": end it now
+                    proc.kill()
                 proc.close()
 
     # --- talking to the nodes ------------------------------------------------------------------

@@ -156,6 +156,25 @@ class Channel:
             data = data[os.write(self.fd_out, data) :]
 
 
+def _ctrl_c_is_input():
+    """Whether a Ctrl-C typed at the node's terminal becomes something the node can read.
+
+    In raw mode it does, a moment after it is typed. A terminal in canonical (line) mode holds it until a
+    newline that never comes, and one with signals on (``ISIG``) turns it into a signal instead, so then
+    there is nothing to wait for. The node's threads all wait meanwhile: the mode cannot change.
+    """
+    try:
+        import termios
+
+        attrs = termios.tcgetattr(0)
+    except Exception:
+        return True  # not a terminal mailsim can read the mode of: wait, as for raw mode
+    lflag, intr = attrs[3], attrs[6][termios.VINTR]
+    if lflag & termios.ICANON:
+        return False
+    return not (lflag & termios.ISIG and intr in (b"\x03", 3))
+
+
 def _where(task):
     frame = sys._current_frames().get(task.thread.ident) if task.thread is not None else None
     inner = None
@@ -202,7 +221,8 @@ class Runtime:
             for topic, type_name, wire in cmd["msgs"]:
                 NODE.deliver(topic, type_name, wire)
         elif op == "input":
-            end = _real_monotonic() + 1.0  # the typed keys reach the terminal's buffer
+            # the typed keys reach the terminal's buffer a moment later, if they ever will
+            end = _real_monotonic() + (1.0 if _ctrl_c_is_input() else 0.0)
             while not _real_select([0], [], [], 0)[0] and _real_monotonic() < end:
                 _real_select([], [], [], 0.001)
             SCHED.until = SCHED.now
