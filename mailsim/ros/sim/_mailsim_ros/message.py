@@ -129,7 +129,8 @@ def to_wire(value):
     if isinstance(value, Message):
         wire = {"_t": value._type}
         for name in value.__slots__:
-            wire[name] = to_wire(getattr(value, name))
+            field = getattr(value, name)
+            wire[name] = field if type(field) in _PLAIN else to_wire(field)
         return wire
     if isinstance(value, Time):
         return {"_time": value.to_nsec()}
@@ -144,6 +145,10 @@ def to_wire(value):
     return value
 
 
+_CONTAINERS = frozenset({dict, list})
+"""The wire types :func:`from_wire` converts; every other value is its own message value."""
+
+
 def from_wire(data):
     """The message (or value) :func:`to_wire` made."""
     kind = type(data)
@@ -152,7 +157,8 @@ def from_wire(data):
             cls = TYPES[data["_t"]]
             msg = cls.__new__(cls)  # every field is set here: what __init__ would do with them all as keywords
             for name in cls.__slots__:
-                setattr(msg, name, from_wire(data[name]))
+                field = data[name]
+                setattr(msg, name, from_wire(field) if type(field) in _CONTAINERS else field)
             return msg
         if "_time" in data:
             return Time(0, data["_time"])
