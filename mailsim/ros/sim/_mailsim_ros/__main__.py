@@ -19,7 +19,6 @@ import signal
 import sys
 import threading
 import time
-import traceback
 
 from .node import NODE, NODE_FILES
 from .sched import EPS, POLL_STEP, SCHED
@@ -134,6 +133,10 @@ class _Lines:
 # --- talking to mailsim -------------------------------------------------------------------------
 
 
+_encode = json.JSONEncoder(separators=(",", ":")).encode
+"""``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
+
+
 class Channel:
     def __init__(self, fd_in, fd_out):
         self.fd_in, self.fd_out, self.pending = fd_in, fd_out, b""
@@ -148,9 +151,28 @@ class Channel:
         return json.loads(line)
 
     def write(self, obj):
-        data = (json.dumps(obj, separators=(",", ":")) + "\n").encode()
+        data = (_encode(obj) + "\n").encode()
         while data:
             data = data[os.write(self.fd_out, data) :]
+
+
+def _ctrl_c_is_input():
+    """Whether a Ctrl-C typed at the node's terminal becomes something the node can read.
+
+    In raw mode it does, a moment after it is typed. A terminal in canonical (line) mode holds it until a
+    newline that never comes, and one with signals on (``ISIG``) turns it into a signal instead, so then
+    there is nothing to wait for. The node's threads all wait meanwhile: the mode cannot change.
+    """
+    try:
+        import termios
+
+        attrs = termios.tcgetattr(0)
+    except Exception:
+        return True  # not a terminal mailsim can read the mode of: wait, as for raw mode
+    lflag, intr = attrs[3], attrs[6][termios.VINTR]
+    if lflag & termios.ICANON:
+        return False
+    return not (lflag & termios.ISIG and intr in (b"\x03", 3))
 
 
 def _where(task):
@@ -199,7 +221,8 @@ class Runtime:
             for topic, type_name, wire in cmd["msgs"]:
                 NODE.deliver(topic, type_name, wire)
         elif op == "input":
-            end = _real_monotonic() + 1.0  # the typed keys reach the terminal's buffer
+            # the typed keys reach the terminal's buffer a moment later, if they ever will
+            end = _real_monotonic() + (1.0 if _ctrl_c_is_input() else 0.0)
             while not _real_select([0], [], [], 0)[0] and _real_monotonic() < end:
                 _real_select([], [], [], 0.001)
             SCHED.until = SCHED.now
@@ -254,6 +277,8 @@ class Runtime:
 
 def _traceback(exc):
     """The node's traceback as Python prints it, without this runner's frames."""
+    import traceback  # only once the node has failed: a run that goes well never loads it
+
     tb = exc.__traceback__
     while tb is not None and tb.tb_frame.f_code.co_filename not in NODE_FILES:
         tb = tb.tb_next
