@@ -12,6 +12,9 @@ from support import ROOT, CliResult
 
 EXAMPLES = ROOT / "examples" / "ros"
 
+# One worker runs them all, so that the tests looking at the same quick run share it (see _QUICK_RUNS).
+pytestmark = pytest.mark.xdist_group("ros")
+
 NODES = {
     "2020": [EXAMPLES / "node_2020.py"],
     "2021": [EXAMPLES / "node_2021.py"],
