@@ -8,7 +8,8 @@ in the same run on the same machine, is mailsim itself without Gymnasium: ``Epis
 fixed command (for LineFollow-v0) and ``run_episode`` with the seed controller (for MailDelivery-v0, whose
 one step is one office). Printed: steps per second, physics steps per second, and the ratio of physics
 steps per second to the baseline's (1.00x = no overhead; the vectorised forms can exceed it by using both
-cores).
+cores). The surrogate (``MailDeliverySurrogate-v0``, which simulates no physics) is measured single, its
+steps per second as a ratio to ``MailDelivery-v0``'s single steps per second in the same run.
 """
 
 from __future__ import annotations
@@ -77,6 +78,22 @@ def single(env_id: str, seconds: float) -> tuple[float, float]:
     return steps / wall, physics / wall
 
 
+def surrogate(seconds: float) -> float:
+    """Steps per second of one surrogate environment with random actions."""
+    env = gym.make("mailsim/MailDeliverySurrogate-v0")
+    env.action_space.seed(0)
+    env.reset(seed=0)
+    steps, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        steps += 1
+        if terminated or truncated:
+            env.reset()
+    wall = time.perf_counter() - t0
+    env.close()
+    return steps / wall
+
+
 def vector(env_id: str, mode: str, seconds: float, workers: int) -> tuple[float, float]:
     """(env steps, physics steps) per second, summed over ``workers`` sub-environments."""
     envs = gym.make_vec(env_id, num_envs=workers, vectorization_mode=mode, **KWARGS[env_id])
@@ -110,14 +127,19 @@ def main() -> None:
         "mailsim/MailDelivery-v0": baseline_delivery(args.seconds),
     }
     print(f"{'environment':26s} {'form':12s} {'steps/s':>10s} {'physics/s':>10s} {'vs mailsim':>10s}")
+    single_steps = {}
     for env_id, base in baselines.items():
         print(f"{env_id:26s} {'baseline':12s} {'':>10s} {base:10.0f} {1.0:9.2f}x")
         rows = [("single", single(env_id, args.seconds))]
+        single_steps[env_id] = rows[0][1][0]
         rows += [
             (f"{mode} x{args.workers}", vector(env_id, mode, args.seconds, args.workers)) for mode in ("sync", "async")
         ]
         for form, (steps, physics) in rows:
             print(f"{env_id:26s} {form:12s} {steps:10.1f} {physics:10.0f} {physics / base:9.2f}x")
+    full = single_steps["mailsim/MailDelivery-v0"]
+    fast = surrogate(args.seconds)
+    print(f"mailsim/MailDeliverySurrogate-v0 single: {fast:.0f} steps/s, {fast / full:.0f}x MailDelivery-v0's {full:.1f}")
 
 
 if __name__ == "__main__":

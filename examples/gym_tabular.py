@@ -1,44 +1,49 @@
-"""Tabular Q-learning of the planner on ``mailsim/MailDelivery-v0``, numpy only, trained and evaluated in
-the full simulation.
+"""Tabular Q-learning of the planner, numpy only: trained on ``mailsim/MailDeliverySurrogate-v0``, evaluated
+in the full simulation (``mailsim/MailDelivery-v0``).
 
     pip install "mailsim[gym,plot]"
-    python examples/gym_tabular.py                        # 1000 training episodes, 150 to evaluate
-    python examples/gym_tabular.py --episodes 100 --eval 20 --plot curve.png
+    python examples/gym_tabular.py --plot docs/images/gym_tabular.png     # the README's figures
+    python examples/gym_tabular.py --episodes 2000 --eval 10             # a quick look
 
-The task: Galbraith, the seed controller's `default` noise, one random target and a random start per
-episode. The agent's state is a small summary of what the environment shows it: how many offices ahead
-the target is from the office the belief holds most likely (counted in the direction of travel), how sure
-that belief is (four bands), and the direction. That is 11 x 4 x 2 = 88 states and 3 actions. The reward
-is the environment's: minus the simulated seconds, +100 for the right delivery, -1000 for a wrong one.
+The task: Galbraith, `default` noise, one random target and a random start per episode. The agent's state
+is a small summary of what the environment shows it: how many offices ahead the target is from the office
+the belief holds most likely (counted in the direction of travel), how sure that belief is (five bands),
+and the direction: 11 x 5 x 2 = 110 states, 3 actions. The reward is the environment's: minus the
+simulated seconds, +100 for the right delivery, -1000 for a wrong one.
 
-After training, the greedy policy, the loop rule and the `expected` planner are each run on the same
-evaluation episodes (the same seeds: the same starts, targets and noise), all in the full simulation; the
-planners answer through the same environment (its ``situation``), which gives their ``mailsim run``
-episodes to the bit. It prints the training time, the mean episode time and the success rate of each.
+Training runs in the surrogate, which replays office-to-office transitions sampled from the full
+simulation (seconds for thousands of episodes, where the full simulation takes about a second an
+episode). Then the greedy policy, the loop rule and the `expected` planner are each run on the same
+evaluation episodes (the same seeds: starts, targets and noise) in the full simulation; the planners
+answer through the environment's ``situation``, which gives their ``mailsim run`` episodes to the bit.
+The loop rule is also run in the surrogate, on as many episodes, to show how close the surrogate is.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 import mailsim.gym  # noqa: F401 - registers the environments
-from mailsim.gym import AgentAction, MailDeliveryEnv
+from mailsim.gym import AgentAction, MailDeliveryEnv, SurrogateDeliveryEnv
 from mailsim.messages import DecisionKind
 from mailsim.plan import PLANNERS
 
-BANDS = np.array([0.5, 0.8, 0.92])
+BANDS = np.array([0.5, 0.75, 0.92, 0.99])
 """edges of the belief's confidence bands; 0.92 is the seed's delivery threshold"""
 N_OFFICES = 11
 N_STATES = N_OFFICES * (len(BANDS) + 1) * 2
 
-Policy = Callable[[Any, MailDeliveryEnv], int]
+Policy = Callable[[Any, Any, bool], int]
+"""(observation, the unwrapped environment, first step of an episode) -> action"""
 
 
 def state(obs: dict[str, np.ndarray]) -> int:
@@ -54,26 +59,31 @@ def state(obs: dict[str, np.ndarray]) -> int:
 
 
 def train(
-    episodes: int, seed: int, *, alpha: float = 0.1, epsilon: float = 0.2, **env_kwargs: Any
+    episodes: int, seed: int, *, epsilon: float = 0.3, optimism: float = 100.0
 ) -> tuple[np.ndarray, list[float], list[bool], float]:
-    """Q-learning (undiscounted, epsilon-greedy with epsilon falling to 0.02); the table, each training
-    episode's simulated time and success, and the wall seconds it took. ``env_kwargs`` go to ``gym.make``."""
-    env = gym.make("mailsim/MailDelivery-v0", targets=1, noise="default", **env_kwargs)
+    """Q-learning in the surrogate (undiscounted; epsilon-greedy with epsilon falling to 0.01 over the
+    first 80% of the episodes; each pair's step size 1/n^0.6 after its n-th visit, at least 0.02); the
+    table, each training episode's simulated time and success, and the wall seconds it took."""
+    env = gym.make("mailsim/MailDeliverySurrogate-v0", targets=1)
     rng = np.random.default_rng(seed)
-    q = np.zeros((N_STATES, len(AgentAction)))  # 0 is optimistic: every reward but a delivery's is negative
+    # Every value starts at the right delivery's bonus, more than any episode can earn after paying its
+    # seconds: untried actions look best until tried, which explores.
+    q = np.full((N_STATES, len(AgentAction)), optimism)
+    visits = np.zeros_like(q)
     times, wins = [], []
     wall = time.perf_counter()
     for k in range(episodes):
         obs, _ = env.reset(seed=seed if k == 0 else None)
         s = state(obs)
-        eps = max(0.02, epsilon * (1 - k / (0.8 * episodes)))
+        eps = max(0.01, epsilon * (1 - k / (0.8 * episodes)))
         done = False
         while not done:
             a = int(rng.integers(len(AgentAction))) if rng.random() < eps else int(np.argmax(q[s]))
             obs, reward, terminated, truncated, info = env.step(a)
             s2 = state(obs)
             target = reward + (0.0 if terminated else q[s2].max())
-            q[s, a] += alpha * (target - q[s, a])
+            visits[s, a] += 1
+            q[s, a] += max(0.02, visits[s, a] ** -0.6) * (target - q[s, a])
             s, done = s2, terminated or truncated
         times.append(info["t"])
         wins.append(info["outcome"] == "success")
@@ -82,95 +92,175 @@ def train(
 
 
 def greedy(q: np.ndarray) -> Policy:
-    return lambda obs, env: int(np.argmax(q[state(obs)]))
+    return lambda obs, env, first: int(np.argmax(q[state(obs)]))
 
 
 def planner(name: str) -> Policy:
-    """A shipped planner as an agent: its decision at the situation the environment was stopped at."""
-    made: list[Any] = [None, None]  # the episode, and the planner made for it
+    """A shipped planner as an agent: its decision at the situation the environment stopped at."""
+    made: list[Any] = [None]  # the planner, made afresh for each episode from the environment's context
     kinds = {DecisionKind.DRIVE_ON: AgentAction.DRIVE_ON, DecisionKind.TURN_AROUND: AgentAction.TURN_AROUND}
 
-    def act(obs: Any, env: MailDeliveryEnv) -> int:
-        episode = env.episode
-        assert episode is not None
-        assert env.situation is not None
-        if made[0] is not episode:  # a planner is made once per episode, from its context
-            made[:] = [episode, PLANNERS[name](episode.context)]
-        decision = made[1].decide(env.situation)
+    def act(obs: Any, env: Any, first: bool) -> int:
+        if first:
+            made[0] = PLANNERS[name](env.planning_context)
+        decision = made[0].decide(env.situation)
         return int(kinds.get(decision.kind, AgentAction.DELIVER))
 
     return act
 
 
-def evaluate(policy: Policy, episodes: int, seed: int) -> dict[str, float]:
-    """Mean simulated time, success rate and wrong-delivery rate over ``episodes`` seeded from ``seed``."""
-    env = MailDeliveryEnv(targets=1, noise="default")
-    times, wins, wrong = [], 0, 0
+def run(policy: Policy, env: Any, episodes: int, seed: int) -> dict[str, Any]:
+    """Each episode's simulated time and outcome, over ``episodes`` seeded from ``seed`` (reset(seed), then reset())."""
+    times, outcomes = [], []
     for k in range(episodes):
         obs, info = env.reset(seed=seed if k == 0 else None)
-        done = False
+        done, first = False, True
         while not done:
-            obs, _, terminated, truncated, info = env.step(policy(obs, env))
-            done = terminated or truncated
-        times.append(info["t"])
-        wins += info["outcome"] == "success"
-        wrong += info["wrong"] > 0
+            obs, _, terminated, truncated, info = env.step(policy(obs, env, first))
+            done, first = terminated or truncated, False
+        times.append(float(info["t"]))
+        outcomes.append(info["outcome"])
     env.close()
-    return {"mean_s": float(np.mean(times)), "success": wins / episodes, "wrong": wrong / episodes}
+    return {"times": times, "outcomes": outcomes}
+
+
+def baselines(episodes: int, seed: int, path: str | None) -> tuple[dict[str, Any], dict[str, float]]:
+    """The loop rule's and the `expected` planner's full-simulation runs on the evaluation episodes, and
+    their wall seconds; read from ``path`` when it holds these episodes' runs, else run (and kept there).
+    They do not depend on the training, and cost most of the evaluation's time."""
+    if path and Path(path).exists():
+        kept = json.loads(Path(path).read_text(encoding="utf-8"))
+        if kept["episodes"] == episodes and kept["seed"] == seed:
+            return kept["runs"], kept["walls"]
+    runs, walls = {}, {}
+    for name in ("loop", "expected"):
+        t0 = time.perf_counter()
+        runs[name] = run(planner(name), MailDeliveryEnv(targets=1, noise="default"), episodes, seed)
+        walls[name] = time.perf_counter() - t0
+    if path:
+        kept = {"episodes": episodes, "seed": seed, "runs": runs, "walls": walls}
+        Path(path).write_text(json.dumps(kept), encoding="utf-8")
+    return runs, walls
+
+
+def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """The Wilson score interval of a proportion k/n (95% by default)."""
+    if n == 0:
+        return 0.0, 1.0
+    p, z2 = k / n, z * z
+    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
+    half = z / (1 + z2 / n) * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n))
+    return centre - half, centre + half
+
+
+def summary(r: dict[str, Any], loop: dict[str, Any] | None) -> dict[str, Any]:
+    """Mean time (with a 95% interval), success (Wilson 95%), wrong deliveries, timeouts; and the paired
+    difference from the loop rule on the same episodes."""
+    t = np.asarray(r["times"])
+    n = len(t)
+    wins = r["outcomes"].count("success")
+    out: dict[str, Any] = {
+        "episodes": n,
+        "mean_s": float(t.mean()),
+        "mean_ci": 1.96 * float(t.std(ddof=1)) / math.sqrt(n) if n > 1 else float("nan"),
+        "success": wins / n,
+        "success_wilson": wilson(wins, n),
+        "wrong": r["outcomes"].count("wrong_delivery"),
+        "timeout": r["outcomes"].count("timeout"),
+    }
+    if loop is not None and len(loop["times"]) == n:
+        d = t - np.asarray(loop["times"])
+        out["vs_loop"] = float(t.mean() / np.mean(loop["times"]))
+        out["paired_diff_s"] = float(d.mean())
+        out["paired_diff_ci"] = 1.96 * float(d.std(ddof=1)) / math.sqrt(n) if n > 1 else float("nan")
+    return out
 
 
 def plot(times: list[float], wins: list[bool], lines: dict[str, float], path: str) -> None:
-    """The training curve: time to finish and success rate (moving means), with the evaluated means."""
+    """The training curve in the surrogate: time to finish and success rate (moving means), with the
+    full-simulation evaluation means."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    window = max(1, len(times) // 20)
+    window = max(1, len(times) // 50)
     x = np.arange(window, len(times) + 1)
     smooth = np.convolve(times, np.ones(window) / window, mode="valid")
-    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7, 5), dpi=110, sharex=True)
-    ax.plot(x, smooth, label=f"Q-learning, training episodes (mean of {window})")
-    for (name, value), style in zip(lines.items(), ("--", ":", "-."), strict=False):
-        ax.axhline(value, linestyle=style, color="k" if name.startswith("loop") else "grey", label=name)
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7, 5.5), dpi=110, sharex=True)
+    ax.plot(x, smooth, color="C0", label=f"Q-learning while training in the surrogate (mean of {window})")
+    styles = {"q-learning": ("C0", "--"), "loop": ("k", ":"), "expected": ("grey", "-.")}
+    for name, value in lines.items():
+        colour, style = styles.get(name, ("C3", "-"))
+        ax.axhline(value, linestyle=style, color=colour, label=f"{name}, evaluated in the full simulation")
     ax.set_ylabel("simulated s per episode")
-    ax.set_title("MailDelivery-v0, Galbraith, one random target, default noise")
-    ax.legend(fontsize=8)
-    bx.plot(x, np.convolve(np.asarray(wins, float), np.ones(window) / window, mode="valid"))
-    bx.set_ylabel("success rate")
-    bx.set_xlabel("training episode (exploring; short early episodes are wrong deliveries)")
+    ax.set_ylim(0, max(400, *lines.values()) * 1.1)
+    ax.set_title("MailDelivery, Galbraith, one random target, default noise")
+    ax.legend(fontsize=7, loc="upper right")
+    bx.plot(x, np.convolve(np.asarray(wins, float), np.ones(window) / window, mode="valid"), color="C0")
+    bx.set_ylabel("success rate (training)")
+    bx.set_xlabel("training episode (exploring: epsilon falls from 0.3 to 0.01 over the first 80%)")
     fig.tight_layout()
     fig.savefig(path)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--episodes", type=int, default=1000, help="training episodes")
-    parser.add_argument("--eval", type=int, default=150, help="evaluation episodes per policy")
+    parser.add_argument("--episodes", type=int, default=10000, help="training episodes (in the surrogate)")
+    parser.add_argument("--eval", type=int, default=200, help="full-simulation evaluation episodes per policy")
     parser.add_argument("--seed", type=int, default=0, help="training seed (evaluation uses seed + 1's sequence)")
     parser.add_argument("--plot", help="write the learning curve to this PNG (needs matplotlib)")
     parser.add_argument("--json", help="write the figures to this JSON file")
+    parser.add_argument(
+        "--baselines", help="keep the loop rule's and expected's evaluation runs in this JSON file, and reuse them"
+    )
     args = parser.parse_args()
 
     q, times, wins, wall = train(args.episodes, args.seed)
-    print(f"trained {args.episodes} episodes in {wall:.0f} s wall ({wall / args.episodes:.2f} s an episode)")
+    print(
+        f"trained {args.episodes} episodes in the surrogate in {wall:.1f} s wall "
+        f"({1000 * wall / args.episodes:.2f} ms an episode)"
+    )
     eval_seed = args.seed + 1  # a different root: evaluation episodes are not training episodes
-    results = {
-        "q-learning": evaluate(greedy(q), args.eval, eval_seed),
-        "loop": evaluate(planner("loop"), args.eval, eval_seed),
-        "expected": evaluate(planner("expected"), args.eval, eval_seed),
+    runs, walls = baselines(args.eval, eval_seed, args.baselines)
+    t0 = time.perf_counter()
+    runs = {"q-learning": run(greedy(q), MailDeliveryEnv(targets=1, noise="default"), args.eval, eval_seed), **runs}
+    walls["q-learning"] = time.perf_counter() - t0
+    # the surrogate's own figures on the same seeds (its starts and outcomes are drawn, not simulated)
+    surrogate = {
+        name: run(policy, SurrogateDeliveryEnv(targets=1), args.eval, eval_seed)
+        for name, policy in (("q-learning", greedy(q)), ("loop", planner("loop")), ("expected", planner("expected")))
     }
-    loop = results["loop"]["mean_s"]
+    results = {name: summary(r, runs["loop"]) for name, r in runs.items()}
+    in_surrogate = {name: summary(r, surrogate["loop"]) for name, r in surrogate.items()}
+    print(f"evaluated on the same {args.eval} episodes (seeds of SeedSequence({eval_seed})), full simulation:")
+    print(f"{'policy':11s} {'mean s':>14s} {'vs loop':>8s} {'paired diff s':>15s} {'success (Wilson 95%)':>24s} wrong timeout wall")
     for name, r in results.items():
+        lo, hi = r["success_wilson"]
+        diff = f"{r['paired_diff_s']:+7.1f} ± {r['paired_diff_ci']:4.1f}"
         print(
-            f"{name:11s} mean {r['mean_s']:6.1f} s  ({r['mean_s'] / loop:.2f}x loop)  "
-            f"success {r['success']:.1%}  wrong {r['wrong']:.1%}   over {args.eval} episodes"
+            f"{name:11s} {r['mean_s']:7.1f} ± {r['mean_ci']:4.1f} {r['vs_loop']:7.2f}x {diff:>15s} "
+            f"{r['success']:7.1%} [{lo:.1%}, {hi:.1%}] {r['wrong']:5d} {r['timeout']:7d} {walls[name]:4.0f}s"
         )
+    print("the same policies in the surrogate (same seeds):")
+    for name, r in in_surrogate.items():
+        lo, hi = r["success_wilson"]
+        print(f"{name:11s} {r['mean_s']:7.1f} ± {r['mean_ci']:4.1f} {r['vs_loop']:7.2f}x  success {r['success']:.1%} [{lo:.1%}, {hi:.1%}]")
     if args.plot:
-        plot(times, wins, {f"{name}, evaluated": r["mean_s"] for name, r in results.items()}, args.plot)
+        plot(times, wins, {name: r["mean_s"] for name, r in results.items()}, args.plot)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
-            json.dump({"train_wall_s": wall, "train_times": times, "train_success": wins, "eval": results}, f)
+            json.dump(
+                {
+                    "train_wall_s": wall,
+                    "train_times": times,
+                    "train_success": wins,
+                    "eval": results,
+                    "surrogate": in_surrogate,
+                    "q": q.tolist(),
+                },
+                f,
+            )
 
 
 if __name__ == "__main__":

@@ -26,6 +26,7 @@ STREAMS = (
     "camera_patch",
     "controller",
     "targets",
+    "surrogate",
 )
 """Stream names in spawn order. Append only: reordering would change every seeded result."""
 

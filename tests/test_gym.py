@@ -15,18 +15,20 @@ from mailsim.control.registry import load_planner  # noqa: E402
 from mailsim.control.seed import SeedController  # noqa: E402
 from mailsim.episode import run_episode  # noqa: E402
 from mailsim.errors import UsageError  # noqa: E402
-from mailsim.gym import ENV_IDS, AgentAction, MailDeliveryEnv  # noqa: E402
+from mailsim.gym import AgentAction, MailDeliveryEnv, SurrogateDeliveryEnv, bundled_transitions  # noqa: E402
 from mailsim.gym.common import world  # noqa: E402
 from mailsim.layers import layered_settings  # noqa: E402
 from mailsim.messages import DecisionKind  # noqa: E402
 from mailsim.render.marks import BODY  # noqa: E402
 from mailsim.world.bundled import bundled_maps  # noqa: E402
 
+FULL_IDS = ("mailsim/LineFollow-v0", "mailsim/MailDelivery-v0")
+"""the environments over the full simulation (the surrogate replays one map's table: tested on its own)"""
 SHORT = {"mailsim/LineFollow-v0": {"max_time": 2.0}, "mailsim/MailDelivery-v0": {"max_time": 60.0}}
 """time limits that keep the checker's episodes to seconds of wall time"""
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("env_id", FULL_IDS)
 @pytest.mark.parametrize("map_name", sorted(bundled_maps()))
 def test_the_checker_passes_for_every_bundled_map(env_id: str, map_name: str) -> None:
     env = gym.make(env_id, map=map_name, **SHORT[env_id])
@@ -189,7 +191,7 @@ def test_options_set_the_start_and_unknown_ones_are_refused() -> None:
         env.reset(options={"colour": 1})
 
 
-@pytest.mark.parametrize("env_id", ENV_IDS)
+@pytest.mark.parametrize("env_id", FULL_IDS)
 def test_rgb_array_draws_the_robot_where_it_is(env_id: str) -> None:
     env = gym.make(env_id, render_mode="rgb_array", **SHORT[env_id])
     env.reset(seed=0)
@@ -252,3 +254,55 @@ def test_the_examples_run_as_their_docstrings_say() -> None:
     assert q.shape == (88, 3)
     assert np.count_nonzero(q) > 0  # the table learned from the episodes' rewards
     assert len(times) == len(wins) == 2
+
+
+def test_the_surrogate_passes_the_checker_and_is_deterministic() -> None:
+    from gymnasium.utils.env_checker import data_equivalence
+
+    for flatten in (False, True):
+        env = gym.make("mailsim/MailDeliverySurrogate-v0", flatten=flatten)
+        check_env(env.unwrapped)  # warnings are errors here too
+        env.close()
+    a = _rollout("mailsim/MailDeliverySurrogate-v0", 7, np.random.default_rng(1), targets=3)
+    b = _rollout("mailsim/MailDeliverySurrogate-v0", 7, np.random.default_rng(1), targets=3)
+    c = _rollout("mailsim/MailDeliverySurrogate-v0", 8, np.random.default_rng(1), targets=3)
+    assert len(a) > 3
+    assert data_equivalence(a, b, exact=True)
+    assert not data_equivalence(a, c, exact=True)
+    # the same seed draws the same targets as the full simulation's episode
+    assert a[0][1]["targets"] == MailDeliveryEnv(targets=3, max_time=1.0).reset(seed=7)[1]["targets"]
+
+
+def test_the_surrogate_replays_what_the_full_simulation_does_now() -> None:
+    """Each office-to-office step of a full-simulation episode lands where the shipped table says that
+    step lands, in as many physics steps (within 2%) as it recorded: a change to the controller's timings
+    or the noise that the table has not been sampled again for fails here."""
+    table = bundled_transitions()
+    assert table.map == "galbraith"
+    assert table.noise == "default"
+    env = MailDeliveryEnv(targets=1, noise="default")
+    obs, info = env.reset(seed=11)
+    checked, done, k = 0, False, 0
+    while not done:
+        action = AgentAction.TURN_AROUND if k == 2 else AgentAction.DRIVE_ON
+        key = (info["true_office"], int(obs["direction"]), int(action))
+        t0 = info["t"]
+        obs, _, terminated, truncated, info = env.step(action)
+        done, k = terminated or truncated or k >= 6, k + 1
+        recorded = table.moves[key]
+        steps = round((info["t"] - t0) / table.dt)
+        assert info["true_office"] in {o.office for o in recorded}
+        lo, hi = min(o.steps for o in recorded), max(o.steps for o in recorded)
+        assert 0.98 * lo <= steps <= 1.02 * hi, (key, steps, lo, hi)
+        checked += 1
+    assert checked == 7
+    env.close()
+    # the surrogate's belief is the seed controller's filter fed the drawn colour
+    from mailsim.localize import BayesLocalizer
+
+    sur = SurrogateDeliveryEnv(targets=1)
+    obs, _ = sur.reset(seed=11)
+    spec, config = sur.world.spec, sur.world.config()
+    filtered = BayesLocalizer(config.localizer, spec.office_colours, len(spec.colour_names))
+    expected = filtered.step("forward", int(np.flatnonzero(obs["colour"])[0]))
+    assert np.array_equal(obs["belief"], expected.astype(np.float32))

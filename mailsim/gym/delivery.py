@@ -19,7 +19,7 @@ from mailsim.episode import Episode, EpisodeResult
 from mailsim.gym.agent import AgentAction, AgentPlanner, AwaitingAction
 from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup
 from mailsim.messages import Direction
-from mailsim.plan import Situation
+from mailsim.plan import PlanningContext, Situation
 from mailsim.task import RandomTargets
 
 __all__ = ["MailDeliveryEnv"]
@@ -177,6 +177,18 @@ class MailDeliveryEnv(gym.Env[Any, np.int64]):
     def episode(self) -> Episode | None:
         """The episode being stepped (None before the first reset)."""
         return self._episode
+
+    @property
+    def planning_context(self) -> PlanningContext:
+        """The map's offices and the config as this episode's planner is made from them (for planners
+        run as agents).
+
+        Raises:
+            RuntimeError: no episode yet.
+        """
+        if self._episode is None:
+            raise RuntimeError("call reset() first")
+        return self._episode.context
 
     @property
     def situation(self) -> Situation | None:
