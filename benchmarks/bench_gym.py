@@ -139,7 +139,9 @@ def main() -> None:
             print(f"{env_id:26s} {form:12s} {steps:10.1f} {physics:10.0f} {physics / base:9.2f}x")
     full = single_steps["mailsim/MailDelivery-v0"]
     fast = surrogate(args.seconds)
-    print(f"mailsim/MailDeliverySurrogate-v0 single: {fast:.0f} steps/s, {fast / full:.0f}x MailDelivery-v0's {full:.1f}")
+    print(
+        f"mailsim/MailDeliverySurrogate-v0 single: {fast:.0f} steps/s, {fast / full:.0f}x MailDelivery-v0's {full:.1f}"
+    )
 
 
 if __name__ == "__main__":

@@ -8,8 +8,8 @@ in the full simulation (``mailsim/MailDelivery-v0``).
 The task: Galbraith, `default` noise, one random target and a random start per episode. The agent's state
 is a small summary of what the environment shows it: how many offices ahead the target is from the office
 the belief holds most likely (counted in the direction of travel), how sure that belief is (five bands),
-and the direction: 11 x 5 x 2 = 110 states, 3 actions. The reward is the environment's: minus the
-simulated seconds, +100 for the right delivery, -1000 for a wrong one.
+and the direction: 11 x 5 x 2 = 110 states, 3 actions, never two U-turns in a row. The reward is the
+environment's: minus the simulated seconds, +100 for the right delivery, -1000 for a wrong one.
 
 Training runs in the surrogate, which replays office-to-office transitions sampled from the full
 simulation (seconds for thousands of episodes, where the full simulation takes about a second an
@@ -41,6 +41,23 @@ BANDS = np.array([0.5, 0.75, 0.92, 0.99])
 """edges of the belief's confidence bands; 0.92 is the seed's delivery threshold"""
 N_OFFICES = 11
 N_STATES = N_OFFICES * (len(BANDS) + 1) * 2
+
+ALL = np.arange(len(AgentAction))
+NO_SECOND_TURN = np.array([AgentAction.DRIVE_ON, AgentAction.DELIVER])
+
+
+def allowed_after(action: int) -> np.ndarray:
+    """The actions the agent may take after ``action``: never two U-turns in a row. In the full simulation
+    a second U-turn takes the robot back to the office it turned at, whose colour reads as it did and
+    agrees with the belief that made it turn, so a wrong belief can send it back and forth until the time
+    limit; the surrogate draws each measurement afresh and would not teach that."""
+    return NO_SECOND_TURN if action == AgentAction.TURN_AROUND else ALL
+
+
+def best(values: np.ndarray, allowed: np.ndarray) -> int:
+    """The allowed action of the highest value (ties: the lowest)."""
+    return int(allowed[np.argmax(values[allowed])])
+
 
 Policy = Callable[[Any, Any, bool], int]
 """(observation, the unwrapped environment, first step of an episode) -> action"""
@@ -74,14 +91,14 @@ def train(
     wall = time.perf_counter()
     for k in range(episodes):
         obs, _ = env.reset(seed=seed if k == 0 else None)
-        s = state(obs)
+        s, allowed = state(obs), ALL
         eps = max(0.01, epsilon * (1 - k / (0.8 * episodes)))
         done = False
         while not done:
-            a = int(rng.integers(len(AgentAction))) if rng.random() < eps else int(np.argmax(q[s]))
+            a = int(rng.choice(allowed)) if rng.random() < eps else best(q[s], allowed)
             obs, reward, terminated, truncated, info = env.step(a)
-            s2 = state(obs)
-            target = reward + (0.0 if terminated else q[s2].max())
+            s2, allowed = state(obs), allowed_after(a)
+            target = reward + (0.0 if terminated else q[s2, allowed].max())
             visits[s, a] += 1
             q[s, a] += max(0.02, visits[s, a] ** -0.6) * (target - q[s, a])
             s, done = s2, terminated or truncated
@@ -92,7 +109,14 @@ def train(
 
 
 def greedy(q: np.ndarray) -> Policy:
-    return lambda obs, env, first: int(np.argmax(q[state(obs)]))
+    last = [0]  # the action before this one
+
+    def act(obs: Any, env: Any, first: bool) -> int:
+        allowed = ALL if first else allowed_after(last[0])
+        last[0] = best(q[state(obs)], allowed)
+        return last[0]
+
+    return act
 
 
 def planner(name: str) -> Policy:
@@ -206,7 +230,7 @@ def plot(times: list[float], wins: list[bool], lines: dict[str, float], path: st
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--episodes", type=int, default=10000, help="training episodes (in the surrogate)")
+    parser.add_argument("--episodes", type=int, default=20000, help="training episodes (in the surrogate)")
     parser.add_argument("--eval", type=int, default=200, help="full-simulation evaluation episodes per policy")
     parser.add_argument("--seed", type=int, default=0, help="training seed (evaluation uses seed + 1's sequence)")
     parser.add_argument("--plot", help="write the learning curve to this PNG (needs matplotlib)")
@@ -234,7 +258,10 @@ def main() -> None:
     results = {name: summary(r, runs["loop"]) for name, r in runs.items()}
     in_surrogate = {name: summary(r, surrogate["loop"]) for name, r in surrogate.items()}
     print(f"evaluated on the same {args.eval} episodes (seeds of SeedSequence({eval_seed})), full simulation:")
-    print(f"{'policy':11s} {'mean s':>14s} {'vs loop':>8s} {'paired diff s':>15s} {'success (Wilson 95%)':>24s} wrong timeout wall")
+    print(
+        f"{'policy':11s} {'mean s':>14s} {'vs loop':>8s} {'paired diff s':>15s} "
+        f"{'success (Wilson 95%)':>24s} wrong timeout wall"
+    )
     for name, r in results.items():
         lo, hi = r["success_wilson"]
         diff = f"{r['paired_diff_s']:+7.1f} ± {r['paired_diff_ci']:4.1f}"
@@ -245,7 +272,10 @@ def main() -> None:
     print("the same policies in the surrogate (same seeds):")
     for name, r in in_surrogate.items():
         lo, hi = r["success_wilson"]
-        print(f"{name:11s} {r['mean_s']:7.1f} ± {r['mean_ci']:4.1f} {r['vs_loop']:7.2f}x  success {r['success']:.1%} [{lo:.1%}, {hi:.1%}]")
+        print(
+            f"{name:11s} {r['mean_s']:7.1f} ± {r['mean_ci']:4.1f} {r['vs_loop']:7.2f}x  "
+            f"success {r['success']:.1%} [{lo:.1%}, {hi:.1%}]"
+        )
     if args.plot:
         plot(times, wins, {name: r["mean_s"] for name, r in results.items()}, args.plot)
     if args.json:

@@ -41,7 +41,14 @@ from mailsim.plan import PlanningContext, Situation
 from mailsim.rng import SeedLike, stream
 from mailsim.task import RandomTargets
 
-__all__ = ["OFF_OFFICE", "Transition", "Transitions", "SurrogateDeliveryEnv", "bundled_transitions", "sample_transitions"]
+__all__ = [
+    "OFF_OFFICE",
+    "SurrogateDeliveryEnv",
+    "Transition",
+    "Transitions",
+    "bundled_transitions",
+    "sample_transitions",
+]
 
 OFF_OFFICE = -1
 """the office of an outcome whose measurement was made off every office patch"""
@@ -103,15 +110,17 @@ class Transitions:
         if not options and key[2] == AgentAction.DELIVER:  # the manoeuvre is the same at every office
             options = [o for k, os in self.moves.items() if k[2] == AgentAction.DELIVER for o in os]
         if not options:
-            raise UsageError(f"the surrogate's table has no outcome from office {key[0]}, action {key[2]}", param="outcomes")
+            raise UsageError(
+                f"the surrogate's table has no outcome from office {key[0]}, action {key[2]}", param="outcomes"
+            )
         return options[int(rng.integers(len(options)))]
 
     # --- figures of the table itself (compared with the full simulation in docs/gym.md) ---
 
     def colour_correct(self, office_colours: tuple[int, ...]) -> float:
         """The fraction of measurements (starts and moves) on an office that read that office's colour."""
-        measured = [o for o in self.starts + [o for k, os in self.moves.items() if k[2] != AgentAction.DELIVER for o in os]]
-        on = [o for o in measured if o.office >= 0]
+        moved = [o for k, os in self.moves.items() if k[2] != AgentAction.DELIVER for o in os]
+        on = [o for o in self.starts + moved if o.office >= 0]
         return sum(office_colours[o.office] == o.colour for o in on) / max(1, len(on))
 
     def mean_seconds(self, action: AgentAction) -> float:
@@ -164,7 +173,9 @@ def bundled_transitions() -> Transitions:
     return Transitions.from_json(json.loads(text))
 
 
-def sample_transitions(episodes: int, seed: SeedLike, *, map: str = "galbraith", noise: str | None = "default") -> Transitions:
+def sample_transitions(
+    episodes: int, seed: SeedLike, *, map: str = "galbraith", noise: str | None = "default"
+) -> Transitions:
     """A table from ``episodes`` full-simulation episodes of ``MailDelivery-v0`` (one random target, random
     starts), the episodes seeded as ``reset(seed=seed)`` and the resets after it give them, acting at
     random (mostly moving: :data:`_MIX`) with draws from ``seed``'s ``surrogate`` stream.
@@ -243,7 +254,8 @@ class SurrogateDeliveryEnv(MailDeliveryEnv):
         super().__init__(map, targets, **kwargs)
         if (self.n_offices, self.n_colours) != (self.outcomes.n_offices, self.outcomes.n_colours):
             raise UsageError(
-                f"the outcomes table is for map {self.outcomes.map!r} ({self.outcomes.n_offices} offices); got map {map!r}",
+                f"the outcomes table is for map {self.outcomes.map!r} ({self.outcomes.n_offices} offices); "
+                f"got map {map!r}",
                 param="map",
             )
         spec = self.world.spec
@@ -363,9 +375,10 @@ class SurrogateDeliveryEnv(MailDeliveryEnv):
         elif state.place >= 0:
             state.place = (state.place + state.direction.sign) % self.n_offices
         else:
-            alike = [i for i, c in enumerate(self._office_colours) if c == outcome.colour] or list(range(self.n_offices))
+            alike = [i for i, c in enumerate(self._office_colours) if c == outcome.colour]
+            alike = alike or list(range(self.n_offices))
             state.place = alike[int(state.rng.integers(len(alike)))]
-        state.belief = state.localizer.step(state.direction.value, outcome.colour)  # type: ignore[arg-type]
+        state.belief = state.localizer.step(state.direction.value, outcome.colour)
 
     def _observation(self) -> Any:
         state, n = self._sur, self.n_offices
@@ -378,7 +391,12 @@ class SurrogateDeliveryEnv(MailDeliveryEnv):
         pending[sorted(state.pending)] = 1
         back = int(state.direction is Direction.BACK)
         if not self.flatten:
-            parts: dict[str, Any] = {"colour": colour, "direction": np.int64(back), "belief": belief, "pending": pending}
+            parts: dict[str, Any] = {
+                "colour": colour,
+                "direction": np.int64(back),
+                "belief": belief,
+                "pending": pending,
+            }
             return {key: parts[key] for key in self._parts}
         arrays = {
             "colour": colour,
