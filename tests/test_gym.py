@@ -250,10 +250,15 @@ def test_the_examples_run_as_their_docstrings_say() -> None:
     assert steps == 50
     assert info["t"] == pytest.approx(1.0)
     tabular = runpy.run_path(str(ROOT / "examples" / "gym_tabular.py"))
-    q, times, wins, _ = tabular["train"](2, seed=0, max_time=60.0)
-    assert q.shape == (88, 3)
-    assert np.count_nonzero(q) > 0  # the table learned from the episodes' rewards
-    assert len(times) == len(wins) == 2
+    q, times, wins, _ = tabular["train"](50, seed=0)  # in the surrogate: milliseconds an episode
+    assert q.shape == (110, 3)
+    assert (q != 100.0).sum() > 10  # the table learned from the episodes' rewards
+    assert len(times) == len(wins) == 50
+    ran = tabular["run"](tabular["greedy"](q), MailDeliveryEnv(targets=1, max_time=60.0), 1, 5)  # the full simulation
+    assert ran["times"][0] <= 60.0
+    assert ran["outcomes"][0] in {"success", "wrong_delivery", "timeout", "left_map"}
+    lo, hi = tabular["wilson"](200, 200)
+    assert 0.98 < lo < hi == pytest.approx(1.0)
 
 
 def test_the_surrogate_passes_the_checker_and_is_deterministic() -> None:
