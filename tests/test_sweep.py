@@ -418,8 +418,7 @@ BAD_INPUT: list[tuple[Options, str]] = [
     ({"--set": ["camera.rgb_noise=-1"]}, "mailsim: error: --set: camera.rgb_noise: expected a number >= 0; got -1"),
     (
         {"--episodes": ["0"]},
-        "mailsim sweep: error: Invalid value for '--episodes': 0 is not in the range x>=1. "
-        "See 'mailsim sweep --help'.",
+        "mailsim sweep: error: Invalid value for '--episodes': 0 is not in the range x>=1. See 'mailsim sweep --help'.",
     ),
     (
         {"--out": ["{tmp}/t.txt"]},
