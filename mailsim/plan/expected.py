@@ -32,12 +32,56 @@ from collections.abc import Set
 
 import numpy as np
 
-from mailsim.localize import most_likely
+from mailsim.config import LocalizerConfig
+from mailsim.localize import likelihood, most_likely, predict, update
 from mailsim.messages import Decision, Direction
 from mailsim.plan.base import PlanningContext, Situation
 from mailsim.plan.model import LoopModel
 
-__all__ = ["ExpectedPlanner"]
+__all__ = ["ExpectedPlanner", "FreshBelief"]
+
+
+class FreshBelief:
+    """The belief the localizer would hold if every office's patch were measured once.
+
+    Offices are told apart by the turns' bookkeeping alone: every measured office is a place along
+    the line, one on from the last in the direction of travel, so after a U-turn the robot is back
+    at places it measured on the way out. Their readings repeat the evidence the belief already
+    holds (the colours that made it turn), so here they only move the belief (the motion model of
+    the direction travelled), while a reading at a place never measured before moves and updates it,
+    as the localizer does. Until the first U-turn it is the localizer's belief.
+
+    >>> from mailsim.config import LocalizerConfig
+    >>> fresh = FreshBelief(LocalizerConfig(), (0, 1, 0, 2), 3)
+    >>> fresh.saw(Direction.FORWARD, 1).round(3).tolist()
+    [0.057, 0.83, 0.057, 0.057]
+    >>> fresh.saw(Direction.FORWARD, 0).round(3).tolist()
+    [0.066, 0.008, 0.922, 0.004]
+    >>> fresh.saw(Direction.BACK, 1).round(3).tolist()  # turned: back at the first place, moved only
+    [0.013, 0.788, 0.096, 0.103]
+    """
+
+    def __init__(self, cfg: LocalizerConfig, office_colours: tuple[int, ...], n_colours: int) -> None:
+        self.cfg, self.n_colours = cfg, n_colours
+        self.office_colours = np.asarray(office_colours)
+        n = len(office_colours)
+        self.belief = np.full(n, 1.0 / n)
+        self.place: int | None = None
+        """the place measured last, counted in offices along the map's order from the first"""
+        self.seen = (0, -1)
+        """the places measured so far, first to last: the line is travelled to and fro, so an interval"""
+
+    def saw(self, direction: Direction, colour: int) -> np.ndarray:
+        """Account for arriving, travelling in ``direction``, at an office and measuring ``colour``."""
+        place = 0 if self.place is None else self.place + direction.sign
+        self.place = place
+        self.belief = predict(self.belief, getattr(self.cfg, direction.value))
+        lo, hi = self.seen
+        if not lo <= place <= hi:
+            weights = likelihood(self.office_colours, colour, self.cfg.p_correct, self.n_colours)
+            self.belief = update(self.belief, weights)
+            self.seen = (min(lo, place), max(hi, place)) if hi >= lo else (place, place)
+        return self.belief
 
 
 class ExpectedPlanner:
@@ -66,11 +110,21 @@ class ExpectedPlanner:
         """(K, n): P(measuring colour c | at office i)"""
         self.motion = {d: _transition(n, getattr(cfg.localizer, d.value)) for d in Direction}
         """(n, n) per direction: the localizer's prediction as a matrix, belief_next = M @ belief"""
+        self.fresh = FreshBelief(cfg.localizer, tuple(ctx.office_colours), k)
+        self._asked: tuple[Direction, int, np.ndarray] | None = None
 
     def decide(self, situation: Situation) -> Decision:
         belief, pending, d = np.asarray(situation.belief, dtype=float), situation.pending, situation.direction
+        asked = self._asked
+        if asked is None or asked[0] is not d or asked[1] != situation.colour or not np.array_equal(asked[2], belief):
+            # a new office (asked again after delivering there, the situation is the same one)
+            self.fresh.saw(d, situation.colour)
+            self._asked = (d, situation.colour, belief.copy())
         office, p = most_likely(belief)
         if office in pending and p >= self.confidence:
+            if not self._confirmed(office):
+                # Sure only by counting offices twice: drive on to offices that tell more.
+                return Decision.drive_on()
             self.turns = 0
             return Decision.deliver(office)
         if p < self.lost_confidence and d is Direction.BACK:
@@ -87,6 +141,11 @@ class ExpectedPlanner:
             self.turns += 1
             return Decision.turn_around()
         return Decision.drive_on()
+
+    def _confirmed(self, office: int) -> bool:
+        """Whether the belief from offices measured once also puts the robot at ``office``, confidently."""
+        fresh_office, p = most_likely(self.fresh.belief)
+        return fresh_office == office and p >= self.confidence
 
     def _value(self, belief: np.ndarray, d: Direction, pending: Set[int], depth: int, weight: float) -> float:
         """Expected least time to finish, standing measured at an office with ``belief``, facing ``d``."""
