@@ -49,16 +49,21 @@ class FreshBelief:
     at places it measured on the way out. Their readings repeat the evidence the belief already
     holds (the colours that made it turn), so here they only move the belief (the motion model of
     the direction travelled), while a reading at a place never measured before moves and updates it,
-    as the localizer does. Until the first U-turn it is the localizer's belief.
+    as the localizer does. Until the robot is back at a place it measured, it is the localizer's belief.
 
     >>> from mailsim.config import LocalizerConfig
-    >>> fresh = FreshBelief(LocalizerConfig(), (0, 1, 0, 2), 3)
-    >>> fresh.saw(Direction.FORWARD, 1).round(3).tolist()
-    [0.057, 0.83, 0.057, 0.057]
-    >>> fresh.saw(Direction.FORWARD, 0).round(3).tolist()
-    [0.066, 0.008, 0.922, 0.004]
-    >>> fresh.saw(Direction.BACK, 1).round(3).tolist()  # turned: back at the first place, moved only
-    [0.013, 0.788, 0.096, 0.103]
+    >>> from mailsim.localize import BayesLocalizer
+    >>> colours, cfg = (0, 1, 0, 2), LocalizerConfig()
+    >>> localizer, fresh = BayesLocalizer(cfg, colours, 3), FreshBelief(cfg, colours, 3)
+    >>> for direction, colour in [(Direction.FORWARD, 1), (Direction.FORWARD, 0), (Direction.BACK, 1)]:
+    ...     belief = localizer.step(direction.value, colour)
+    ...     print(belief.round(3).tolist(), fresh.saw(direction, colour, belief).round(3).tolist())
+    [0.057, 0.83, 0.057, 0.057] [0.057, 0.83, 0.057, 0.057]
+    [0.066, 0.008, 0.922, 0.004] [0.066, 0.008, 0.922, 0.004]
+    [0.001, 0.982, 0.008, 0.009] [0.013, 0.788, 0.096, 0.103]
+
+    The third reading is of the office measured first (the robot turned around): the localizer counts
+    its colour again, the fresh belief only moves back.
     """
 
     def __init__(self, cfg: LocalizerConfig, office_colours: tuple[int, ...], n_colours: int) -> None:
@@ -69,18 +74,24 @@ class FreshBelief:
         self.place: int | None = None
         """the place measured last, counted in offices along the map's order from the first"""
         self.seen = (0, -1)
-        """the places measured so far, first to last: the line is travelled to and fro, so an interval"""
+        """the places measured so far, lowest to highest: the line is travelled to and fro, so an interval"""
+        self.again = False
+        """whether the robot has been back at a place it had measured"""
 
-    def saw(self, direction: Direction, colour: int) -> np.ndarray:
-        """Account for arriving, travelling in ``direction``, at an office and measuring ``colour``."""
+    def saw(self, direction: Direction, colour: int, belief: np.ndarray) -> np.ndarray:
+        """Account for measuring ``colour`` at the next office in ``direction``; ``belief`` is the localizer's."""
         place = 0 if self.place is None else self.place + direction.sign
-        self.place = place
-        self.belief = predict(self.belief, getattr(self.cfg, direction.value))
         lo, hi = self.seen
-        if not lo <= place <= hi:
+        new = not lo <= place <= hi
+        self.place, self.seen = place, ((min(lo, place), max(hi, place)) if hi >= lo else (place, place))
+        self.again = self.again or not new
+        if not self.again:
+            self.belief = np.array(belief, dtype=float)
+            return self.belief
+        self.belief = predict(self.belief, getattr(self.cfg, direction.value))
+        if new:
             weights = likelihood(self.office_colours, colour, self.cfg.p_correct, self.n_colours)
             self.belief = update(self.belief, weights)
-            self.seen = (min(lo, place), max(hi, place)) if hi >= lo else (place, place)
         return self.belief
 
 
@@ -118,7 +129,7 @@ class ExpectedPlanner:
         asked = self._asked
         if asked is None or asked[0] is not d or asked[1] != situation.colour or not np.array_equal(asked[2], belief):
             # a new office (asked again after delivering there, the situation is the same one)
-            self.fresh.saw(d, situation.colour)
+            self.fresh.saw(d, situation.colour, belief)
             self._asked = (d, situation.colour, belief.copy())
         office, p = most_likely(belief)
         if office in pending and p >= self.confidence:
