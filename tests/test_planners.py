@@ -79,8 +79,8 @@ def _ask(planner: ExpectedPlanner, ctx: object, readings: list[tuple[Direction, 
 def test_after_a_turn_offices_measured_again_do_not_confirm_a_belief_on_their_own(galbraith: World) -> None:
     # Offices 2, 3, 4 (green, yellow, orange) with orange misread as yellow: green, yellow, yellow is
     # offices 9, 10, 0 to the localizer (belief 0.86 in office 0), so for target 8 the planner turns.
-    # Back over offices 3 and 2 the same colours raise that belief to 0.94: counted once, they say
-    # nothing new, and office 1 (orange, as office 8 is) does not tell the two places apart either.
+    # Back over offices 3 and 2 the same colours raise that belief to 0.94 and office 1 (orange, as
+    # office 8 is) keeps it there: none of them tells the two places apart, so it must not deliver.
     ctx = Episode(galbraith, galbraith.config(), [8], seed=0).context
     out, back = Direction.FORWARD, Direction.BACK
     misread = [(out, "green"), (out, "yellow"), (out, "yellow"), (back, "yellow"), (back, "green"), (back, "orange")]

@@ -21,6 +21,17 @@ most ``max_turns`` times between two deliveries. A robot that has become lost (n
 ``lost_confidence``) while travelling back, where the report's back model (0.85 previous) rebuilds
 belief slowly, turns to travel forward again.
 
+Back over offices it measured on the way out, the robot reads the same patches again. Their colours
+agree with the belief that made it turn, whether that belief is right or rests on one misread colour,
+and the localizer, whose model (``localizer.p_correct``, 0.88, the rest shared by the other colours)
+makes a misread rare, grows surer either way: on the seed report's loop, green-yellow-orange with the
+orange misread is offices 9, 10, 0 to it (0.86), and turned back, yellow and green again take it to
+0.94. So once the robot is back at a place it has measured, the planner delivers only if a wary
+belief (:class:`WaryBelief`: the same filter, with an outlier of any colour in every reading by
+``1 - p_correct``) also puts it at that office with at least ``controller.confidence``; otherwise it
+drives on, towards offices it has not measured, which tell the places apart. Before that, deliveries
+are the localizer's alone, as the loop rule's are.
+
 With M moves (2) and K colours a decision evaluates at most (M K)^depth beliefs, each O(n) for n
 offices: 512 at the default depth 3 with the report's four colours, fewer once low-probability branches
 are cut, and none while the robot is unsure.
@@ -38,38 +49,36 @@ from mailsim.messages import Decision, Direction
 from mailsim.plan.base import PlanningContext, Situation
 from mailsim.plan.model import LoopModel
 
-__all__ = ["ExpectedPlanner", "FreshBelief"]
+__all__ = ["ExpectedPlanner", "WaryBelief"]
 
 
-class FreshBelief:
-    """The belief the localizer would hold if every office's patch were measured once.
+class WaryBelief:
+    """The localizer's belief, kept again with a measurement model that allows for outliers.
 
-    Offices are told apart by the turns' bookkeeping alone: every measured office is a place along
-    the line, one on from the last in the direction of travel, so after a U-turn the robot is back
-    at places it measured on the way out. Their readings repeat the evidence the belief already
-    holds (the colours that made it turn), so here they only move the belief (the motion model of
-    the direction travelled), while a reading at a place never measured before moves and updates it,
-    as the localizer does. Until the robot is back at a place it measured, it is the localizer's belief.
+    Each reading is taken to be, with probability ``1 - p_correct``, an outlier of any colour, and
+    otherwise a reading by the localizer's own model; a reading of the office's colour then has
+    probability ``p_correct**2 + (1 - p_correct) / K`` (0.80 for the report's 0.88 and four colours,
+    against the localizer's 0.88), so one misread colour no longer outweighs everything else. It also
+    counts the places measured (each office measured is one on from the last in the direction of
+    travel): :attr:`again` says whether the robot has been back at a place it had measured.
 
     >>> from mailsim.config import LocalizerConfig
     >>> from mailsim.localize import BayesLocalizer
     >>> colours, cfg = (0, 1, 0, 2), LocalizerConfig()
-    >>> localizer, fresh = BayesLocalizer(cfg, colours, 3), FreshBelief(cfg, colours, 3)
+    >>> localizer, wary = BayesLocalizer(cfg, colours, 3), WaryBelief(cfg, colours, 3)
     >>> for direction, colour in [(Direction.FORWARD, 1), (Direction.FORWARD, 0), (Direction.BACK, 1)]:
     ...     belief = localizer.step(direction.value, colour)
-    ...     print(belief.round(3).tolist(), fresh.saw(direction, colour, belief).round(3).tolist())
-    [0.057, 0.83, 0.057, 0.057] [0.057, 0.83, 0.057, 0.057]
-    [0.066, 0.008, 0.922, 0.004] [0.066, 0.008, 0.922, 0.004]
-    [0.001, 0.982, 0.008, 0.009] [0.013, 0.788, 0.096, 0.103]
-
-    The third reading is of the office measured first (the robot turned around): the localizer counts
-    its colour again, the fresh belief only moves back.
+    ...     print(belief.round(3).tolist(), wary.saw(direction, colour).round(3).tolist(), wary.again)
+    [0.057, 0.83, 0.057, 0.057] [0.085, 0.745, 0.085, 0.085] False
+    [0.066, 0.008, 0.922, 0.004] [0.104, 0.016, 0.868, 0.012] False
+    [0.001, 0.982, 0.008, 0.009] [0.004, 0.962, 0.014, 0.02] True
     """
 
     def __init__(self, cfg: LocalizerConfig, office_colours: tuple[int, ...], n_colours: int) -> None:
         self.cfg, self.n_colours = cfg, n_colours
         self.office_colours = np.asarray(office_colours)
         n = len(office_colours)
+        self.p_correct = cfg.p_correct**2 + (1.0 - cfg.p_correct) / n_colours
         self.belief = np.full(n, 1.0 / n)
         self.place: int | None = None
         """the place measured last, counted in offices along the map's order from the first"""
@@ -78,20 +87,14 @@ class FreshBelief:
         self.again = False
         """whether the robot has been back at a place it had measured"""
 
-    def saw(self, direction: Direction, colour: int, belief: np.ndarray) -> np.ndarray:
-        """Account for measuring ``colour`` at the next office in ``direction``; ``belief`` is the localizer's."""
+    def saw(self, direction: Direction, colour: int) -> np.ndarray:
+        """Account for measuring ``colour`` at the next office in ``direction``."""
         place = 0 if self.place is None else self.place + direction.sign
         lo, hi = self.seen
-        new = not lo <= place <= hi
+        self.again = self.again or lo <= place <= hi
         self.place, self.seen = place, ((min(lo, place), max(hi, place)) if hi >= lo else (place, place))
-        self.again = self.again or not new
-        if not self.again:
-            self.belief = np.array(belief, dtype=float)
-            return self.belief
-        self.belief = predict(self.belief, getattr(self.cfg, direction.value))
-        if new:
-            weights = likelihood(self.office_colours, colour, self.cfg.p_correct, self.n_colours)
-            self.belief = update(self.belief, weights)
+        weights = likelihood(self.office_colours, colour, self.p_correct, self.n_colours)
+        self.belief = update(predict(self.belief, getattr(self.cfg, direction.value)), weights)
         return self.belief
 
 
@@ -121,7 +124,7 @@ class ExpectedPlanner:
         """(K, n): P(measuring colour c | at office i)"""
         self.motion = {d: _transition(n, getattr(cfg.localizer, d.value)) for d in Direction}
         """(n, n) per direction: the localizer's prediction as a matrix, belief_next = M @ belief"""
-        self.fresh = FreshBelief(cfg.localizer, tuple(ctx.office_colours), k)
+        self.wary = WaryBelief(cfg.localizer, tuple(ctx.office_colours), k)
         self._asked: tuple[Direction, int, np.ndarray] | None = None
 
     def decide(self, situation: Situation) -> Decision:
@@ -129,12 +132,12 @@ class ExpectedPlanner:
         asked = self._asked
         if asked is None or asked[0] is not d or asked[1] != situation.colour or not np.array_equal(asked[2], belief):
             # a new office (asked again after delivering there, the situation is the same one)
-            self.fresh.saw(d, situation.colour, belief)
+            self.wary.saw(d, situation.colour)
             self._asked = (d, situation.colour, belief.copy())
         office, p = most_likely(belief)
         if office in pending and p >= self.confidence:
             if not self._confirmed(office):
-                # Sure only by counting offices twice: drive on to offices that tell more.
+                # Sure only by counting the offices seen twice: drive on to offices that tell more.
                 return Decision.drive_on()
             self.turns = 0
             return Decision.deliver(office)
@@ -154,9 +157,12 @@ class ExpectedPlanner:
         return Decision.drive_on()
 
     def _confirmed(self, office: int) -> bool:
-        """Whether the belief from offices measured once also puts the robot at ``office``, confidently."""
-        fresh_office, p = most_likely(self.fresh.belief)
-        return fresh_office == office and p >= self.confidence
+        """Whether the robot may deliver at ``office``: before it is back at a place it measured, when the
+        localizer is sure; after, only if the wary belief puts it there with the same confidence too."""
+        if not self.wary.again:
+            return True
+        wary_office, p = most_likely(self.wary.belief)
+        return wary_office == office and p >= self.confidence
 
     def _value(self, belief: np.ndarray, d: Direction, pending: Set[int], depth: int, weight: float) -> float:
         """Expected least time to finish, standing measured at an office with ``belief``, facing ``d``."""
