@@ -125,6 +125,8 @@ class ExpectedPlanner:
         self.motion = {d: _transition(n, getattr(cfg.localizer, d.value)) for d in Direction}
         """(n, n) per direction: the localizer's prediction as a matrix, belief_next = M @ belief"""
         self.wary = WaryBelief(cfg.localizer, tuple(ctx.office_colours), k)
+        self._spared = False
+        """whether a refused delivery has given back a turn since the last delivery"""
         self._asked: tuple[Direction, int, np.ndarray] | None = None
 
     def decide(self, situation: Situation) -> Decision:
@@ -137,9 +139,12 @@ class ExpectedPlanner:
         office, p = most_likely(belief)
         if office in pending and p >= self.confidence:
             if not self._confirmed(office):
-                # Sure only by counting the offices seen twice: drive on to offices that tell more.
+                # Sure only by counting the offices seen twice: drive on to offices that tell more, and
+                # may come back here once more even if the turns are spent (rather than drive the loop).
+                if not self._spared:
+                    self.turns, self._spared = min(self.turns, self.max_turns - 1), True
                 return Decision.drive_on()
-            self.turns = 0
+            self.turns, self._spared = 0, False
             return Decision.deliver(office)
         if p < self.lost_confidence and d is Direction.BACK:
             # Lost while travelling back, where the report's back model (0.85 previous) rebuilds belief
@@ -148,7 +153,9 @@ class ExpectedPlanner:
         if p < self.turn_confidence:
             return Decision.drive_on()
         if self.turns >= self.max_turns:
-            return Decision.drive_on()
+            # Out of turns, travel forward, as the loop rule does: travelling back, the report's back
+            # model (0.10 same) cannot tell two offices of one colour side by side apart.
+            return Decision.turn_around() if d is Direction.BACK else Decision.drive_on()
         on = self._move(belief, d, pending, self.depth, 1.0)
         turned = self.model.timings.uturn + self._move(belief, d.reverse, pending, self.depth, 1.0)
         if turned + self.margin < on:
