@@ -15,7 +15,8 @@ from mailsim.control.seed import SeedController
 from mailsim.episode import Episode, run_episode
 from mailsim.localize import BayesLocalizer, likelihood, predict, update
 from mailsim.messages import Decision, Direction
-from mailsim.plan import ExpectedPlanner, LikelyPlanner, Situation
+from mailsim.plan import ExpectedPlanner, LikelyPlanner, Planner, PlanningContext, Situation
+from mailsim.plan.expected import WaryExpectedPlanner
 from mailsim.sim import World
 from mailsim.task import RandomTargets
 
@@ -66,13 +67,16 @@ def test_a_confident_planner_turns_for_a_target_just_behind_and_drives_on_for_on
     assert planner(ctx).decide(_situation(2, 0.99, {2, 5})) == Decision.deliver(2)
 
 
-def _ask(planner: ExpectedPlanner, ctx: object, readings: list[tuple[Direction, str]], pending: set[int]) -> list[Decision]:
+def _ask(
+    planner: Planner, ctx: PlanningContext, readings: list[tuple[Direction, str]], pending: set[int]
+) -> list[Decision]:
     """The planner's decisions at offices measured in ``readings``, beliefs from the seed's localizer."""
-    localizer = BayesLocalizer(ctx.config.localizer, ctx.office_colours, len(ctx.colour_names))  # type: ignore[attr-defined]
+    localizer = BayesLocalizer(ctx.config.localizer, ctx.office_colours, len(ctx.colour_names))
     decisions = []
     for t, (direction, name) in enumerate(readings):
-        colour = ctx.colour_names.index(name)  # type: ignore[attr-defined]
-        decisions.append(planner.decide(Situation(localizer.step(direction.value, colour), pending, direction, t, colour)))
+        colour = ctx.colour_names.index(name)
+        belief = localizer.step(direction.value, colour)
+        decisions.append(planner.decide(Situation(belief, pending, direction, float(t), colour)))
     return decisions
 
 
@@ -80,19 +84,20 @@ def test_after_a_turn_offices_measured_again_do_not_confirm_a_belief_on_their_ow
     # Offices 2, 3, 4 (green, yellow, orange) with orange misread as yellow: green, yellow, yellow is
     # offices 9, 10, 0 to the localizer (belief 0.86 in office 0), so for target 8 the planner turns.
     # Back over offices 3 and 2 the same colours raise that belief to 0.94 and office 1 (orange, as
-    # office 8 is) keeps it there: none of them tells the two places apart, so it must not deliver.
+    # office 8 is) keeps it there: none of them tells the two places apart.
     ctx = Episode(galbraith, galbraith.config(), [8], seed=0).context
     out, back = Direction.FORWARD, Direction.BACK
     misread = [(out, "green"), (out, "yellow"), (out, "yellow"), (back, "yellow"), (back, "green"), (back, "orange")]
-    decisions = _ask(ExpectedPlanner(ctx), ctx, misread, {8})
+    assert _ask(ExpectedPlanner(ctx), ctx, misread, {8})[-1] == Decision.deliver(8)  # the localizer alone
+    decisions = _ask(WaryExpectedPlanner(ctx), ctx, misread, {8})
     assert decisions[2] == Decision.turn_around()
     assert Decision.deliver(8) not in decisions[3:]
     # An office not measured before that agrees (office 7, purple, behind office 8) confirms it.
-    then = _ask(ExpectedPlanner(ctx), ctx, [*misread, (back, "purple"), (out, "orange")], {8})
+    then = _ask(WaryExpectedPlanner(ctx), ctx, [*misread, (back, "purple"), (out, "orange")], {8})
     assert then[-1] == Decision.deliver(8)
-    # Without a turn there is nothing counted twice: the loop rule's evidence, as before.
+    # Without a turn the localizer's belief decides, as the loop rule's does.
     ahead = [(out, "green"), (out, "yellow"), (out, "yellow"), (out, "orange"), (out, "green")]
-    assert _ask(ExpectedPlanner(ctx), ctx, ahead, {2})[-1] == Decision.deliver(2)
+    assert _ask(WaryExpectedPlanner(ctx), ctx, ahead, {2})[-1] == Decision.deliver(2)
 
 
 def test_the_likely_planner_drives_on_until_it_is_sure(galbraith: World) -> None:

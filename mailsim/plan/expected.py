@@ -26,11 +26,14 @@ agree with the belief that made it turn, whether that belief is right or rests o
 and the localizer, whose model (``localizer.p_correct``, 0.88, the rest shared by the other colours)
 makes a misread rare, grows surer either way: on the seed report's loop, green-yellow-orange with the
 orange misread is offices 9, 10, 0 to it (0.86), and turned back, yellow and green again take it to
-0.94. So once the robot is back at a place it has measured, the planner delivers only if a wary
-belief (:class:`WaryBelief`: the same filter, with an outlier of any colour in every reading by
+0.94, so the planner delivers at the wrong office. With ``wary=True``
+(:class:`WaryExpectedPlanner`), once the robot is back at a place it has measured, it delivers only if
+a :class:`WaryBelief` (the same filter, with an outlier of any colour in every reading by
 ``1 - p_correct``) also puts it at that office with at least ``controller.confidence``; otherwise it
-drives on, towards offices it has not measured, which tell the places apart. Before that, deliveries
-are the localizer's alone, as the loop rule's are.
+drives on, towards offices it has not measured, which tell the places apart. A refused delivery gives
+back one turn, and a robot out of turns while travelling back turns to travel forward, as the loop
+rule does. That is safer where colours are misread (the ``seed`` noise preset) and slower where they
+are not: the evidence it waits for is what the plain planner saves time by not gathering.
 
 With M moves (2) and K colours a decision evaluates at most (M K)^depth beliefs, each O(n) for n
 offices: 512 at the default depth 3 with the report's four colours, fewer once low-probability branches
@@ -49,7 +52,7 @@ from mailsim.messages import Decision, Direction
 from mailsim.plan.base import PlanningContext, Situation
 from mailsim.plan.model import LoopModel
 
-__all__ = ["ExpectedPlanner", "WaryBelief"]
+__all__ = ["ExpectedPlanner", "WaryBelief", "WaryExpectedPlanner"]
 
 
 class WaryBelief:
@@ -110,6 +113,7 @@ class ExpectedPlanner:
         turn_confidence: float = 0.75,
         max_turns: int = 2,
         lost_confidence: float = 0.5,
+        wary: bool = False,
     ) -> None:
         self.model = LoopModel.from_context(ctx)
         self.depth, self.tolerance, self.margin = depth, tolerance, margin
@@ -124,15 +128,16 @@ class ExpectedPlanner:
         """(K, n): P(measuring colour c | at office i)"""
         self.motion = {d: _transition(n, getattr(cfg.localizer, d.value)) for d in Direction}
         """(n, n) per direction: the localizer's prediction as a matrix, belief_next = M @ belief"""
-        self.wary = WaryBelief(cfg.localizer, tuple(ctx.office_colours), k)
+        self.wary = WaryBelief(cfg.localizer, tuple(ctx.office_colours), k) if wary else None
+        """the second opinion a delivery after a turn needs, or None: deliveries are the localizer's alone"""
         self._spared = False
         """whether a refused delivery has given back a turn since the last delivery"""
         self._asked: tuple[Direction, int, np.ndarray] | None = None
 
     def decide(self, situation: Situation) -> Decision:
         belief, pending, d = np.asarray(situation.belief, dtype=float), situation.pending, situation.direction
-        asked = self._asked
-        if asked is None or asked[0] is not d or asked[1] != situation.colour or not np.array_equal(asked[2], belief):
+        asked = (d, situation.colour, belief)
+        if self.wary is not None and not _same(self._asked, asked):
             # a new office (asked again after delivering there, the situation is the same one)
             self.wary.saw(d, situation.colour)
             self._asked = (d, situation.colour, belief.copy())
@@ -153,9 +158,9 @@ class ExpectedPlanner:
         if p < self.turn_confidence:
             return Decision.drive_on()
         if self.turns >= self.max_turns:
-            # Out of turns, travel forward, as the loop rule does: travelling back, the report's back
-            # model (0.10 same) cannot tell two offices of one colour side by side apart.
-            return Decision.turn_around() if d is Direction.BACK else Decision.drive_on()
+            # Out of turns, the wary planner travels forward, as the loop rule does: travelling back, the
+            # report's back model (0.10 same) cannot tell two offices of one colour side by side apart.
+            return Decision.turn_around() if self.wary is not None and d is Direction.BACK else Decision.drive_on()
         on = self._move(belief, d, pending, self.depth, 1.0)
         turned = self.model.timings.uturn + self._move(belief, d.reverse, pending, self.depth, 1.0)
         if turned + self.margin < on:
@@ -166,7 +171,7 @@ class ExpectedPlanner:
     def _confirmed(self, office: int) -> bool:
         """Whether the robot may deliver at ``office``: before it is back at a place it measured, when the
         localizer is sure; after, only if the wary belief puts it there with the same confidence too."""
-        if not self.wary.again:
+        if self.wary is None or not self.wary.again:
             return True
         wary_office, p = most_likely(self.wary.belief)
         return wary_office == office and p >= self.confidence
@@ -197,6 +202,18 @@ class ExpectedPlanner:
                 continue
             rest += chance * self._value(joint[colour] / chance, d, pending, depth - 1, weight * chance)
         return travel + rest
+
+
+class WaryExpectedPlanner(ExpectedPlanner):
+    """:class:`ExpectedPlanner` that, once back at a place it measured, delivers only when a
+    :class:`WaryBelief` agrees (``--planner mailsim.plan.expected:WaryExpectedPlanner``)."""
+
+    def __init__(self, ctx: PlanningContext) -> None:
+        super().__init__(ctx, wary=True)
+
+
+def _same(a: tuple[Direction, int, np.ndarray] | None, b: tuple[Direction, int, np.ndarray]) -> bool:
+    return a is not None and a[0] is b[0] and a[1] == b[1] and np.array_equal(a[2], b[2])
 
 
 def _transition(n: int, probs: tuple[float, float, float]) -> np.ndarray:
