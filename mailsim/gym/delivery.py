@@ -8,6 +8,7 @@ mailsim's own :class:`~mailsim.episode.Episode`.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 import gymnasium as gym
@@ -208,29 +209,38 @@ class MailDeliveryEnv(gym.Env[Any, np.int64]):
             step(action)
 
     def _observation(self) -> Any:
-        situation, n = self._planner.situation, self.n_offices
-        colour = np.zeros(self.n_colours, np.float32)
+        situation = self._planner.situation
         if situation is None:  # the episode ended before the first office: nothing measured yet
-            direction, belief = Direction.FORWARD, np.full(n, 1.0 / n, np.float32)
-        else:
-            colour[situation.colour] = 1.0
-            direction, belief = situation.direction, np.asarray(situation.belief, np.float32)
-        pending = np.zeros(n, np.int8)
-        pending[sorted(self._controller.pending)] = 1
+            return self.observe(-1, Direction.FORWARD, None, self._controller.pending)
+        return self.observe(situation.colour, situation.direction, situation.belief, self._controller.pending)
+
+    def observe(
+        self, colour: int, direction: Direction, belief: Sequence[float] | np.ndarray | None, pending: Iterable[int]
+    ) -> Any:
+        """The observation of the colour measured (its index; -1: none yet), the direction of travel, the
+        belief (None: uniform, nothing measured) and the pending targets: a Dict of the chosen parts, or
+        their concatenation as one float32 Box when flattened."""
+        n = self.n_offices
+        one_hot = np.zeros(self.n_colours, np.float32)
+        if colour >= 0:
+            one_hot[colour] = 1.0
+        beliefs = np.full(n, 1.0 / n, np.float32) if belief is None else np.asarray(belief, np.float32)
+        targets = np.zeros(n, np.int8)
+        targets[sorted(pending)] = 1
         back = int(direction is Direction.BACK)
         if not self.flatten:
             parts: dict[str, Any] = {
-                "colour": colour,
+                "colour": one_hot,
                 "direction": np.int64(back),
-                "belief": belief,
-                "pending": pending,
+                "belief": beliefs,
+                "pending": targets,
             }
             return {key: parts[key] for key in self._parts}
         arrays: dict[str, np.ndarray] = {
-            "colour": colour,
+            "colour": one_hot,
             "direction": np.eye(2, dtype=np.float32)[back],
-            "belief": belief,
-            "pending": pending.astype(np.float32),
+            "belief": beliefs,
+            "pending": targets.astype(np.float32),
         }
         return np.concatenate([arrays[key] for key in self._parts], dtype=np.float32)
 

@@ -381,30 +381,9 @@ class SurrogateDeliveryEnv(MailDeliveryEnv):
         state.belief = state.localizer.step(state.direction.value, outcome.colour)
 
     def _observation(self) -> Any:
-        state, n = self._sur, self.n_offices
+        state = self._sur
         assert state is not None
-        colour = np.zeros(self.n_colours, np.float32)
-        if state.colour >= 0:
-            colour[state.colour] = 1.0
-        belief = np.asarray(state.belief if state.belief is not None else np.full(n, 1.0 / n), np.float32)
-        pending = np.zeros(n, np.int8)
-        pending[sorted(state.pending)] = 1
-        back = int(state.direction is Direction.BACK)
-        if not self.flatten:
-            parts: dict[str, Any] = {
-                "colour": colour,
-                "direction": np.int64(back),
-                "belief": belief,
-                "pending": pending,
-            }
-            return {key: parts[key] for key in self._parts}
-        arrays = {
-            "colour": colour,
-            "direction": np.eye(2, dtype=np.float32)[back],
-            "belief": belief,
-            "pending": pending.astype(np.float32),
-        }
-        return np.concatenate([arrays[key] for key in self._parts], dtype=np.float32)
+        return self.observe(state.colour, state.direction, state.belief, state.pending)
 
     def _info(self) -> dict[str, Any]:
         state = self._sur
