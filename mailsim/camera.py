@@ -58,9 +58,12 @@ _COL_SCALE = 2 * ROWS
 
 @cache
 def _threadpools() -> Any:
-    """The process's BLAS and OpenMP pools, found once (finding them costs about a millisecond)."""
-    from threadpoolctl import ThreadpoolController
-
+    """The process's BLAS and OpenMP pools, found once (finding them costs about a millisecond); None
+    where threadpoolctl is missing (an environment installed before mailsim depended on it)."""
+    try:
+        from threadpoolctl import ThreadpoolController
+    except ImportError:
+        return None
     return ThreadpoolController()
 
 
@@ -70,9 +73,15 @@ def single_threaded_blas() -> Iterator[None]:
 
     The camera's products are (2 x 384) @ (384 x 6 B): far too small to gain from BLAS threads,
     which only spin and, on a busy machine, steal the cores other episodes run on. The limit holds
-    only inside the block, so a program using mailsim keeps its own numpy as it set it.
+    only inside the block, so a program using mailsim keeps its own numpy as it set it. Without
+    threadpoolctl the block runs with BLAS as it is: the camera's sums are exact integers, so the
+    results are the same to the bit, only slower on a busy machine.
     """
-    with _threadpools().limit(limits=1, user_api="blas"):
+    pools = _threadpools()
+    if pools is None:
+        yield
+        return
+    with pools.limit(limits=1, user_api="blas"):
         yield
 
 

@@ -521,18 +521,32 @@ def test_the_dependency_table_is_pyprojects() -> None:
     assert sorted(REQUIREMENTS.values()) == sorted(project["dependencies"])
 
 
+def _run_without(module: str, args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
+    """``mailsim ARGS`` in a Python where importing ``module`` fails, as in an environment installed
+    before it was a dependency."""
+    code = f"import sys; sys.modules[{module!r}] = None; from mailsim.cli import main; sys.exit(main({args!r}))"
+    return subprocess.run([sys.executable, "-c", code], cwd=cwd, capture_output=True, text=True, check=False)
+
+
 def test_a_missing_dependency_is_one_line_naming_it_and_the_fix(tmp_path: Path) -> None:
-    # As in an environment installed before threadpoolctl was a dependency: its import fails.
-    code = (
-        "import sys; sys.modules['threadpoolctl'] = None; from mailsim.cli import main; "
-        f"sys.exit(main(['run', '--map', {str(GALBRAITH)!r}, '--deliver', '7', '--seed', '1', '-q']))"
-    )
-    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=False)
+    # Without the cache, loading the map needs YAML.
+    args = ["--no-cache", "run", "--map", str(GALBRAITH), "--deliver", "7", "--seed", "1", "-q"]
+    done = _run_without("yaml", args, tmp_path)
     assert done.returncode == 2
     (line,) = done.stderr.strip().splitlines()
     assert line == (
-        f"mailsim: error: mailsim needs threadpoolctl>=3.1, which is not installed in this Python ({sys.executable}); "
+        f"mailsim: error: mailsim needs pyyaml>=6.0, which is not installed in this Python ({sys.executable}); "
         "install mailsim again (python -m pip install .) or the package alone "
-        "(python -m pip install 'threadpoolctl>=3.1')"
+        "(python -m pip install 'pyyaml>=6.0')"
     )
     assert done.stdout == ""
+
+
+def test_without_threadpoolctl_the_demo_runs_the_same(tmp_path: Path) -> None:
+    # threadpoolctl only keeps BLAS on one thread; the camera's sums are exact, so nothing else changes.
+    args = ["run", "--map", str(GALBRAITH), "--deliver", "7", "9", "0", "--seed", "1", "--json", "-q"]
+    without, with_it = _run_without("threadpoolctl", args, tmp_path), _run_without("no_such_module", args, tmp_path)
+    assert (without.returncode, with_it.returncode) == (0, 0), without.stderr
+    runs = [{k: v for k, v in json.loads(done.stdout).items() if k != "wall_time_s"} for done in (without, with_it)]
+    assert runs[0] == runs[1]
+    assert json.loads(without.stdout)["success"] is True
