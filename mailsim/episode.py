@@ -384,14 +384,15 @@ class Episode:
     def _moved(self, reading: CameraReading, reward: float, action: Action) -> Step:
         """The second half of a step, once the simulation has moved and read ``reading``."""
         sim = self.sim
+        pose = sim.pose
         self.reading = reading
-        self._recent.append(sim.pose)
+        self._recent.append(pose)
         if reading.line_idx == 0:
             self._dark(abs(action.v) * sim.dt)
         elif self._dark_m:
             self._line_found()
         if self._poses is not None:
-            self._poses.append(sim.pose)
+            self._poses.append(pose)
         if sim.off_map:
             self.terminated = self.done = True
             return Step(reading, reward, True, False)
