@@ -28,7 +28,16 @@ from mailsim.messages import CameraReading
 from mailsim.rng import Gaussian, Uniform
 from mailsim.world.raster import COVER_SCALE, Floor
 
+try:  # the gather compiled (setup.py); without it, numpy gives the same sums to the bit
+    from _mailsim_camera import footprint_sums as _footprint_sums  # type: ignore[import-not-found,unused-ignore]
+except ImportError:  # pragma: no cover - installs without a C compiler
+    _footprint_sums = None
+
+COMPILED = _footprint_sums is not None
+"""Whether the camera gathers with its compiled loop (one call a frame) rather than numpy (about ten)."""
+
 __all__ = [
+    "COMPILED",
     "IMAGE_WIDTH",
     "Camera",
     "CameraNoise",
@@ -54,6 +63,9 @@ _ROT_Q = float(2**30)
 
 _COL_SCALE = 2 * ROWS
 """Columns are shifted row by row in steps of 1 / (2 ROWS) of a column: scaled by this, they are integers."""
+
+_reading = CameraReading._make
+"""A CameraReading from its two fields, without the Python-level ``__new__`` (a frame is made every step)."""
 
 
 @cache
@@ -126,6 +138,7 @@ class Camera:
         # coordinate in sixteenths. The sums are then exact integers in double precision, whatever order
         # the matrix product adds them in, so readings are the same to the bit on any BLAS and CPU.
         self._weights = np.stack([np.ones(n), np.rint(col.ravel() * _COL_SCALE)]).astype(np.float64)
+        self._columns = self._weights[1].astype(np.int64)  # the compiled gather's integer weights
         self._table = floor.table
         self._width_px = floor.shape[1]
         self._inv_res = 1.0 / res
@@ -142,17 +155,24 @@ class Camera:
         self._visit = -1
         self._offset = (0.0, 0.0, 0.0)
 
-    def _gather(self, x: float, y: float, theta: float) -> list[list[float]]:
-        """[[r, g, b, line, office, office_id] sums over the samples, [.., line column moment, ..]]."""
-        rotation = complex(round(math.cos(theta) * _ROT_Q), -round(math.sin(theta) * _ROT_Q)) / _ROT_Q
+    def _gather(self, x: float, y: float, theta: float) -> tuple[list[float], float]:
+        """The footprint's [r, g, b, line, office, office_id] sums over the samples, and the line's column
+        moment (its coverage weighted by each sample's column, in sixteenths)."""
+        q = _ROT_Q
+        c, d = round(math.cos(theta) * q) / q, -round(math.sin(theta) * q) / q
+        inv, floor = self._inv_res, self.floor
+        ox, oy = (x - floor.x0) * inv, (floor.y1 - y) * inv
+        if _footprint_sums is not None:
+            sums, moment = _footprint_sums(self._grid, self._columns, self._table, self._width_px, c, d, ox, oy)
+            return list(sums), moment
         z = self._z
-        np.multiply(self._grid, rotation, out=z)
-        np.add(z, complex((x - self.floor.x0) * self._inv_res, (self.floor.y1 - y) * self._inv_res), out=z)
+        np.multiply(self._grid, complex(c, d), out=z)
+        np.add(z, complex(ox, oy), out=z)
         flat = z.imag.astype(np.intp)
         flat *= self._width_px
         flat += z.real.astype(np.intp)
-        sums: list[list[float]] = (self._weights @ self._table.take(flat, axis=0)).tolist()
-        return sums
+        totals, moments = (self._weights @ self._table.take(flat, axis=0)).tolist()
+        return totals, moments[3]
 
     def _line_column(self, cover: float, moment: float) -> float:
         """The line's image column from the summed coverage (0-255 per sample) and its column moment;
@@ -166,21 +186,20 @@ class Camera:
 
         The pose must keep the footprint on the floor raster (:class:`mailsim.sim.Simulation` checks).
         """
-        (r, g, b, cover, _, _), (_, _, _, moment, _, _) = self._gather(x, y, theta)
+        (r, g, b, cover, _, _), moment = self._gather(x, y, theta)
         n = self._n
         return r / n, g / n, b / n, self._line_column(cover, moment)
 
     def read(self, x: float, y: float, theta: float) -> CameraReading:
         """One noisy frame at pose (x, y, theta)."""
-        sums, moments = self._gather(x, y, theta)
-        return self.frame(sums, moments)
+        sums, moment = self._gather(x, y, theta)
+        return self.frame(sums, moment)
 
-    def frame(self, sums: Sequence[float], moments: Sequence[float]) -> CameraReading:
-        """The noisy frame of the footprint's ``sums`` (and column ``moments``) from a gather."""
+    def frame(self, sums: Sequence[float], moment: float) -> CameraReading:
+        """The noisy frame of the footprint's ``sums`` and the line's column ``moment``, from a gather."""
         cfg, noise = self.cfg, self.noise
         assert noise is not None, "Camera.reset() gives the episode's noise first"
         r, g, b, cover, office, office_id = sums
-        moment = moments[3]
         n = self._n
         r, g, b = r / n, g / n, b / n
         if cfg.patch_noise:
@@ -197,20 +216,27 @@ class Camera:
         gain = noise.gain
         if cfg.rgb_noise:
             s = cfg.rgb_noise
-            r = gain * r + s * noise.rgb()
-            g = gain * g + s * noise.rgb()
-            b = gain * b + s * noise.rgb()
+            draw = noise.rgb
+            r = gain * r + s * draw()
+            g = gain * g + s * draw()
+            b = gain * b + s * draw()
         else:
             r, g, b = gain * r, gain * g, gain * b
-        rgb = (min(max(r, 0.0), 255.0), min(max(g, 0.0), 255.0), min(max(b, 0.0), 255.0))
-        col = self._line_column(cover, moment)
-        if col < 0:
-            return CameraReading(rgb, 0)
+        # Clipped to 0-255 (most frames are inside: two comparisons each, no calls).
+        rgb = (
+            r if 0.0 <= r <= 255.0 else (0.0 if r < 0.0 else 255.0),
+            g if 0.0 <= g <= 255.0 else (0.0 if g < 0.0 else 255.0),
+            b if 0.0 <= b <= 255.0 else (0.0 if b < 0.0 else 255.0),
+        )
+        if cover < LINE_MIN * COVER_SCALE:
+            return _reading((rgb, 0))
+        col = (moment / (cover * _COL_SCALE) + 0.5) * (IMAGE_WIDTH / COLS)
         if cfg.line_noise:
             col += cfg.line_noise * noise.line()
         if cfg.line_dropout and noise.dropout() < cfg.line_dropout:
-            return CameraReading(rgb, 0)
-        return CameraReading(rgb, min(max(round(col), 1), IMAGE_WIDTH))
+            return _reading((rgb, 0))
+        idx = round(col)
+        return _reading((rgb, idx if 1 <= idx <= IMAGE_WIDTH else (1 if idx < 1 else IMAGE_WIDTH)))
 
 
 def stack_grids(cameras: Sequence[Camera]) -> np.ndarray:
@@ -221,14 +247,17 @@ def stack_grids(cameras: Sequence[Camera]) -> np.ndarray:
 def read_together(
     cameras: Sequence[Camera], poses: Sequence[tuple[float, float, float]], grid: np.ndarray | None = None
 ) -> list[CameraReading]:
-    """Each camera's noisy frame at its pose, from one gather and one product for all of them.
+    """Each camera's noisy frame at its pose: with numpy, from one gather and one product for all of them.
 
     The cameras look at one floor; ``grid`` is their :func:`stack_grids`, when the caller keeps it.
     Every element of the footprints' rotation and every sum is the same operation on the same exact
     values as in :meth:`Camera.read`, so each frame is the one that camera would read alone, to the bit.
+    The compiled gather (:data:`COMPILED`) reads each camera in one call, less than stacking them costs.
     """
     if not cameras:
         return []
+    if _footprint_sums is not None:
+        return [c.read(x, y, th) for c, (x, y, th) in zip(cameras, poses, strict=True)]
     first = cameras[0]
     floor, n = first.floor, first._n
     if grid is None:
@@ -245,4 +274,4 @@ def read_together(
     flat += z.real.astype(np.intp)
     gathered = first._table.take(flat, axis=0).reshape(n, -1)
     sums, moments = (first._weights @ gathered).tolist()
-    return [c.frame(sums[6 * i : 6 * i + 6], moments[6 * i : 6 * i + 6]) for i, c in enumerate(cameras)]
+    return [c.frame(sums[6 * i : 6 * i + 6], moments[6 * i + 3]) for i, c in enumerate(cameras)]

@@ -17,6 +17,11 @@ import pymunk
 from mailsim.config import MotionConfig, RobotConfig
 from mailsim.messages import Command, Pose
 
+# The body's property setters themselves: assigning the attributes goes through a Python-level
+# __setattr__ of pymunk's first (a typing aid), which costs as much again, and drive() runs every step.
+_set_velocity: Callable[[pymunk.Body, tuple[float, float]], None] = pymunk.Body.velocity.fset  # type: ignore[attr-defined]
+_set_angular_velocity: Callable[[pymunk.Body, float], None] = pymunk.Body.angular_velocity.fset  # type: ignore[attr-defined]
+
 __all__ = ["AXLE_TO_CENTRE", "FOOTPRINT", "Command", "Pose", "Robot", "Velocity", "chord_length", "unicycle_step"]
 
 FOOTPRINT = (0.281, 0.306)
@@ -141,8 +146,8 @@ class Robot:
         mid = body.angle + 0.5 * w * dt
         # Velocity along the chord of the arc, so pymunk's position update lands exactly on the arc.
         speed = chord_length(v, w, dt) / dt
-        body.velocity = (speed * math.cos(mid), speed * math.sin(mid))
-        body.angular_velocity = w
+        _set_velocity(body, (speed * math.cos(mid), speed * math.sin(mid)))
+        _set_angular_velocity(body, w)
 
     def detach(self) -> None:
         """Take the body out of its space (a shared one goes on stepping the other robots)."""

@@ -124,7 +124,8 @@ DISTRIBUTIONS = {"PIL": "pillow", "yaml": "pyyaml", "distributed": "dask", "imag
 """Import names whose distribution is called otherwise."""
 
 OPTIONAL = {"click"}
-"""Imported only inside ``try: ... except ImportError``: Typer's usage errors come from click where it has it."""
+"""Imported only inside ``try: ... except ImportError``: Typer's usage errors come from click where it has it.
+(``_mailsim_camera`` is mailsim's own compiled gather, built by setup.py.)"""
 
 SIMULATED_ROS = ROOT / "mailsim" / "ros" / "sim"
 """The simulated rospy a node imports: its packages import each other by their top-level names (and a node's
@@ -150,7 +151,7 @@ def test_every_package_the_code_imports_is_declared() -> None:
                 names = [node.module]
             for name in names:
                 top = name.split(".")[0]
-                if top in stdlib or top == "mailsim" or top in OPTIONAL:
+                if top in stdlib or top in {"mailsim", "_mailsim_camera"} or top in OPTIONAL:
                     continue
                 if DISTRIBUTIONS.get(top, top).lower() not in declared:
                     missing.add(f"{path.relative_to(ROOT)}: {top}")

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import itertools
 import math
+import shutil
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import mailsim.camera as camera_module
 from mailsim.camera import IMAGE_WIDTH, Camera, CameraNoise, CameraReading
 from mailsim.config import CameraConfig
 from mailsim.rng import Gaussian, Uniform
@@ -286,11 +288,14 @@ def test_the_cameras_sums_are_exact_integers_so_readings_do_not_depend_on_blas(g
     # Table entries and weights are integers, so the matrix product's sums are exact in any order.
     camera = Camera(galbraith.floor, CameraConfig())
     rng = np.random.default_rng(5)
+    covers = []
     for _ in range(50):
         s = float(rng.uniform(0, galbraith.spec.loop.length))
         x, y, heading = galbraith.spec.loop.at(s)
-        sums = camera._gather(x + rng.normal(0, 0.03), y + rng.normal(0, 0.03), heading + rng.normal(0, 0.3))
-        assert all(float(v).is_integer() for row in sums for v in row)
+        sums, moment = camera._gather(x + rng.normal(0, 0.03), y + rng.normal(0, 0.03), heading + rng.normal(0, 0.3))
+        assert all(float(v).is_integer() for v in [*sums, moment])
+        covers.append(sums[3])
+    assert sum(c > 0 for c in covers) > 25  # most see the line: the moments are not all trivially zero
 
 
 def test_rotating_the_footprint_is_exact_so_no_cpu_can_round_it_differently(galbraith: World) -> None:
@@ -308,3 +313,36 @@ def test_rotating_the_footprint_is_exact_so_no_cpu_can_round_it_differently(galb
         z = grid * complex(c, -s)
         assert np.array_equal(z.real, grid.real * c + grid.imag * s)
         assert np.array_equal(z.imag, grid.imag * c - grid.real * s)
+
+
+def _poses_near_the_loop(world: World, count: int, seed: int) -> list[tuple[float, float, float]]:
+    rng = np.random.default_rng(seed)
+    poses = []
+    for _ in range(count):
+        x, y, heading = world.spec.loop.at(float(rng.uniform(0, world.spec.loop.length)))
+        poses.append((x + rng.normal(0, 0.05), y + rng.normal(0, 0.05), heading + rng.uniform(-math.pi, math.pi)))
+    return poses
+
+
+@pytest.mark.skipif(not camera_module.COMPILED, reason="the compiled gather is not built here (no C compiler)")
+def test_the_compiled_gather_gives_numpys_sums_to_the_bit(galbraith: World, monkeypatch: pytest.MonkeyPatch) -> None:
+    camera = Camera(galbraith.floor, CameraConfig())
+    poses = _poses_near_the_loop(galbraith, 3000, seed=8)
+    compiled = [camera._gather(*pose) for pose in poses]
+    monkeypatch.setattr(camera_module, "_footprint_sums", None)
+    with_numpy = [camera._gather(*pose) for pose in poses]
+    assert compiled == with_numpy
+    assert sum(sums[3] > 0 for sums, _ in compiled) > 1000  # most of them see the line
+
+
+@pytest.mark.skipif(not camera_module.COMPILED, reason="the compiled gather is not built here (no C compiler)")
+def test_the_compiled_gather_refuses_a_footprint_off_the_floor(galbraith: World) -> None:
+    camera = Camera(galbraith.floor, CameraConfig())
+    with pytest.raises(IndexError, match="falls off the floor table"):
+        camera._gather(galbraith.floor.x0 - 1.0, galbraith.floor.y1 - 0.5, 0.0)
+
+
+@pytest.mark.skipif(shutil.which("cc") is None and shutil.which("gcc") is None, reason="no C compiler here")
+def test_with_a_c_compiler_the_install_builds_the_compiled_gather() -> None:
+    # setup.py marks the extension optional, so a failed build would only slow every episode down.
+    assert camera_module.COMPILED, "_mailsim_camera was not built: see the install's build_ext warnings"

@@ -18,6 +18,7 @@ from typing import Any
 import pytest
 from support import GALBRAITH, CliResult
 
+from mailsim import camera
 from mailsim.sweep import backends, run_sweep
 from mailsim.sweep.grid import parse_vary
 from mailsim.sweep.table import TableFile
@@ -96,6 +97,20 @@ def test_every_batch_size_gives_the_same_table(cli: Cli, tmp_path: Path, referen
     result = cli("sweep", *DEMO, *GRID, "--episodes", "4", "--seed", "11", *where, "--out", out, "-q")
     assert result.code == 0, result.err
     assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
+
+
+def test_the_numpy_gather_gives_the_same_table_alone_and_batched(
+    cli: Cli, tmp_path: Path, reference: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Where the compiled gather is not built, episodes gather with numpy: alone, and batched as one
+    # stacked gather and one product (camera.read_together). Both give the reference's table.
+    monkeypatch.setattr(camera, "_footprint_sums", None)
+    for batch in ("1", "7"):
+        out = tmp_path / f"numpy{batch}.csv"
+        result = cli("sweep", *DEMO, *GRID, "--episodes", "4", "--seed", "11", "--workers", "1", "--batch", batch,
+                     "--out", out, "-q")  # fmt: skip
+        assert result.code == 0, result.err
+        assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
 
 
 def test_a_cell_does_not_depend_on_the_other_cells(cli: Cli, tmp_path: Path, reference: Path) -> None:
