@@ -282,6 +282,9 @@ class Step(NamedTuple):
     """the episode was cut off by ``sim.max_time``"""
 
 
+_step = Step._make
+
+
 class Episode:
     """One episode, stepped one action at a time; a context manager that closes its controller.
 
@@ -399,7 +402,7 @@ class Episode:
         if sim.steps >= self._max_steps:
             self.truncated = self.done = True
             return Step(reading, reward, False, True)
-        return Step(reading, reward, False, False)
+        return _step((reading, reward, False, False))  # the common case, without the Python-level __new__
 
     def _dark(self, driven_m: float) -> None:
         """A step without the line: once driven farther than a patch hides it, the line is lost."""

@@ -21,6 +21,8 @@ from mailsim.messages import Command, Pose
 # __setattr__ of pymunk's first (a typing aid), which costs as much again, and drive() runs every step.
 _set_velocity: Callable[[pymunk.Body, tuple[float, float]], None] = pymunk.Body.velocity.fset  # type: ignore[attr-defined]
 _set_angular_velocity: Callable[[pymunk.Body, float], None] = pymunk.Body.angular_velocity.fset  # type: ignore[attr-defined]
+_pose = Pose._make
+"""A Pose from its three fields, without the Python-level ``__new__``."""
 
 __all__ = ["AXLE_TO_CENTRE", "FOOTPRINT", "Command", "Pose", "Robot", "Velocity", "chord_length", "unicycle_step"]
 
@@ -107,8 +109,9 @@ class Robot:
 
     @property
     def pose(self) -> Pose:
-        x, y = self.body.position
-        return Pose(x, y, self.body.angle)
+        body = self.body
+        x, y = body.position
+        return _pose((x, y, body.angle))
 
     def limit(self, command: Velocity, dt: float) -> tuple[float, float]:
         """``command`` clipped to the speed limits and, where set, the acceleration limits."""
@@ -131,7 +134,12 @@ class Robot:
     def drive(self, command: Velocity, dt: float) -> None:
         """Give the body the velocity that carries it through ``command`` over the next ``dt`` seconds;
         stepping the space moves it."""
-        v, w = self.limit(command, dt)
+        v, w, lim = command.v, command.w, self.limits
+        top, turn = lim.max_speed, lim.max_turn
+        # Most commands are within the limits, and most configs set no acceleration limit: then the
+        # command is the velocity, with no clipping to compute.
+        if not (-top <= v <= top and -turn <= w <= turn and lim.max_accel is None and lim.max_turn_accel is None):
+            v, w = self.limit(command, dt)
         self.v, self.w = v, w
         motion = self.motion
         if v:
@@ -143,9 +151,13 @@ class Robot:
             if motion.turn_noise:
                 w *= 1.0 + motion.turn_noise * self._turn_noise()
         body = self.body
-        mid = body.angle + 0.5 * w * dt
-        # Velocity along the chord of the arc, so pymunk's position update lands exactly on the arc.
-        speed = chord_length(v, w, dt) / dt
+        half = 0.5 * w * dt
+        mid = body.angle + half
+        # Velocity along the chord of the arc, so pymunk's position update lands exactly on the arc
+        # (chord_length, written out: this runs every step).
+        small = abs(half) < 1e-4
+        chord = v * dt * (1.0 - half * half / 6.0) if small else v * dt * math.sin(half) / half
+        speed = chord / dt
         _set_velocity(body, (speed * math.cos(mid), speed * math.sin(mid)))
         _set_angular_velocity(body, w)
 
