@@ -9,8 +9,10 @@ episode, any other is made anew for each.
 
 A chunk's episodes run in lock-step, ``batch`` at a time (:class:`~mailsim.sim.Lockstep`): one pymunk
 space and one camera gather for all of them, each controller asked on its own reading; an episode that
-ends gives its slot to the next one. Every episode's row is the row it would have alone, to the bit,
-except ``wall_time_s``, which is the wall time it was in flight (shared with the batch).
+ends gives its slot to the next one. An episode with no other in flight (batch 1, or the last of a chunk)
+runs on its own, as :func:`~mailsim.episode.run_episode` runs it. Every episode's row is the row it would
+have alone, to the bit, except ``wall_time_s``, which is the wall time it was in flight (shared with the
+batch).
 
 An exception from the controller or the simulation ends only its own episode: the row records it in
 ``error`` and the worker goes on with the next.
@@ -224,6 +226,25 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
         slot.episode.close()
         controllers.give_back(slot.controller)
 
+    def run_alone(slot: _Slot) -> None:
+        """Run ``slot``'s episode to its end on its own: what the lock-step loop would do for one
+        episode, without gathering its one action into lists at every step."""
+        episode, act = slot.episode, slot.controller.act
+        step = episode.step
+        try:
+            while not episode.done:
+                try:
+                    action = act(episode.reading, episode.t)
+                except (Exception, SystemExit) as exc:
+                    fail(slot.task, exc, episode._wall0)
+                    end(slot)
+                    return
+                step(action)
+        except BaseException:  # as the lock-step loop's own ``finally`` would for a slot in it
+            end(slot)
+            raise
+        finish(slot)
+
     with single_threaded_blas():
         try:
             while True:
@@ -233,6 +254,9 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
                 rows.clear()
                 if not running:
                     break
+                if len(running) == 1:  # nothing to step together with (batch 1, or the last one left)
+                    run_alone(running.pop())
+                    continue
                 acting: dict[float, tuple[list[_Slot], list[Any]]] = {}
                 for slot in running:
                     episode = slot.episode
