@@ -31,24 +31,40 @@ MAP = ROOT / "maps" / "galbraith.yaml"
 
 
 def episode_loop(repeat: int) -> None:
-    from mailsim import SeedController, World, run_episode
+    from mailsim import SeedController, World, camera, run_episode
 
     world = World.load(MAP)
     config = world.config()
     run_episode(world, config, [7, 9, 0], 0, SeedController())  # warm-up: builds the floor table
-    rtf, steps_per_s, walls = [], [], []
-    sim_time = steps = 0.0
-    for seed in range(repeat):
-        result = run_episode(world, config, [7, 9, 0], seed, SeedController(), record_trajectory=False)
-        assert result.success, result.outcome
-        rtf.append(result.sim_time_s / result.wall_time_s)
-        steps_per_s.append(result.steps / result.wall_time_s)
-        walls.append(result.wall_time_s)
-        sim_time, steps = result.sim_time_s, result.steps
-    print(f"episode loop ({repeat} seeds, ~{sim_time:.0f} s simulated, ~{steps:.0f} steps each):")
+
+    def walls(seeds: range) -> tuple[list[float], list[float], list[float]]:
+        rtf, steps_per_s, wall = [], [], []
+        for seed in seeds:
+            result = run_episode(world, config, [7, 9, 0], seed, SeedController(), record_trajectory=False)
+            assert result.success, result.outcome
+            rtf.append(result.sim_time_s / result.wall_time_s)
+            steps_per_s.append(result.steps / result.wall_time_s)
+            wall.append(result.wall_time_s)
+        return rtf, steps_per_s, wall
+
+    gather = "compiled" if camera.COMPILED else "numpy (no compiled gather here)"
+    rtf, steps_per_s, wall = walls(range(repeat))
+    print(f"episode loop ({repeat} seeds, ~230 s simulated, ~11,540 steps each; camera gather: {gather}):")
     print(f"  real-time factor   median {statistics.median(rtf):8.0f}x   (min {min(rtf):.0f}x)")
     print(f"  steps per second   median {statistics.median(steps_per_s):8.0f}")
-    print(f"  wall per episode   median {statistics.median(walls):8.3f} s")
+    print(f"  wall per episode   median {statistics.median(wall):8.3f} s")
+    if camera.COMPILED:  # the same episodes with the numpy gather, interleaved with the compiled one
+        compiled, with_numpy = [], []
+        sums = camera._footprint_sums
+        for seed in range(max(3, repeat // 3)):
+            compiled += walls(range(seed, seed + 1))[2]
+            camera._footprint_sums = None
+            try:
+                with_numpy += walls(range(seed, seed + 1))[2]
+            finally:
+                camera._footprint_sums = sums
+        ratio = statistics.median(with_numpy) / statistics.median(compiled)
+        print(f"  the same episodes with the numpy gather: {ratio:.2f}x the compiled gather's wall time")
 
 
 DEMO = [sys.executable, "-m", "mailsim", "run", "--map", str(MAP), "--deliver", "7", "9", "0", "--seed", "1", "-q"]
