@@ -13,6 +13,7 @@ from support import GALBRAITH, CliResult
 from mailsim.config import apply_settings, parse_setting
 from mailsim.control.seed import SeedController
 from mailsim.episode import Episode, run_episode
+from mailsim.layers import layered_settings
 from mailsim.localize import BayesLocalizer, likelihood, predict, update
 from mailsim.messages import Decision, Direction
 from mailsim.plan import ExpectedPlanner, LikelyPlanner, Planner, PlanningContext, Situation
@@ -85,19 +86,24 @@ def test_after_a_turn_offices_measured_again_do_not_confirm_a_belief_on_their_ow
     # offices 9, 10, 0 to the localizer (belief 0.86 in office 0), so for target 8 the planner turns.
     # Back over offices 3 and 2 the same colours raise that belief to 0.94 and office 1 (orange, as
     # office 8 is) keeps it there: none of them tells the two places apart.
-    ctx = Episode(galbraith, galbraith.config(), [8], seed=0).context
     out, back = Direction.FORWARD, Direction.BACK
     misread = [(out, "green"), (out, "yellow"), (out, "yellow"), (back, "yellow"), (back, "green"), (back, "orange")]
-    assert _ask(ExpectedPlanner(ctx), ctx, misread, {8})[-1] == Decision.deliver(8)  # the localizer alone
-    decisions = _ask(WaryExpectedPlanner(ctx), ctx, misread, {8})
-    assert decisions[2] == Decision.turn_around()
-    assert Decision.deliver(8) not in decisions[3:]
-    # An office not measured before that agrees (office 7, purple, behind office 8) confirms it.
-    then = _ask(WaryExpectedPlanner(ctx), ctx, [*misread, (back, "purple"), (out, "orange")], {8})
-    assert then[-1] == Decision.deliver(8)
-    # Without a turn the localizer's belief decides, as the loop rule's does.
+    confirmed = [*misread, (back, "purple"), (out, "orange")]
     ahead = [(out, "green"), (out, "yellow"), (out, "yellow"), (out, "orange"), (out, "green")]
-    assert _ask(WaryExpectedPlanner(ctx), ctx, ahead, {2})[-1] == Decision.deliver(2)
+    # With mailsim's default noise the camera mistakes no colour: expected goes by the localizer alone.
+    ctx = Episode(galbraith, galbraith.config(), [8], seed=0).context
+    assert _ask(ExpectedPlanner(ctx), ctx, misread, {8})[-1] == Decision.deliver(8)
+    seed = Episode(galbraith, galbraith.config(layered_settings(noise="seed")), [8], seed=0).context
+    for planner, at in [(ExpectedPlanner, seed), (WaryExpectedPlanner, ctx), (WaryExpectedPlanner, seed)]:
+        # The seed preset's patch light mistakes yellow for orange (expected's second opinion); the wary
+        # planner allows an outlier of any colour, whatever the noise.
+        decisions = _ask(planner(at), at, misread, {8})
+        assert decisions[2] == Decision.turn_around()
+        assert Decision.deliver(8) not in decisions[3:]
+        # An office not measured before that agrees (office 7, purple, behind office 8) confirms it.
+        assert _ask(planner(at), at, confirmed, {8})[-1] == Decision.deliver(8)
+        # Without a turn the localizer's belief decides, as the loop rule's does.
+        assert _ask(planner(at), at, ahead, {2})[-1] == Decision.deliver(2)
 
 
 def test_the_likely_planner_drives_on_until_it_is_sure(galbraith: World) -> None:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
 from mailsim.config import Config, Timings
-from mailsim.messages import Decision, Direction, OfficeSpot
+from mailsim.messages import RGB, Decision, Direction, OfficeSpot
 
 if TYPE_CHECKING:
     import numpy as np
@@ -50,6 +50,9 @@ class PlanningContext(Protocol):
 
     @property
     def colour_names(self) -> tuple[str, ...]: ...
+
+    @property
+    def colour_codes(self) -> tuple[RGB, ...]: ...
 
     @property
     def offices(self) -> tuple[OfficeSpot, ...]: ...

@@ -50,6 +50,7 @@ from mailsim.config import LocalizerConfig
 from mailsim.localize import likelihood, most_likely, predict, update
 from mailsim.messages import Decision, Direction
 from mailsim.plan.base import PlanningContext, Situation
+from mailsim.plan.colours import confusions
 from mailsim.plan.model import LoopModel
 
 __all__ = ["ExpectedPlanner", "WaryBelief", "WaryExpectedPlanner"]
@@ -77,11 +78,21 @@ class WaryBelief:
     [0.001, 0.982, 0.008, 0.009] [0.004, 0.962, 0.014, 0.02] True
     """
 
-    def __init__(self, cfg: LocalizerConfig, office_colours: tuple[int, ...], n_colours: int) -> None:
+    def __init__(
+        self,
+        cfg: LocalizerConfig,
+        office_colours: tuple[int, ...],
+        n_colours: int,
+        model: np.ndarray | None = None,
+    ) -> None:
         self.cfg, self.n_colours = cfg, n_colours
-        self.office_colours = np.asarray(office_colours)
+        colours = np.asarray(office_colours)
         n = len(office_colours)
-        self.p_correct = cfg.p_correct**2 + (1.0 - cfg.p_correct) / n_colours
+        if model is None:
+            p = cfg.p_correct**2 + (1.0 - cfg.p_correct) / n_colours
+            model = np.stack([likelihood(colours, c, p, n_colours) for c in range(n_colours)])
+        self.model = model
+        """(K, n): P(measuring colour c | at office i) as this belief takes it"""
         self.belief = np.full(n, 1.0 / n)
         self.place: int | None = None
         """the place measured last, counted in offices along the map's order from the first"""
@@ -96,8 +107,7 @@ class WaryBelief:
         lo, hi = self.seen
         self.again = self.again or lo <= place <= hi
         self.place, self.seen = place, ((min(lo, place), max(hi, place)) if hi >= lo else (place, place))
-        weights = likelihood(self.office_colours, colour, self.p_correct, self.n_colours)
-        self.belief = update(predict(self.belief, getattr(self.cfg, direction.value)), weights)
+        self.belief = update(predict(self.belief, getattr(self.cfg, direction.value)), self.model[colour])
         return self.belief
 
 
@@ -113,7 +123,7 @@ class ExpectedPlanner:
         turn_confidence: float = 0.75,
         max_turns: int = 2,
         lost_confidence: float = 0.5,
-        wary: bool = False,
+        wary: bool | None = None,
     ) -> None:
         self.model = LoopModel.from_context(ctx)
         self.depth, self.tolerance, self.margin = depth, tolerance, margin
@@ -128,7 +138,7 @@ class ExpectedPlanner:
         """(K, n): P(measuring colour c | at office i)"""
         self.motion = {d: _transition(n, getattr(cfg.localizer, d.value)) for d in Direction}
         """(n, n) per direction: the localizer's prediction as a matrix, belief_next = M @ belief"""
-        self.wary = WaryBelief(cfg.localizer, tuple(ctx.office_colours), k) if wary else None
+        self.wary = self._second_opinion(ctx, wary)
         """the second opinion a delivery after a turn needs, or None: deliveries are the localizer's alone"""
         self._spared = False
         """whether a refused delivery has given back a turn since the last delivery"""
@@ -167,6 +177,20 @@ class ExpectedPlanner:
             self.turns += 1
             return Decision.turn_around()
         return Decision.drive_on()
+
+    def _second_opinion(self, ctx: PlanningContext, wary: bool | None) -> WaryBelief | None:
+        """The camera's own misreadings on top of the localizer's model (None: the camera misreads none),
+        an outlier of any colour in every reading (``wary=True``), or none (``wary=False``)."""
+        cfg, k = ctx.config, len(ctx.colour_names)
+        if wary is not None:
+            return WaryBelief(cfg.localizer, tuple(ctx.office_colours), k) if wary else None
+        confused = confusions(ctx.colour_codes, cfg.camera)
+        misread = confused - np.diag(np.diag(confused))  # [c, t]: reading c off a patch of colour t != c
+        if not misread.any():
+            return None
+        colours = np.asarray(ctx.office_colours)
+        model = self.likelihood + misread[:, colours]
+        return WaryBelief(cfg.localizer, tuple(ctx.office_colours), k, model / model.sum(axis=0))
 
     def _confirmed(self, office: int) -> bool:
         """Whether the robot may deliver at ``office``: before it is back at a place it measured, when the
