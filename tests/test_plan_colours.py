@@ -12,9 +12,7 @@ from mailsim.sim import World
 
 def test_default_noise_misreads_no_colour_and_patch_light_mistakes_only_yellow_for_orange(galbraith: World) -> None:
     codes, names = tuple(galbraith.spec.palette.values()), galbraith.spec.colour_names
-    default = confusions(codes, CameraConfig())
-    assert np.count_nonzero(default - np.diag(np.diag(default))) == 0
-    assert np.diag(default) == pytest.approx(np.ones(len(codes)), abs=1e-12)
+    assert np.array_equal(confusions(codes, CameraConfig()), np.eye(len(codes)))
     seed = confusions(codes, CameraConfig(patch_noise=30.0))
     assert seed.sum(axis=0) == pytest.approx(np.ones(len(codes)), abs=1e-12)
     yellow, orange, green = names.index("yellow"), names.index("orange"), names.index("green")
