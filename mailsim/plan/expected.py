@@ -26,14 +26,20 @@ agree with the belief that made it turn, whether that belief is right or rests o
 and the localizer, whose model (``localizer.p_correct``, 0.88, the rest shared by the other colours)
 makes a misread rare, grows surer either way: on the seed report's loop, green-yellow-orange with the
 orange misread is offices 9, 10, 0 to it (0.86), and turned back, yellow and green again take it to
-0.94, so the planner delivers at the wrong office. With ``wary=True``
-(:class:`WaryExpectedPlanner`), once the robot is back at a place it has measured, it delivers only if
-a :class:`WaryBelief` (the same filter, with an outlier of any colour in every reading by
-``1 - p_correct``) also puts it at that office with at least ``controller.confidence``; otherwise it
-drives on, towards offices it has not measured, which tell the places apart. A refused delivery gives
-back one turn, and a robot out of turns while travelling back turns to travel forward, as the loop
-rule does. That is safer where colours are misread (the ``seed`` noise preset) and slower where they
-are not: the evidence it waits for is what the plain planner saves time by not gathering.
+0.94, so a planner going by the localizer alone delivers at the wrong office. So once the robot is
+back at a place it has measured, it delivers only if a second belief over the same readings, a
+:class:`WaryBelief`, also puts it at that office with at least ``controller.confidence``; otherwise it
+drives on, towards offices it has not measured, which tell the places apart. The second belief's
+model is the localizer's with the camera's own misreadings added
+(:func:`~mailsim.plan.colours.confusions`, the palette under the configured camera noise): under the
+``seed`` preset yellow and orange are mistaken for each other 9% of the time, so a yellow read as
+orange stays possible until an office not read before settles it, while a green or a purple counts
+as the localizer counts it. Where the camera mistakes no colour (mailsim's default noise, and
+``none``) there is nothing to wait for: no second belief is kept, and the localizer decides alone.
+A refused delivery gives back one turn, and a robot out of turns while travelling back turns to
+travel forward, as the loop rule does. ``wary=True`` (:class:`WaryExpectedPlanner`) keeps the second
+belief whatever the noise, allowing an outlier of any colour in every reading by ``1 - p_correct``;
+``wary=False`` keeps none.
 
 With M moves (2) and K colours a decision evaluates at most (M K)^depth beliefs, each O(n) for n
 offices: 512 at the default depth 3 with the report's four colours, fewer once low-probability branches
@@ -57,9 +63,10 @@ __all__ = ["ExpectedPlanner", "WaryBelief", "WaryExpectedPlanner"]
 
 
 class WaryBelief:
-    """The localizer's belief, kept again with a measurement model that allows for outliers.
+    """The localizer's belief, kept again with a measurement model that allows for more misreadings.
 
-    Each reading is taken to be, with probability ``1 - p_correct``, an outlier of any colour, and
+    ``model`` is that measurement model, (K, n): P(measuring colour c | at office i). Without one, each
+    reading is taken to be, with probability ``1 - p_correct``, an outlier of any colour, and
     otherwise a reading by the localizer's own model; a reading of the office's colour then has
     probability ``p_correct**2 + (1 - p_correct) / K`` (0.80 for the report's 0.88 and four colours,
     against the localizer's 0.88), so one misread colour no longer outweighs everything else. It also
