@@ -175,8 +175,8 @@ class ExpectedPlanner:
         if p < self.turn_confidence:
             return Decision.drive_on()
         if self.turns >= self.max_turns:
-            # Out of turns, the wary planner travels forward, as the loop rule does: travelling back, the
-            # report's back model (0.10 same) cannot tell two offices of one colour side by side apart.
+            # Out of turns, a planner with a second opinion travels forward, as the loop rule does: travelling
+            # back, the report's back model (0.10 same) cannot tell two offices of one colour side by side apart.
             return Decision.turn_around() if self.wary is not None and d is Direction.BACK else Decision.drive_on()
         on = self._move(belief, d, pending, self.depth, 1.0)
         turned = self.model.timings.uturn + self._move(belief, d.reverse, pending, self.depth, 1.0)
