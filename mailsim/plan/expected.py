@@ -26,14 +26,20 @@ agree with the belief that made it turn, whether that belief is right or rests o
 and the localizer, whose model (``localizer.p_correct``, 0.88, the rest shared by the other colours)
 makes a misread rare, grows surer either way: on the seed report's loop, green-yellow-orange with the
 orange misread is offices 9, 10, 0 to it (0.86), and turned back, yellow and green again take it to
-0.94, so the planner delivers at the wrong office. With ``wary=True``
-(:class:`WaryExpectedPlanner`), once the robot is back at a place it has measured, it delivers only if
-a :class:`WaryBelief` (the same filter, with an outlier of any colour in every reading by
-``1 - p_correct``) also puts it at that office with at least ``controller.confidence``; otherwise it
-drives on, towards offices it has not measured, which tell the places apart. A refused delivery gives
-back one turn, and a robot out of turns while travelling back turns to travel forward, as the loop
-rule does. That is safer where colours are misread (the ``seed`` noise preset) and slower where they
-are not: the evidence it waits for is what the plain planner saves time by not gathering.
+0.94, so a planner going by the localizer alone delivers at the wrong office. So once the robot is
+back at a place it has measured, it delivers only if a second belief over the same readings, a
+:class:`WaryBelief`, also puts it at that office with at least ``controller.confidence``; otherwise it
+drives on, towards offices it has not measured, which tell the places apart. The second belief's
+model is the localizer's with the camera's own misreadings added
+(:func:`~mailsim.plan.colours.confusions`, the palette under the configured camera noise): under the
+``seed`` preset yellow and orange are mistaken for each other 9% of the time, so a yellow read as
+orange stays possible until an office not read before settles it, while a green or a purple counts
+as the localizer counts it. Where the camera mistakes no colour (mailsim's default noise, and
+``none``) there is nothing to wait for: no second belief is kept, and the localizer decides alone.
+A refused delivery gives back one turn, and a robot out of turns while travelling back turns to
+travel forward, as the loop rule does. ``wary=True`` (:class:`WaryExpectedPlanner`) keeps the second
+belief whatever the noise, allowing an outlier of any colour in every reading by ``1 - p_correct``;
+``wary=False`` keeps none.
 
 With M moves (2) and K colours a decision evaluates at most (M K)^depth beliefs, each O(n) for n
 offices: 512 at the default depth 3 with the report's four colours, fewer once low-probability branches
@@ -50,15 +56,17 @@ from mailsim.config import LocalizerConfig
 from mailsim.localize import likelihood, most_likely, predict, update
 from mailsim.messages import Decision, Direction
 from mailsim.plan.base import PlanningContext, Situation
+from mailsim.plan.colours import confusions
 from mailsim.plan.model import LoopModel
 
 __all__ = ["ExpectedPlanner", "WaryBelief", "WaryExpectedPlanner"]
 
 
 class WaryBelief:
-    """The localizer's belief, kept again with a measurement model that allows for outliers.
+    """The localizer's belief, kept again with a measurement model that allows for more misreadings.
 
-    Each reading is taken to be, with probability ``1 - p_correct``, an outlier of any colour, and
+    ``model`` is that measurement model, (K, n): P(measuring colour c | at office i). Without one, each
+    reading is taken to be, with probability ``1 - p_correct``, an outlier of any colour, and
     otherwise a reading by the localizer's own model; a reading of the office's colour then has
     probability ``p_correct**2 + (1 - p_correct) / K`` (0.80 for the report's 0.88 and four colours,
     against the localizer's 0.88), so one misread colour no longer outweighs everything else. It also
@@ -77,11 +85,21 @@ class WaryBelief:
     [0.001, 0.982, 0.008, 0.009] [0.004, 0.962, 0.014, 0.02] True
     """
 
-    def __init__(self, cfg: LocalizerConfig, office_colours: tuple[int, ...], n_colours: int) -> None:
+    def __init__(
+        self,
+        cfg: LocalizerConfig,
+        office_colours: tuple[int, ...],
+        n_colours: int,
+        model: np.ndarray | None = None,
+    ) -> None:
         self.cfg, self.n_colours = cfg, n_colours
-        self.office_colours = np.asarray(office_colours)
+        colours = np.asarray(office_colours)
         n = len(office_colours)
-        self.p_correct = cfg.p_correct**2 + (1.0 - cfg.p_correct) / n_colours
+        if model is None:
+            p = cfg.p_correct**2 + (1.0 - cfg.p_correct) / n_colours
+            model = np.stack([likelihood(colours, c, p, n_colours) for c in range(n_colours)])
+        self.model = model
+        """(K, n): P(measuring colour c | at office i) as this belief takes it"""
         self.belief = np.full(n, 1.0 / n)
         self.place: int | None = None
         """the place measured last, counted in offices along the map's order from the first"""
@@ -96,8 +114,7 @@ class WaryBelief:
         lo, hi = self.seen
         self.again = self.again or lo <= place <= hi
         self.place, self.seen = place, ((min(lo, place), max(hi, place)) if hi >= lo else (place, place))
-        weights = likelihood(self.office_colours, colour, self.p_correct, self.n_colours)
-        self.belief = update(predict(self.belief, getattr(self.cfg, direction.value)), weights)
+        self.belief = update(predict(self.belief, getattr(self.cfg, direction.value)), self.model[colour])
         return self.belief
 
 
@@ -113,7 +130,7 @@ class ExpectedPlanner:
         turn_confidence: float = 0.75,
         max_turns: int = 2,
         lost_confidence: float = 0.5,
-        wary: bool = False,
+        wary: bool | None = None,
     ) -> None:
         self.model = LoopModel.from_context(ctx)
         self.depth, self.tolerance, self.margin = depth, tolerance, margin
@@ -128,7 +145,7 @@ class ExpectedPlanner:
         """(K, n): P(measuring colour c | at office i)"""
         self.motion = {d: _transition(n, getattr(cfg.localizer, d.value)) for d in Direction}
         """(n, n) per direction: the localizer's prediction as a matrix, belief_next = M @ belief"""
-        self.wary = WaryBelief(cfg.localizer, tuple(ctx.office_colours), k) if wary else None
+        self.wary = self._second_opinion(ctx, wary)
         """the second opinion a delivery after a turn needs, or None: deliveries are the localizer's alone"""
         self._spared = False
         """whether a refused delivery has given back a turn since the last delivery"""
@@ -158,8 +175,8 @@ class ExpectedPlanner:
         if p < self.turn_confidence:
             return Decision.drive_on()
         if self.turns >= self.max_turns:
-            # Out of turns, the wary planner travels forward, as the loop rule does: travelling back, the
-            # report's back model (0.10 same) cannot tell two offices of one colour side by side apart.
+            # Out of turns, a planner with a second opinion travels forward, as the loop rule does: travelling
+            # back, the report's back model (0.10 same) cannot tell two offices of one colour side by side apart.
             return Decision.turn_around() if self.wary is not None and d is Direction.BACK else Decision.drive_on()
         on = self._move(belief, d, pending, self.depth, 1.0)
         turned = self.model.timings.uturn + self._move(belief, d.reverse, pending, self.depth, 1.0)
@@ -167,6 +184,20 @@ class ExpectedPlanner:
             self.turns += 1
             return Decision.turn_around()
         return Decision.drive_on()
+
+    def _second_opinion(self, ctx: PlanningContext, wary: bool | None) -> WaryBelief | None:
+        """The camera's own misreadings on top of the localizer's model (None: the camera misreads none),
+        an outlier of any colour in every reading (``wary=True``), or none (``wary=False``)."""
+        cfg, k = ctx.config, len(ctx.colour_names)
+        if wary is not None:
+            return WaryBelief(cfg.localizer, tuple(ctx.office_colours), k) if wary else None
+        confused = confusions(ctx.colour_codes, cfg.camera)
+        misread = confused - np.diag(np.diag(confused))  # [c, t]: reading c off a patch of colour t != c
+        if not misread.any():
+            return None
+        colours = np.asarray(ctx.office_colours)
+        model = self.likelihood + misread[:, colours]
+        return WaryBelief(cfg.localizer, tuple(ctx.office_colours), k, model / model.sum(axis=0))
 
     def _confirmed(self, office: int) -> bool:
         """Whether the robot may deliver at ``office``: before it is back at a place it measured, when the
