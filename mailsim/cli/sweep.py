@@ -110,7 +110,8 @@ def sweep(
             "--batch",
             min=1,
             metavar="N",
-            help="Episodes a worker advances in lock-step; the table is the same for any N.",
+            help="Episodes a worker advances in lock-step (default 1 with the compiled camera gather, else 16); "
+            "the table is the same for any N.",
         ),
     ] = BATCH_DEFAULT,
 ) -> int:

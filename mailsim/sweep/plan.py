@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from mailsim._version import __version__
+from mailsim.camera import COMPILED
 from mailsim.config import Config, Setting, check_value, lookup, parse_setting
 from mailsim.control.registry import ControllerSpec, load_planner
 from mailsim.episode import check_targets
@@ -41,8 +42,11 @@ __all__ = ["BATCH_DEFAULT", "Plan", "prepare"]
 
 START_DEFAULT = Setting("start.at", "random", "sweep default")
 
-BATCH_DEFAULT = 16
-"""Episodes a worker advances in lock-step, unless told otherwise (benchmarks/bench_sweep.py measures it)."""
+BATCH_DEFAULT = 1 if COMPILED else 16
+"""Episodes a worker advances in lock-step, unless told otherwise (benchmarks/bench_sweep.py measures it).
+With the compiled camera gather a camera reads in one call, so a batch has nothing large left to share
+and its bookkeeping costs more than stepping the episodes one by one; with numpy's, 16 at a time share
+the gather's and the product's per-call overhead."""
 
 
 @dataclass(frozen=True, eq=False)
