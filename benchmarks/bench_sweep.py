@@ -71,11 +71,12 @@ class TreeMemory:
         return (own + kids) * 1024, "getrusage, parent + largest child"
 
 
-def one(episodes: int, workers: int, batch: int | None = None) -> dict[str, Any]:
-    """Run one sweep in this process; returns its figures."""
+def one(episodes: int, workers: int, batch: int | None = None, *, memory_too: bool = True) -> dict[str, Any]:
+    """Run one sweep in this process; returns its figures (the peak memory only when ``memory_too``:
+    its sampling thread takes the GIL every 50 ms, which would slow the sweep it measures)."""
     from mailsim.sweep import BATCH_DEFAULT, run_sweep
 
-    memory = TreeMemory()
+    memory = TreeMemory() if memory_too else None
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         result = run_sweep(
@@ -88,7 +89,7 @@ def one(episodes: int, workers: int, batch: int | None = None) -> dict[str, Any]
             batch=BATCH_DEFAULT if batch is None else batch,
         )
         wall = time.perf_counter() - t0
-    peak, how = memory.stop()
+    peak, how = memory.stop() if memory is not None else (0, "not measured")
     stats = result.cells[0].stats
     return {
         "episodes": episodes,
@@ -119,7 +120,7 @@ def batching_ratio(episodes: int, batches: list[int]) -> None:
     alone = episodes / (time.perf_counter() - t0)
     print(f"{episodes} random-start episodes one by one with run_episode: {alone:.2f} episodes/s")
     for batch in dict.fromkeys([BATCH_DEFAULT, *batches]):
-        figures = one(episodes, 1, batch)
+        figures = one(episodes, 1, batch, memory_too=False)
         mark = " (the default)" if batch == BATCH_DEFAULT else ""
         print(
             f"  sweep, 1 worker, batch {batch:>3}{mark}: {figures['episodes_per_s']:.2f} episodes/s, "
