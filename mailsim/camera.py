@@ -228,9 +228,9 @@ class Camera:
             g if 0.0 <= g <= 255.0 else (0.0 if g < 0.0 else 255.0),
             b if 0.0 <= b <= 255.0 else (0.0 if b < 0.0 else 255.0),
         )
-        if cover < LINE_MIN * COVER_SCALE:
+        col = self._line_column(cover, moment)
+        if col < 0:
             return _reading((rgb, 0))
-        col = (moment / (cover * _COL_SCALE) + 0.5) * (IMAGE_WIDTH / COLS)
         if cfg.line_noise:
             col += cfg.line_noise * noise.line()
         if cfg.line_dropout and noise.dropout() < cfg.line_dropout:

@@ -116,8 +116,12 @@ class Robot:
     def limit(self, command: Velocity, dt: float) -> tuple[float, float]:
         """``command`` clipped to the speed limits and, where set, the acceleration limits."""
         lim = self.limits
-        v = min(max(command.v, -lim.max_speed), lim.max_speed)
-        w = min(max(command.w, -lim.max_turn), lim.max_turn)
+        v, w = command.v, command.w
+        top, turn = lim.max_speed, lim.max_turn
+        if -top <= v <= top and -turn <= w <= turn and lim.max_accel is None and lim.max_turn_accel is None:
+            return v, w  # most commands, in most configs: nothing to clip (and no calls to make each step)
+        v = min(max(v, -top), top)
+        w = min(max(w, -turn), turn)
         if lim.max_accel is not None:
             dv = lim.max_accel * dt
             v = min(max(v, self.v - dv), self.v + dv)
@@ -134,12 +138,7 @@ class Robot:
     def drive(self, command: Velocity, dt: float) -> None:
         """Give the body the velocity that carries it through ``command`` over the next ``dt`` seconds;
         stepping the space moves it."""
-        v, w, lim = command.v, command.w, self.limits
-        top, turn = lim.max_speed, lim.max_turn
-        # Most commands are within the limits, and most configs set no acceleration limit: then the
-        # command is the velocity, with no clipping to compute.
-        if not (-top <= v <= top and -turn <= w <= turn and lim.max_accel is None and lim.max_turn_accel is None):
-            v, w = self.limit(command, dt)
+        v, w = self.limit(command, dt)
         self.v, self.w = v, w
         motion = self.motion
         if v:
@@ -151,13 +150,9 @@ class Robot:
             if motion.turn_noise:
                 w *= 1.0 + motion.turn_noise * self._turn_noise()
         body = self.body
-        half = 0.5 * w * dt
-        mid = body.angle + half
-        # Velocity along the chord of the arc, so pymunk's position update lands exactly on the arc
-        # (chord_length, written out: this runs every step).
-        small = abs(half) < 1e-4
-        chord = v * dt * (1.0 - half * half / 6.0) if small else v * dt * math.sin(half) / half
-        speed = chord / dt
+        mid = body.angle + 0.5 * w * dt
+        # Velocity along the chord of the arc, so pymunk's position update lands exactly on the arc.
+        speed = chord_length(v, w, dt) / dt
         _set_velocity(body, (speed * math.cos(mid), speed * math.sin(mid)))
         _set_angular_velocity(body, w)
 

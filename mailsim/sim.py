@@ -240,16 +240,8 @@ class Simulation:
 
     def step(self, command: Velocity) -> CameraReading:
         """Drive ``command`` for one step and return the camera's next reading."""
-        robot = self.robot
-        robot.step(command, self.dt)
-        self.steps += 1
-        self._pose = pose = robot.pose
-        x, y, theta = pose
-        x0, x1, y0, y1 = self._box  # _moved() and _read(), in one call: this runs every step
-        if x0 < x < x1 and y0 < y < y1:
-            return self.camera.read(x, y, theta)
-        self.off_map = True
-        return self._bare_floor()
+        self.robot.step(command, self.dt)
+        return self._read(self._moved())
 
     def _moved(self) -> Pose:
         """Count the step the robot has just made; its pose now."""
