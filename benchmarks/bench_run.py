@@ -10,8 +10,8 @@ Then the ratios that hold from machine to machine, each measured in this run:
 
 - start-up overhead: the command's wall time minus its episode's own ``wall_time_s``, as a multiple
   of ``python -c "import numpy, pymunk"``;
-- two demo episodes at once: each one's speed as a share of one run alone (BLAS on one thread), next
-  to the same share for a pure-Python loop, which says whether the two cores were free.
+- two demo episodes at once: each one's speed as a share of one run alone (medians of alternating
+  rounds), next to the same share for a pure-Python loop, which says whether the two cores were free.
 """
 
 from __future__ import annotations
@@ -128,23 +128,31 @@ def _together(command: list[str], n: int) -> list[float]:
     return [float(p.communicate()[0].strip().splitlines()[-1]) for p in procs]
 
 
-def two_at_once(episodes: int) -> None:
-    """Each of two simultaneous demo loops' speed as a share of one alone; and the same for pure Python."""
+def two_at_once(episodes: int, rounds: int) -> None:
+    """Each of two simultaneous demo loops' speed as a share of one alone; and the same for pure Python.
+
+    Alone and in pairs alternate for ``rounds`` rounds and the medians are compared, so that a change in
+    the machine's load during the measurement hits both alike.
+    """
     spin = [sys.executable, "-c", SPIN]
     loop = [sys.executable, __file__, "--episodes-child", str(episodes)]
-    spin_alone = _together(spin, 1)[0]
-    spin_pair = max(_together(spin, 2))
-    alone = _together(loop, 1)[0]
-    pair = max(_together(loop, 2))
-    print(f"two at once ({episodes} demo episodes each, BLAS on one thread; speed of each vs one alone):")
-    print(f"  pure-Python loop    {spin_alone / spin_pair:5.2f}x   (1.00x: the two cores were free)")
-    print(f"  demo episodes       {alone / pair:5.2f}x")
+    spin_alone, spin_pair, alone, pair = [], [], [], []
+    for _ in range(rounds):
+        spin_alone.append(_together(spin, 1)[0])
+        spin_pair.append(max(_together(spin, 2)))
+        alone.append(_together(loop, 1)[0])
+        pair.append(max(_together(loop, 2)))
+    med = statistics.median
+    print(f"two at once ({episodes} demo episodes each, {rounds} rounds; speed of each vs one alone, medians):")
+    print(f"  pure-Python loop    {med(spin_alone) / med(spin_pair):5.2f}x   (1.00x: the two cores were free)")
+    print(f"  demo episodes       {med(alone) / med(pair):5.2f}x")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=15)
     parser.add_argument("--pair-episodes", type=int, default=5, help="episodes of each of the two loops at once")
+    parser.add_argument("--pair-rounds", type=int, default=3, help="rounds of alone-then-together, for medians")
     parser.add_argument("--episodes-child", type=int, help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.episodes_child:
@@ -153,7 +161,7 @@ def main() -> None:
     print(f"python {sys.version.split()[0]} on {sys.platform}")
     episode_loop(args.repeat)
     whole_command(max(3, args.repeat // 3))
-    two_at_once(args.pair_episodes)
+    two_at_once(args.pair_episodes, args.pair_rounds)
 
 
 if __name__ == "__main__":
