@@ -195,10 +195,16 @@ def parse_yaml(text: str, name: str = "<string>") -> Document:
         data = None if node is None else _Builder(loader, name, lines).build(node, (), node.start_mark.line + 1)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        where = f"{name}:{mark.line + 1}" if mark is not None else name
         problem = exc.problem or exc.context or "invalid YAML"
         if isinstance(exc, yaml.composer.ComposerError) and exc.context:  # e.g. a second document
             problem = f"{exc.context}, {problem}"
+        start = exc.context_mark
+        if _STARTED_EARLIER.search(exc.context or "") and start is not None and mark is not None and start.line < mark.line:
+            # an unclosed quote or bracket, a key without its colon: PyYAML notices it lines later, at the
+            # next token; the mistake is where that scalar, key or collection began
+            problem = f"{problem} (noticed at line {mark.line + 1})"
+            mark = start
+        where = f"{name}:{mark.line + 1}" if mark is not None else name
         raise MapError(f"{where}: malformed YAML: {problem}") from None
     except yaml.YAMLError as exc:
         raise MapError(f"{name}: malformed YAML: {exc}") from None
@@ -207,39 +213,78 @@ def parse_yaml(text: str, name: str = "<string>") -> Document:
     return Document(name, data, lines, text)
 
 
+_STARTED_EARLIER = re.compile(r"while scanning a (simple key|quoted scalar)|while parsing a flow")
+"""PyYAML's contexts for a mistake it notices only at a later token (see :func:`parse_yaml`)."""
+
+MAX_VALUES = 100_000
+"""Most values (mappings, lists and scalars, each alias counted again) a YAML file may expand to. A
+200-office map has about 2,000; a few lines of nested aliases can expand to billions."""
+
+
 class _Builder:
-    """Plain values from a composed YAML node tree, noting the line of every key path."""
+    """Plain values from a composed YAML node tree, noting the line of every key path.
+
+    An alias is the node it names, built again where it is used: a node met again inside itself (an
+    alias of a collection within that collection) is refused, and so is a tree that expands to more
+    than :data:`MAX_VALUES` values, so that no file of a few lines can recurse or fill the memory.
+    """
 
     def __init__(self, loader: yaml.SafeLoader, name: str, lines: dict[KeyPath, int]) -> None:
         self.loader, self.name, self.lines = loader, name, lines
+        self.inside: set[int] = set()
+        self.values = 0
 
     def build(self, node: yaml.Node, path: KeyPath, line: int) -> Any:
         # A key path's line is the line of its key, so "line: missing key 'path'" points at "line:".
         import yaml
 
         self.lines[path] = line
-        if isinstance(node, yaml.MappingNode):
-            out: dict[str, Any] = {}
-            for key_node, value_node in node.value:
-                key_line = key_node.start_mark.line + 1
-                where = f"{self.name}:{key_line}"
-                if key_node.tag == "tag:yaml.org,2002:merge":
-                    raise MapError(f"{where}: {format_path(path) or 'top level'}: merge keys (<<) are not supported")
-                key = self.scalar(key_node, path)
-                if not isinstance(key, str):
-                    raise MapError(f"{where}: {format_path(path) or 'top level'}: key {key!r} is not a name")
-                if key in out:
-                    raise MapError(f"{where}: {format_path((*path, key))}: duplicate key")
-                out[key] = self.build(value_node, (*path, key), key_line)
-            return out
-        if isinstance(node, yaml.SequenceNode):
+        self.values += 1
+        if self.values > MAX_VALUES:
+            top = path[:1]  # the top-level entry being built: deeper, the path runs through the aliases
+            raise MapError(
+                f"{self.name}:{self.lines.get(top, line)}: {format_path(top) or 'top level'}: expands (through its "
+                f"aliases) to more than {MAX_VALUES:,} values; expected a map, noise or config file"
+            )
+        if isinstance(node, yaml.ScalarNode):
+            return self.scalar(node, path)
+        if id(node) in self.inside:
+            raise MapError(
+                f"{self.name}:{line}: {format_path(path) or 'top level'}: an alias refers to a collection "
+                "that contains it; expected values that do not contain themselves"
+            )
+        self.inside.add(id(node))
+        try:
+            if isinstance(node, yaml.MappingNode):
+                return self.mapping(node, path)
             return [self.build(item, (*path, i), item.start_mark.line + 1) for i, item in enumerate(node.value)]
-        return self.scalar(node, path)
+        finally:
+            self.inside.discard(id(node))
+
+    def mapping(self, node: yaml.MappingNode, path: KeyPath) -> dict[str, Any]:
+        import yaml
+
+        out: dict[str, Any] = {}
+        for key_node, value_node in node.value:
+            key_line = key_node.start_mark.line + 1
+            where = f"{self.name}:{key_line}: {format_path(path) or 'top level'}"
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                raise MapError(f"{where}: merge keys (<<) are not supported")
+            if not isinstance(key_node, yaml.ScalarNode):  # shown as written: built as any value is
+                shown = _Builder(self.loader, self.name, {}).build(key_node, (), key_line)
+                raise MapError(f"{where}: key {shown!r} is not a name")
+            key = self.scalar(key_node, path)
+            if not isinstance(key, str):
+                raise MapError(f"{where}: key {key!r} is not a name")
+            if key in out:
+                raise MapError(f"{self.name}:{key_line}: {format_path((*path, key))}: duplicate key")
+            out[key] = self.build(value_node, (*path, key), key_line)
+        return out
 
     def scalar(self, node: yaml.Node, path: KeyPath) -> Any:
-        """The value of ``node`` (deeply, for a collection used as a key); a bad tag is a MapError."""
+        """The value of the scalar ``node``; a bad tag is a MapError."""
         try:
-            return self.loader.construct_object(node, deep=True)
+            return self.loader.construct_object(node)
         except (ValueError, TypeError, KeyError, AttributeError, OverflowError):
             where = f"{self.name}:{node.start_mark.line + 1}: {format_path(path) or 'top level'}"
             kind = node.tag.rsplit(":", 1)[-1]

@@ -180,7 +180,7 @@ def _map(tmp_path: Path, name: str, text: str) -> Path:
 BAD_MAPS = {
     "malformed": (
         SMALL_MAP.replace("name: small", "name: [small"),
-        "{p}:2: malformed YAML: expected ',' or ']', but got ':'",
+        "{p}:1: malformed YAML: expected ',' or ']', but got ':' (noticed at line 2)",
     ),
     "unknown_key": (
         SMALL_MAP.replace("resolution: 0.01", "resolutoin: 0.01"),
@@ -468,6 +468,33 @@ def test_maps_check_reports_every_problem_of_a_file(cli: Cli, write_map: Callabl
     # run and the library still stop at the first
     one = cli("run", "--map", path, "--deliver", "0")
     assert one.err.splitlines() == [result.err.splitlines()[0]]
+
+
+def test_maps_check_does_not_follow_a_bad_line_width_with_false_problems(
+    cli: Cli, write_map: Callable[..., Path]
+) -> None:
+    # with no valid width, the offices' distance to the line cannot be judged: only the width is wrong
+    for width in ("0", "true", "null", ".nan"):
+        path = write_map(SMALL_MAP.replace("width: 0.03", f"width: {width}"), "w.yaml")
+        result = cli("maps", "check", path)
+        assert result.code == 2
+        assert len(result.err.splitlines()) == 1, result.err
+        assert result.err.startswith(f"mailsim: error: {path}:7: line.width: expected a number > 0; got ")
+
+
+def test_a_floor_too_large_for_a_wide_patch_blames_the_patch(cli: Cli, write_map: Callable[..., Path]) -> None:
+    shared = write_map(SMALL_MAP.replace("offices:", "office_size: {width: 60}\noffices:"), "wide.yaml")
+    assert cli("maps", "check", shared).err.startswith(f"mailsim: error: {shared}:10: office_size.width: 60 m makes ")
+    own = write_map(SMALL_MAP.replace("at: [2, 0]}", "at: [2, 0], width: 60}"), "own.yaml")
+    assert cli("maps", "check", own).err.startswith(f"mailsim: error: {own}:12: offices[1].width: 60 m makes the floor")
+    large = (  # the same loop, ten times as large, at the finest resolution: the path alone is too much
+        SMALL_MAP.replace("resolution: 0.01", "resolution: 0.001")
+        .replace("[3, 0], [3, 2], [0, 2]", "[30, 0], [30, 20], [0, 20]")
+        .replace("at: [3, 1]", "at: [30, 1]")
+        .replace("at: [1.5, 2]", "at: [1.5, 20]")
+    )
+    fine = write_map(large, "fine.yaml")
+    assert cli("maps", "check", fine).err.startswith(f"mailsim: error: {fine}:2: resolution: the floor would be ")
 
 
 def test_localize_takes_moves_back_anywhere_without_a_double_dash(cli: Cli) -> None:

@@ -350,6 +350,13 @@ ERRORS = [
         id="overlapping-offices",
     ),
     pytest.param(
+        "at: [2, 0]",
+        "at: [1, 0]",
+        MapError,
+        "{f}:12: offices[1].at: office 1 is at the same place as office 0; expected each office at its own place",
+        id="offices-at-one-place",
+    ),
+    pytest.param(
         "{colour: blue, at: [1.5, 2]}",
         "{colour: blue, at: [0, 0.5], length: 2.4}",
         MapError,

@@ -128,14 +128,15 @@ def test_error_kind_is_chosen_by_the_caller() -> None:
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        ("a: 1\nb: [1, 2\nc: 3\n", "m.yaml:3: malformed YAML: expected ',' or ']', but got ':'"),
+        ("a: 1\nb: [1, 2\nc: 3\n", "m.yaml:2: malformed YAML: expected ',' or ']', but got ':' (noticed at line 3)"),
         ("a: 1\n\tb: 2\n", "m.yaml:2: malformed YAML: found character '\\t' that cannot start any token"),
         ("a: b: c\n", "m.yaml:1: malformed YAML: mapping values are not allowed here"),
-        ("a: 'abc\n", "m.yaml:2: malformed YAML: found unexpected end of stream"),
+        ("a: 'abc\n", "m.yaml:1: malformed YAML: found unexpected end of stream (noticed at line 2)"),
+        ("a: 1\nb c\nd: 3\n", "m.yaml:2: malformed YAML: could not find expected ':' (noticed at line 3)"),
         ("a: 1\nb: *nowhere\n", "m.yaml:2: malformed YAML: found undefined alias 'nowhere'"),
         ("a: !foo 1\n", "m.yaml:1: malformed YAML: could not determine a constructor for the tag '!foo'"),
     ],
-    ids=["unclosed-flow", "tab", "nested-colon", "unclosed-quote", "undefined-alias", "unknown-tag"],
+    ids=["unclosed-flow", "tab", "nested-colon", "unclosed-quote", "missing-colon", "undefined-alias", "unknown-tag"],
 )
 def test_malformed_yaml_names_file_and_line(text: str, message: str) -> None:
     with pytest.raises(MapError) as info:
@@ -187,6 +188,36 @@ def test_a_collection_key_is_shown_as_written() -> None:
 
 
 @pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("a: &a [*a]\n", "m.yaml:1: a[0]: an alias refers to a collection that contains it"),
+        ("a: &a\n  b: *a\n", "m.yaml:2: a.b: an alias refers to a collection that contains it"),
+        ("a: {x: 1}\nb: &l [1, &m {c: *m}]\n", "m.yaml:2: b[1].c: an alias refers to a collection that contains it"),
+    ],
+    ids=["list", "mapping", "nested"],
+)
+def test_an_alias_within_itself_is_an_error(text: str, message: str) -> None:
+    with pytest.raises(MapError) as info:
+        parse_yaml(text, "m.yaml")
+    assert str(info.value).startswith(message)
+
+
+def test_aliases_that_expand_without_bound_are_refused() -> None:
+    # ten lines, each naming the one before nine times: 9**10 values once expanded
+    lines = ["a0: &a0 [x, x, x, x, x, x, x, x, x]"]
+    lines += [f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 9)}]" for i in range(1, 10)]
+    with pytest.raises(MapError) as info:
+        parse_yaml("\n".join(lines) + "\n", "m.yaml")
+    assert str(info.value).startswith("m.yaml:6: a5: expands (through its aliases) to more than 100,000 values")
+
+
+def test_aliases_within_bounds_are_values_like_any_other() -> None:
+    doc = parse_yaml("c: &c [1, 2]\nd: *c\ne: {k: *c}\n", "m.yaml")
+    assert doc.data == {"c": [1, 2], "d": [1, 2], "e": {"k": [1, 2]}}
+    assert doc.line(("e", "k")) == 3
+
+
+@pytest.mark.parametrize(
     "text", ["a: !!int foo\n", "a: !!float x\n", "a: !!bool maybe\n"], ids=["int", "float", "bool"]
 )
 def test_a_badly_tagged_scalar_is_a_map_error(text: str) -> None:
@@ -219,7 +250,7 @@ def test_malformed_file_names_its_path_and_line(write_map: Callable[[str], Path]
     path = write_map("a: 1\nb: [1, 2\nc: 3\n")
     with pytest.raises(MapError) as info:
         load_yaml(path)
-    assert str(info.value) == f"{path}:3: malformed YAML: expected ',' or ']', but got ':'"
+    assert str(info.value) == f"{path}:2: malformed YAML: expected ',' or ']', but got ':' (noticed at line 3)"
 
 
 def test_duplicate_key_in_a_file(write_map: Callable[[str], Path]) -> None:

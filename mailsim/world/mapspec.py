@@ -260,11 +260,12 @@ class _Validator:
         line = keep(lambda: self.mapping(top["line"], ("line",), _LINE_KEYS, ("width", "path")), None)
         loop: Loop | None = None
         line_colour: RGB = (0, 0, 0)
-        width, radius = 0.0, 0.0
+        width: float | None = None  # unknown (missing or invalid): the offices' distance to it is not checked
+        radius = 0.0
         vertices: list[tuple[float, float]] = []
         if line is not None:
             line_colour = keep(lambda: self.rgb(line.get("colour", [0, 0, 0]), ("line", "colour")), (0, 0, 0))
-            width = keep(lambda: self.number(line["width"], ("line", "width"), POSITIVE), 0.0)
+            width = keep(lambda: self.number(line["width"], ("line", "width"), POSITIVE), None)
             radius = keep(
                 lambda: self.number(line.get("corner_radius", 0.0), ("line", "corner_radius"), NONNEGATIVE), -1.0
             )
@@ -287,13 +288,8 @@ class _Validator:
             first = self.problems[0]
             first.problems = tuple(self.problems)
             raise first
-        cols, rows = floor_size(vertices, max(o.width for o in offices), resolution)
-        if cols * rows > MAX_PIXELS:
-            raise self.fail(
-                ("resolution",),
-                f"the floor would be {cols} x {rows} pixels at {resolution:g} m per pixel; "
-                f"expected at most {MAX_PIXELS // 1_000_000} million: use a coarser resolution",
-            )
+        self.check_floor(vertices, offices, resolution, top)
+        assert width is not None  # (else a problem was noted)
         spec = MapSpec(
             name=name,
             description=description,
@@ -312,6 +308,30 @@ class _Validator:
         )
         spec.config()  # the defaults' map-dependent values, e.g. start.at, checked with their lines
         return spec
+
+    def check_floor(
+        self, vertices: list[tuple[float, float]], offices: tuple[Office, ...], resolution: float, top: dict[str, Any]
+    ) -> None:
+        """The floor raster must stay within :data:`MAX_PIXELS`; blame the widest patch if it alone makes
+        the floor too large (the path's own extent fits), else the resolution."""
+        widest = max(offices, key=lambda o: o.width)
+        cols, rows = floor_size(vertices, widest.width, resolution)
+        if cols * rows <= MAX_PIXELS:
+            return
+        bare_cols, bare_rows = floor_size(vertices, 0.0, resolution)
+        if bare_cols * bare_rows <= MAX_PIXELS:
+            entry = top["offices"][widest.id]
+            path: KeyPath = ("offices", widest.id, "width") if "width" in entry else ("office_size", "width")
+            raise self.fail(
+                path,
+                f"{widest.width:g} m makes the floor {cols} x {rows} pixels at {resolution:g} m per pixel, more than "
+                f"the {MAX_PIXELS // 1_000_000} million allowed; expected a patch a few tenths of a metre wide",
+            )
+        raise self.fail(
+            ("resolution",),
+            f"the floor would be {cols} x {rows} pixels at {resolution:g} m per pixel; "
+            f"expected at most {MAX_PIXELS // 1_000_000} million: use a coarser resolution",
+        )
 
     def loop(self, vertices: list[tuple[float, float]], radius: float) -> Loop:
         try:
@@ -370,7 +390,7 @@ class _Validator:
         value: Any,
         palette: Mapping[str, RGB] | None,
         loop: Loop | None,
-        line_width: float,
+        line_width: float | None,
         length: float,
         width: float,
     ) -> tuple[Office, ...]:
@@ -395,7 +415,7 @@ class _Validator:
         item: Any,
         palette: Mapping[str, RGB] | None,
         loop: Loop | None,
-        line_width: float,
+        line_width: float | None,
         length: float,
         width: float,
     ) -> Office:
@@ -414,7 +434,7 @@ class _Validator:
         s = 0.0
         if loop is not None:
             s, _, dist = loop.project(x, y)
-            if dist > line_width:
+            if line_width is not None and dist > line_width:
                 raise self.fail(
                     (*ipath, "at"), f"[{x:g}, {y:g}] is {dist:.3g} m from the line; expected a point on the line"
                 )
@@ -428,6 +448,11 @@ class _Validator:
         previous = 0.0
         for i in range(1, n):
             ahead = (offices[i].s - offices[0].s) % loop.length  # distance travelled from office 0
+            if abs(offices[i].s - offices[i - 1].s) < 1e-9:
+                raise self.fail(
+                    ("offices", i, "at"),
+                    f"office {i} is at the same place as office {i - 1}; expected each office at its own place",
+                )
             if ahead <= previous:
                 raise self.fail(
                     ("offices", i, "at"),
