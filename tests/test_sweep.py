@@ -513,6 +513,18 @@ def test_unreachable_dask_scheduler_leaves_no_table(cli: Cli, tmp_path: Path, mo
     assert list(tmp_path.iterdir()) == []
 
 
+def test_a_malformed_dask_address_is_one_line_and_leaves_no_table(cli: Cli, tmp_path: Path) -> None:
+    pytest.importorskip("distributed")
+    out = tmp_path / "t.csv"
+    result = cli("sweep", *DEMO, "--episodes", "1", "--out", out, "--backend", "dask", "--address", "notaurl")
+    assert result.code == 2
+    assert result.err.startswith(
+        "mailsim: error: --address notaurl: expected a Dask scheduler address such as tcp://host:8786"
+    )
+    assert len(result.err.splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []
+
+
 # --- plot -------------------------------------------------------------------------------------------------
 
 

@@ -164,6 +164,10 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
                 client = distributed.Client(address, timeout=CONNECT_TIMEOUT_S)
             except (OSError, TimeoutError) as exc:
                 raise SweepError(f"{param('address')} {address}: cannot reach a Dask scheduler there: {exc}") from None
+            except ValueError as exc:  # not an address at all, e.g. no port
+                raise SweepError(
+                    f"{param('address')} {address}: expected a Dask scheduler address such as tcp://host:8786 ({exc})"
+                ) from None
         stack.callback(client.close)
         limit = 2 * (len(client.scheduler_info().get("workers", {})) or workers)
         shipped = client.scatter(job, broadcast=True)
