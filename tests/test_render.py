@@ -524,3 +524,31 @@ def test_render_grid_shows_metres_a_scale_bar_and_office_points(
     x, y, _ = galbraith.spec.loop.at(galbraith.spec.offices[3].s)
     c, r = view.to_image(x, y)
     assert at(after, (c + 3, r)) == (40, 40, 40)  # the cross at office 3's centre
+
+
+def test_sigterm_while_rendering_leaves_no_file_and_exits_143(tmp_path: Path) -> None:
+    # `timeout`, a CI runner or a batch scheduler stop a command with SIGTERM: the half-written picture goes
+    import os
+    import signal
+    import time
+
+    out = tmp_path / "long.gif"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "mailsim", "run", "--map", str(GALBRAITH), "--deliver", "7", "9", "0", "--seed", "1",
+         "--render", str(out), "-q"],  # fmt: skip
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        preexec_fn=lambda: signal.signal(signal.SIGTERM, signal.SIG_DFL),
+    )
+    try:
+        deadline = time.monotonic() + 120
+        while not any(p.name.startswith(".long.gif.") for p in tmp_path.iterdir()):  # the picture is being written
+            assert proc.poll() is None, "the run ended before its picture was begun"
+            assert time.monotonic() < deadline
+            time.sleep(0.005)
+        os.kill(proc.pid, signal.SIGTERM)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert (proc.returncode, err.decode()) == (143, "mailsim: terminated\n")
+    assert list(tmp_path.iterdir()) == []

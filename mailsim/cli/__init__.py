@@ -20,7 +20,7 @@ from typing import Annotated, Any
 import typer
 
 from mailsim._version import __version__
-from mailsim.cli.common import cli_message
+from mailsim.cli.common import Terminated, cli_message, sigterm_as_interrupt
 from mailsim.errors import ContractError, ControllerCrash, MailsimError
 
 __all__ = ["COMMANDS", "app", "build_app", "main"]
@@ -173,6 +173,15 @@ def missing_requirement(exc: ModuleNotFoundError) -> str | None:
     return REQUIREMENTS.get((exc.name or "").split(".")[0])
 
 
+def _interrupted(exc: BaseException | None) -> int:
+    """Say how the command was stopped: 143 for SIGTERM, 130 for Ctrl-C (128 + the signal's number)."""
+    if isinstance(exc, Terminated):
+        print("mailsim: terminated", file=sys.stderr)
+        return 143
+    print("mailsim: interrupted", file=sys.stderr)
+    return 130
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
     raw = list(sys.argv[1:] if argv is None else argv)
@@ -188,17 +197,20 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = observations_last(args)
     command = typer.main.get_command(build_app(only))
     _plain_flags(command)  # type: ignore[arg-type]
+    terminated: list[int] = []
     try:
-        status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
+        with sigterm_as_interrupt() as terminated:
+            status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
+        if terminated and status == 130:  # Typer returns 130 for any KeyboardInterrupt
+            return _interrupted(Terminated())
     except ContractError as exc:  # the code being run is at fault, not the command line's input
         print(f"mailsim: error: {cli_message(exc)} (exit status 3)", file=sys.stderr)
         return 3
     except MailsimError as exc:
         print(f"mailsim: error: {cli_message(exc)}", file=sys.stderr)
         return 2
-    except typer.Abort:
-        print("mailsim: interrupted", file=sys.stderr)
-        return 130
+    except typer.Abort as exc:  # click's form of KeyboardInterrupt
+        return _interrupted(exc.__cause__)
     except _CLI_ERRORS as exc:  # usage errors: a missing option, a bad value, an unknown command
         ctx = getattr(exc, "ctx", None)
         where = ctx.command_path if ctx is not None else "mailsim"
@@ -208,9 +220,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             end = "" if message.endswith((".", "?", "!")) else "."
             print(f"{where}: error: {message}{end}{hint}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("mailsim: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:
+        return _interrupted(exc)
     except ControllerCrash as exc:  # the controller's own failure: its report, not mailsim's traceback
         print(exc.report, file=sys.stderr)
         print("mailsim: error: the controller crashed (exit status 3)", file=sys.stderr)

@@ -3,8 +3,13 @@
 from __future__ import annotations
 
 import json
+import signal
 import sys
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from types import FrameType
 from typing import Annotated, Any, TextIO
 
 import typer
@@ -115,6 +120,32 @@ FLAGS = {
     "size": "--size",
 }
 """The command line's flag for each library parameter an error can name (see :class:`MailsimError`)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread as Ctrl-C's KeyboardInterrupt is (see :func:`sigterm_as_interrupt`)."""
+
+
+@contextmanager
+def sigterm_as_interrupt() -> Iterator[list[int]]:
+    """While a command runs, SIGTERM (``timeout``, a CI runner, a batch scheduler) stops it as Ctrl-C does:
+    every ``finally`` runs, so no temporary file and no child process (a node, ffmpeg) outlives mailsim.
+    Yields the list of SIGTERMs received, for the command to exit 143. Only the main thread may set
+    handlers: elsewhere this does nothing."""
+    received: list[int] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield received
+        return
+
+    def stop(signum: int, frame: FrameType | None) -> None:
+        received.append(signum)
+        raise Terminated
+
+    previous = signal.signal(signal.SIGTERM, stop)
+    try:
+        yield received
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def cli_message(error: MailsimError) -> str:
