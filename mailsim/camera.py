@@ -143,7 +143,7 @@ class Camera:
         self._width_px = floor.shape[1]
         self._inv_res = 1.0 / res
         self._n = n
-        self.reach = cfg.ahead + math.hypot(cfg.length / 2, cfg.width / 2)
+        self.reach = cfg.reach
         """Farthest floor point the camera looks at, from the axle, metres."""
         self.noise: CameraNoise | None = None
         self._visit = -1  # office whose patch is in view, or -1

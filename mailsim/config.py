@@ -186,6 +186,11 @@ class CameraConfig:
         "RGB units",
     )
 
+    @property
+    def reach(self) -> float:
+        """How far from the wheel axle the footprint's farthest corner is, m."""
+        return self.ahead + math.hypot(self.length / 2, self.width / 2)
+
 
 @dataclass(frozen=True)
 class MotionConfig:

@@ -162,7 +162,7 @@ def check_targets(world: World, targets: Targets) -> tuple[int, ...] | RandomTar
     n = len(world.spec.offices)
     if isinstance(targets, RandomTargets):
         return targets.check(n)
-    return _check_targets(targets, n, world.spec.source)
+    return _check_targets(targets, n, world.spec.shown)
 
 
 def draw_targets(world: World, targets: Targets, seed: SeedLike) -> tuple[int, ...]:

@@ -178,7 +178,7 @@ class Simulation:
             room = min(min(xs) - x0, x1 - max(xs), min(ys) - y0, y1 - max(ys))
             raise ConfigError(
                 f"camera: the view reaches {self.camera.reach:.2f} m from the axle (camera.ahead, .width, .length), "
-                f"more than the {room:.2f} m of floor drawn around the line of {world.spec.source}"
+                f"more than the {room:.2f} m of floor drawn around the line of {world.spec.shown}"
             )
         self.steps = 0
         self.off_map = False

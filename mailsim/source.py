@@ -199,7 +199,12 @@ def parse_yaml(text: str, name: str = "<string>") -> Document:
         if isinstance(exc, yaml.composer.ComposerError) and exc.context:  # e.g. a second document
             problem = f"{exc.context}, {problem}"
         start = exc.context_mark
-        if _STARTED_EARLIER.search(exc.context or "") and start is not None and mark is not None and start.line < mark.line:
+        if (
+            start is not None
+            and mark is not None
+            and start.line < mark.line
+            and _STARTED_EARLIER.search(exc.context or "")
+        ):
             # an unclosed quote or bracket, a key without its colon: PyYAML notices it lines later, at the
             # next token; the mistake is where that scalar, key or collection began
             problem = f"{problem} (noticed at line {mark.line + 1})"

@@ -18,6 +18,7 @@ from mailsim import __version__
 from mailsim.episode import check_targets
 from mailsim.errors import OutputError, UsageError
 from mailsim.sim import World
+from mailsim.world.mapspec import load_map
 
 Cli = Callable[..., CliResult]
 DEMO = ("run", "--map", GALBRAITH, "--deliver", "7", "9", "0")
@@ -270,7 +271,7 @@ def test_bad_arguments_get_one_clear_line_and_exit_2(cli: Cli, args: tuple[str, 
     result = cli("run", "--map", GALBRAITH, "--seed", "0", *args)
     assert (result.code, result.out) == (2, "")
     assert result.err.count("\n") == 1
-    assert result.err == message.format(m=GALBRAITH) + "\n"
+    assert result.err == message.format(m=load_map(GALBRAITH).shown) + "\n"
 
 
 def test_missing_and_unreadable_map_files(cli: Cli, tmp_path: Path) -> None:
@@ -401,11 +402,13 @@ def test_a_map_default_start_outside_the_map_is_refused_with_its_line(cli: Cli, 
 
 
 def test_a_camera_that_sees_past_the_floor_is_refused(cli: Cli) -> None:
-    result = cli(*DEMO, "--seed", "1", "--set", "camera.ahead=3")
+    # refused with the config, before the drawn seed is announced: the one line names where it was set
+    result = cli(*DEMO, "--set", "camera.ahead=3")
     assert (result.code, result.out) == (2, "")
     assert result.err == (
-        "mailsim: error: camera: the view reaches 3.13 m from the axle (camera.ahead, .width, .length), "
-        f"more than the 0.95 m of floor drawn around the line of {GALBRAITH}\n"
+        "mailsim: error: --set: camera.ahead: the camera's view reaches 3.13 m from the axle (camera.ahead, "
+        ".width, .length); expected less than the 0.95 m of floor drawn around the line of "
+        f"{load_map(GALBRAITH).shown}\n"
     )
 
 

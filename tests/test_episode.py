@@ -182,7 +182,7 @@ def test_driving_off_the_map_ends_the_episode(galbraith: World) -> None:
 def test_targets_must_be_offices_of_the_map(galbraith: World, targets: list[int], message: str) -> None:
     with pytest.raises(UsageError) as info:
         check_targets(galbraith, targets)
-    assert cli_message(info.value) == message.format(src=galbraith.spec.source)
+    assert cli_message(info.value) == message.format(src=galbraith.spec.shown)
 
 
 def test_start_offset_and_heading(galbraith: World) -> None:

@@ -533,9 +533,9 @@ def test_sigterm_while_rendering_leaves_no_file_and_exits_143(tmp_path: Path) ->
     import time
 
     out = tmp_path / "long.gif"
+    command = [sys.executable, "-m", "mailsim", "run", "--map", str(GALBRAITH), "--deliver", "7", "9", "0"]
     proc = subprocess.Popen(
-        [sys.executable, "-m", "mailsim", "run", "--map", str(GALBRAITH), "--deliver", "7", "9", "0", "--seed", "1",
-         "--render", str(out), "-q"],  # fmt: skip
+        [*command, "--seed", "1", "--render", str(out), "-q"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         preexec_fn=lambda: signal.signal(signal.SIGTERM, signal.SIG_DFL),

@@ -81,10 +81,8 @@ def test_settings_layer_in_one_order() -> None:
 def test_library_errors_name_parameters_and_the_cli_names_flags(galbraith: World) -> None:
     with pytest.raises(UsageError) as info:
         check_targets(galbraith, [11])
-    assert str(info.value) == f"targets 11: office 11 is not in {galbraith.spec.source} (its offices are 0-10)"
-    assert (
-        cli_message(info.value) == f"--deliver 11: office 11 is not in {galbraith.spec.source} (its offices are 0-10)"
-    )
+    assert str(info.value) == f"targets 11: office 11 is not in {galbraith.spec.shown} (its offices are 0-10)"
+    assert cli_message(info.value) == f"--deliver 11: office 11 is not in {galbraith.spec.shown} (its offices are 0-10)"
     with pytest.raises(ConfigError) as config_info:
         galbraith.config(layered_settings(settings=["camera.rgb_nois=3"]))
     assert str(config_info.value).startswith("settings: camera.rgb_nois: unknown key")

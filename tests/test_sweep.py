@@ -22,6 +22,7 @@ from mailsim import camera
 from mailsim.sweep import backends, run_sweep
 from mailsim.sweep.grid import parse_vary
 from mailsim.sweep.table import TableFile
+from mailsim.world.mapspec import load_map
 
 Cli = Callable[..., CliResult]
 
@@ -472,7 +473,7 @@ def test_bad_input_is_one_line_and_exit_2_before_any_episode(
     before = sorted(p.name for p in tmp_path.iterdir())
     result = cli("sweep", "--map", GALBRAITH, *args)
     assert result.code == 2
-    assert result.err == message.replace("{tmp}", str(tmp_path)).replace("{map}", str(GALBRAITH)) + "\n"
+    assert result.err == message.replace("{tmp}", str(tmp_path)).replace("{map}", load_map(GALBRAITH).shown) + "\n"
     assert result.out == ""
     assert sorted(p.name for p in tmp_path.iterdir()) == before  # no file, not even a partial one
 

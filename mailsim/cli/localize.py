@@ -22,7 +22,7 @@ def parse_observation(text: str, spec: MapSpec) -> tuple[Move, int]:
     names = spec.colour_names
     if name not in names:
         hint = did_you_mean(name, names) or f" Colours of {spec.name}: {', '.join(names)}."
-        raise UsageError(f"observation {text!r}: unknown colour {name!r} in {spec.source}.{hint}")
+        raise UsageError(f"observation {text!r}: unknown colour {name!r} in {spec.shown}.{hint}")
     return move, names.index(name)
 
 

@@ -124,9 +124,42 @@ class MapSpec:
         at, n = config.start.at, len(self.offices)
         if at != "random" and not 0 <= float(at) < n:
             origin = next((s.origin for s in reversed(layered) if s.key == "start.at"), "start.at")
-            expected = f"a position in [0, {n}) office units of {self.source} or 'random'"
+            expected = f"a position in [0, {n}) office units of {self.shown} or 'random'"
             raise ConfigError(f"{origin}: expected {expected}; got {float(at):g}")
+        room = self.floor_room(self.resolution) - self.resolution
+        if config.camera.reach >= room:
+            keys = ("camera.ahead", "camera.width", "camera.length")
+            origin = next((s.origin for s in reversed(layered) if s.key in keys), "camera")
+            raise ConfigError(
+                f"{origin}: the camera's view reaches {config.camera.reach:.2f} m from the axle (camera.ahead, "
+                f".width, .length); expected less than the {room:.2f} m of floor drawn around the line of {self.shown}"
+            )
         return config
+
+    def floor_bounds(self, resolution: float) -> tuple[float, float, float, float]:
+        """(x_min, x_max, y_min, y_max) of the floor raster drawn at ``resolution``, m: whole pixels
+        around the path with :data:`FLOOR_MARGIN` beyond its widest office."""
+        xs, ys = [p[0] for p in self.path], [p[1] for p in self.path]
+        reach = max(o.width for o in self.offices) / 2 + FLOOR_MARGIN
+        x0 = math.floor((min(xs) - reach) / resolution) * resolution
+        y1 = math.ceil((max(ys) + reach) / resolution) * resolution
+        cols = math.ceil((max(xs) + reach - x0) / resolution)
+        rows = math.ceil((y1 - (min(ys) - reach)) / resolution)
+        return x0, x0 + cols * resolution, y1 - rows * resolution, y1
+
+    def floor_room(self, resolution: float) -> float:
+        """The least distance from the path's extremes to the floor raster's edges, m."""
+        x0, x1, y0, y1 = self.floor_bounds(resolution)
+        xs, ys = [p[0] for p in self.path], [p[1] for p in self.path]
+        return min(min(xs) - x0, x1 - max(xs), min(ys) - y0, y1 - max(ys))
+
+    @property
+    def shown(self) -> str:
+        """How messages name this map: a bundled map by its name (``galbraith``), a file by its path."""
+        from mailsim.world.bundled import bundled_maps
+
+        source = Path(self.source)
+        return source.stem if bundled_maps().get(source.stem) == source else self.source
 
     def position_s(self, at: float) -> float:
         """Arc length of position ``at`` in office units: office k's centre is ``k``; wraps."""

@@ -8,14 +8,13 @@ camera's readings vary smoothly as it moves.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from mailsim.world.mapspec import FLOOR_MARGIN, MapSpec
+from mailsim.world.mapspec import MapSpec
 
 if TYPE_CHECKING:
     from PIL import ImageDraw
@@ -101,12 +100,8 @@ def rasterise(spec: MapSpec, resolution: float | None = None) -> Floor:
     from PIL import Image, ImageDraw  # only when a floor is drawn, not when it comes from the cache
 
     res = spec.resolution if resolution is None else resolution
-    xs = [p[0] for p in spec.path]
-    ys = [p[1] for p in spec.path]
-    reach = max(o.width for o in spec.offices) / 2 + FLOOR_MARGIN
-    x0 = math.floor((min(xs) - reach) / res) * res
-    y1 = math.ceil((max(ys) + reach) / res) * res
-    size = (math.ceil((max(xs) + reach - x0) / res), math.ceil((y1 - (min(ys) - reach)) / res))
+    x0, x1, y0, y1 = spec.floor_bounds(res)
+    size = (round((x1 - x0) / res), round((y1 - y0) / res))
     loop = spec.loop
     step = max(res, 0.01)
 
