@@ -264,6 +264,10 @@ def test_bad_maps_get_one_clear_line_and_exit_2(cli: Cli, tmp_path: Path, case: 
             ("--deliver", "7", "--planner", "expectd"),
             "mailsim: error: --planner expectd: unknown planner 'expectd'. Did you mean 'expected'?",
         ),
+        (
+            ("--deliver", "7", "--set", "controller.planner=expectd"),
+            "mailsim: error: --set: controller.planner: unknown planner 'expectd'. Did you mean 'expected'?",
+        ),
         ((), "mailsim run: error: Missing option '--deliver'. See 'mailsim run --help'."),
     ],
 )

@@ -460,6 +460,10 @@ BAD_INPUT: list[tuple[Options, str]] = [
         "mailsim: error: --controller nope: unknown controller 'nope'. Known: seed; or give module:Class.",
     ),
     ({"--deliver": ["11"]}, "mailsim: error: --deliver 11: office 11 is not in {map} (its offices are 0-10)"),
+    (
+        {"--vary": ["controller.planner=loop,expectd"]},
+        "mailsim: error: --vary: controller.planner: unknown planner 'expectd'. Did you mean 'expected'?",
+    ),
 ]
 
 

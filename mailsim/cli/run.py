@@ -23,7 +23,7 @@ from mailsim.cli.common import (
     print_json,
 )
 from mailsim.cli.logs import event_line, summary_lines
-from mailsim.control.registry import ControllerSpec, load_planner
+from mailsim.control.registry import ControllerSpec, check_planner
 from mailsim.episode import check_targets, run_episode
 from mailsim.errors import param
 from mailsim.files import check_output
@@ -70,7 +70,7 @@ def run(
         max_time=max_time,
     )
     config = world.config(settings)
-    load_planner(config.controller.planner)  # refused before the episode runs
+    check_planner(config, [*world.spec.defaults, *settings])  # refused before the episode runs
     if seed is None:
         seed = fresh_seed()
         err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")

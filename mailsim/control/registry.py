@@ -20,13 +20,14 @@ import hashlib
 import importlib
 import importlib.util
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
 
+from mailsim.config import Config, Setting
 from mailsim.control.base import Controller
-from mailsim.errors import ControllerError, did_you_mean
+from mailsim.errors import ControllerError, did_you_mean, param
 from mailsim.plan import PLANNERS, Planner, PlanningContext
 
 if TYPE_CHECKING:
@@ -36,6 +37,7 @@ __all__ = [
     "ENTRY_POINT_GROUP",
     "ControllerSpec",
     "available",
+    "check_planner",
     "load_controller",
     "load_planner",
     "make_controller",
@@ -233,6 +235,18 @@ def load_planner(spec: str) -> Callable[[PlanningContext], Planner]:
         hint = did_you_mean(spec, PLANNERS) or f" Known: {', '.join(PLANNERS)}; or give module:Class."
         raise ControllerError(f"unknown planner {spec!r}.{hint}", param="planner", value=spec)
     return _import(spec, spec, param="planner")  # type: ignore[return-value]
+
+
+def check_planner(config: Config, settings: Sequence[Setting]) -> None:
+    """Load ``config``'s planner, or raise naming where it was set: ``--planner``, or the ``--set``,
+    ``--vary`` or map ``defaults:`` line among ``settings`` (the last one setting ``controller.planner``)."""
+    try:
+        load_planner(config.controller.planner)
+    except ControllerError as exc:
+        given = next((s for s in reversed(settings) if s.key == "controller.planner"), None)
+        if given is None or given.where == param("planner"):  # the flag's own message says it
+            raise
+        raise ControllerError(f"{given.origin}: {exc.message}") from None
 
 
 def make_controller(factory: Factory, spec: str) -> Controller:

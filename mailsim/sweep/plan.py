@@ -23,7 +23,7 @@ from typing import Any
 from mailsim._version import __version__
 from mailsim.camera import COMPILED
 from mailsim.config import Config, Setting, check_value, lookup, parse_setting
-from mailsim.control.registry import ControllerSpec, load_planner
+from mailsim.control.registry import ControllerSpec, check_planner
 from mailsim.episode import check_targets
 from mailsim.errors import ConfigError, OutputError, UsageError, param
 from mailsim.files import check_output
@@ -144,8 +144,8 @@ def prepare(
     )
     start_given = START_DEFAULT not in base
     configs = tuple(_cell_config(world, base, grid, cell) for cell in range(len(grid)))
-    for config in configs:
-        load_planner(config.controller.planner)  # fails here, not in every episode
+    for cell, config in enumerate(configs):  # fails here, not in every episode
+        check_planner(config, [*world.spec.defaults, *base, *grid.settings(cell)])
 
     out_path = Path(out)
     check_output(out_path, SUFFIXES, param("out"))

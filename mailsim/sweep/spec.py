@@ -94,5 +94,14 @@ def _first_difference(a: Any, b: Any, path: tuple[str, ...]) -> tuple[str, Any, 
 
 
 def _show(value: Any) -> str:
+    """``value`` as JSON, cut to about 60 characters; a cut string keeps its closing quote.
+
+    >>> _show("2fa2" * 20)
+    '"2fa22fa22fa22fa22fa2..."'
+    """
     text = json.dumps(value, separators=(",", ":"))
-    return text if len(text) <= 60 else text[:57] + "..."
+    if len(text) <= 60:
+        return text
+    if isinstance(value, str):
+        return json.dumps(value[:20])[:-1] + '..."'
+    return text[:57] + "..."
