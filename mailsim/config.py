@@ -14,6 +14,8 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import os
+import shutil
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -119,7 +121,34 @@ class Name:
         return raw
 
 
-Kind = Number | Position | Moves | Name
+class Refused(ValueError):
+    """A value of the right form that is still refused; the reason goes into the message."""
+
+
+@dataclass(frozen=True)
+class Interpreter:
+    """``current`` (mailsim's own Python) or a Python interpreter to run ROS nodes under: a path, or a
+    name found on ``PATH``. It is checked where it is given, so that a missing one is refused before any
+    node starts under it."""
+
+    expect = "'current' or the path of an executable Python interpreter"
+
+    def parse(self, raw: Any) -> str:
+        name = Name().parse(raw)
+        if name == "current":
+            return name
+        if os.sep not in name:
+            if shutil.which(name) is None:
+                raise Refused("no such interpreter on PATH")
+            return name
+        if not os.path.exists(name):
+            raise Refused("no such interpreter")
+        if os.path.isdir(name) or not os.access(name, os.X_OK):
+            raise Refused("not an executable file")
+        return name
+
+
+Kind = Number | Position | Moves | Name | Interpreter
 
 
 def _fmt(x: float) -> str:
@@ -305,7 +334,7 @@ class RosConfig:
         "s",
     )
     python: str = _key(
-        "current", Name(), "interpreter that runs the nodes: 'current' (mailsim's own) or a path to a python"
+        "current", Interpreter(), "interpreter that runs the nodes: 'current' (mailsim's own) or a path to a python"
     )
 
 
@@ -439,10 +468,12 @@ def lookup(key: str, origin: str) -> KeyInfo:
 
 def check_value(info: KeyInfo, value: Any, origin: str) -> Any:
     """``value`` converted to the key's type, or a :class:`ConfigError` saying what was expected."""
+    shown = "null" if value is None else repr(value)  # as it was written
     try:
         return info.kind.parse(value)
+    except Refused as exc:
+        raise ConfigError(f"{origin}: {exc}: {shown}; expected {info.kind.expect}") from None
     except (ValueError, TypeError):
-        shown = "null" if value is None else repr(value)  # as it was written
         raise ConfigError(f"{origin}: expected {info.kind.expect}; got {shown}") from None
 
 

@@ -26,6 +26,7 @@ from mailsim.cli.common import (
     SetOption,
     StartOption,
 )
+from mailsim.config import check_value, lookup
 from mailsim.ros.bridge import node_spec
 
 NODE_ARGS = "--node-args"
@@ -75,6 +76,8 @@ def ros(
 ) -> int:
     """Run ROS node files against the simulator; everything after -- is the nodes' own arguments
     (name:=value remappings, _param:=value parameters). Exit 0 if every delivery was right, else 1."""
+    if python is not None:  # checked here too, so that the message names the option given
+        check_value(lookup("ros.python", "--python"), python, "--python: ros.python")
     settings = [*(sets or ()), *([f"ros.python={python}"] if python is not None else [])]
     return run_cmd.run(
         map_path,
