@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import ast
 import math
+import os
 import shlex
 import sys
 from collections.abc import Callable, Sequence
@@ -106,9 +107,15 @@ class RosNodes:
         self.cfg, self.dt, self.recorder = cfg, ctx.config.sim.dt, ctx.recorder
         self.n_targets = len(ctx.targets)
         python = sys.executable if cfg.python == "current" else cfg.python
+        if os.sep in python:  # a relative path means from here, not from the node's directory it starts in
+            python = os.path.abspath(python)
         self.names = [p.stem for p in self.paths]
         self.subs: list[dict[str, str]] = [{} for _ in self.paths]
         self.published: set[str] = set(OFFERED)
+        self.ever_subscribed: set[str] = set()
+        """every topic some node subscribed to during the run"""
+        self.twists: list[dict[str, str]] = [{} for _ in self.paths]
+        """each node's advertised Twist / TwistStamped topics and their types"""
         self.state = ["running" for _ in self.paths]
         self.running = True
         """some node is still running"""
@@ -180,6 +187,7 @@ class RosNodes:
                     )
             self._flush(math.inf)
             self._warn_unpublished(t_end)
+            self._warn_undriven(t_end)
         finally:
             for i, proc in enumerate(procs):
                 if self.state[i] == "busy":  # its threads never wait, so nothing in it reads "quit": end it now
@@ -221,11 +229,11 @@ class RosNodes:
             if kind == "init":
                 self.names[i] = str(record[2]).lstrip("/")
             elif kind == "sub":
-                self._subscribed(i, record[2], record[3])
+                self._subscribed(i, record[2], record[3], record[4])
             elif kind == "unsub":
                 self.subs[i].pop(record[2], None)
             elif kind == "adv":
-                self._advertised(i, record[2], record[3])
+                self._advertised(i, record[2], record[3], record[5])
             else:
                 if kind == "pub" and len(self.procs) > 1:
                     for j, subs in enumerate(self.subs):
@@ -257,21 +265,26 @@ class RosNodes:
         self.state[i] = state
         self.running = any(s == "running" for s in self.state)
 
-    def _subscribed(self, i: int, topic: str, type_name: str) -> None:
-        if topic in OFFERED and type_name not in TWISTS and camera_message(topic, type_name, _PROBE) is None:
+    def _subscribed(self, i: int, topic: str, type_name: str, where: str | None) -> None:
+        """Node ``i`` subscribed to ``topic`` as ``type_name`` at ``where`` (``file:line`` in it, if known)."""
+        if topic in OFFERED and camera_message(topic, type_name, _PROBE) is None:
             raise ControllerError(
-                f"{self.paths[i]}: subscribes to {topic.lstrip('/')} as {type_name}; "
+                f"{where or self.paths[i]}: subscribes to {topic.lstrip('/')} as {type_name}; "
                 f"mailsim publishes {topic.lstrip('/')} as {camera_types(topic)}"
             )
         self.subs[i][topic] = type_name
+        self.ever_subscribed.add(topic)
 
-    def _advertised(self, i: int, topic: str, type_name: str) -> None:
+    def _advertised(self, i: int, topic: str, type_name: str, where: str | None) -> None:
+        """Node ``i`` advertised ``topic`` as ``type_name`` at ``where`` (``file:line`` in it, if known)."""
         if topic == CMD_VEL and type_name not in TWISTS:
             raise ControllerError(
-                f"{self.paths[i]}: publishes cmd_vel as {type_name}; mailsim drives the robot from "
+                f"{where or self.paths[i]}: publishes cmd_vel as {type_name}; mailsim drives the robot from "
                 "geometry_msgs/Twist or TwistStamped"
             )
         self.published.add(topic)
+        if type_name in TWISTS:
+            self.twists[i].setdefault(topic, type_name)
 
     def _flush(self, t: float) -> None:
         """Apply what the nodes did up to time ``t``: velocities held, lines logged."""
@@ -306,6 +319,22 @@ class RosNodes:
                     "WARN",
                     f"{self.names[i]} subscribes to {names}, which nothing published; mailsim publishes {offered} "
                     "(remap a name with name:=camera_rgb)",
+                )
+
+    def _warn_undriven(self, t: float) -> None:
+        """A velocity published on a topic no node reads, while none is on ``cmd_vel``: a typo, likely."""
+        if CMD_VEL in self.published:
+            return
+        for i, twists in enumerate(self.twists):
+            for topic, type_name in sorted(twists.items()):
+                if topic in self.ever_subscribed:
+                    continue
+                name = topic.lstrip("/")
+                self._remark(
+                    t,
+                    "WARN",
+                    f"{self.names[i]} publishes {name} as {type_name}, which nothing subscribes to; mailsim drives "
+                    f"the robot from cmd_vel (remap the name with {name}:=cmd_vel)",
                 )
 
 

@@ -8,6 +8,7 @@ node's own publishers directly.
 
 from __future__ import annotations
 
+import sys
 from collections import deque
 
 from .message import from_wire, to_wire
@@ -119,7 +120,7 @@ class Node:
         self.out.append([fields[0], SCHED.now, *fields[1:]])
 
     def advertise(self, topic, data_class, latch):
-        self.record("adv", topic, data_class._type, bool(latch))
+        self.record("adv", topic, data_class._type, bool(latch), _caller())
 
     def publish(self, topic, data_class, msg, latch):
         wire = to_wire(msg)
@@ -133,7 +134,7 @@ class Node:
     def subscribe(self, topic, data_class, callback, callback_args, queue_size):
         sub = Subscription(self, topic, data_class, callback, callback_args, queue_size)
         self.subs.setdefault(topic, []).append(sub)
-        self.record("sub", topic, data_class._type)
+        self.record("sub", topic, data_class._type, _caller())
         if topic in self.latched:
             sub.push(from_wire(self.latched[topic]))
         return sub
@@ -197,6 +198,17 @@ class Node:
 
 NODE_FILES = set()
 """The node's own source files, to say where in them something happened."""
+
+
+def _caller():
+    """``file:line`` of the innermost frame of the node's own file on this thread's stack (where it
+    constructed a Publisher or Subscriber), or None: a few frames' walk, once per construction."""
+    frame = sys._getframe(2)
+    while frame is not None:
+        if frame.f_code.co_filename in NODE_FILES:
+            return f"{frame.f_code.co_filename}:{frame.f_lineno}"
+        frame = frame.f_back
+    return None
 
 
 def _node_frame(exc):
