@@ -38,6 +38,7 @@ from mailsim.cli.common import (
     err,
     print_json,
 )
+from mailsim.errors import MailsimError
 from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, run_sweep
 from mailsim.sweep.grid import format_value
 from mailsim.task import parse_targets
@@ -151,6 +152,9 @@ def sweep(
             f"run the same command with --resume to finish it"
         )
         return 128 + stopped_by[0] if stopped_by else 130
+    except MailsimError:  # bad input an episode found (a ROS node mailsim cannot run): its one line only
+        bar.close(discard=True)
+        raise
     finally:
         bar.close()
     if result.errors:
@@ -240,12 +244,16 @@ class _ProgressBar:
         self._progress: Progress | None = None
         self._task: TaskID | None = None
         self._started = False
+        self._seed: int | None = None
+        """a drawn root seed not yet said"""
 
     def __call__(self, p: SweepProgress) -> None:
+        if p.done > p.resumed:
+            self._say_seed()
         if not self._started:
             self._started = True
-            if p.seed_drawn:
-                err(f"mailsim: seed {p.seed} (pass --seed {p.seed} to run this sweep again)")
+            if p.seed_drawn:  # said once an episode has finished: bad input an episode finds is one line only
+                self._seed = p.seed
             if p.resumed:
                 err(f"mailsim: resuming {self.out}: {p.resumed} of {p.total} episodes already done")
             if self.enabled:
@@ -266,10 +274,22 @@ class _ProgressBar:
         if self._progress is not None and self._task is not None:
             self._progress.update(self._task, completed=p.done, errors=p.errors)
 
-    def close(self) -> None:
+    def _say_seed(self) -> None:
+        if self._seed is not None:
+            err(f"mailsim: seed {self._seed} (pass --seed {self._seed} to run this sweep again)")
+            self._seed = None
+
+    def close(self, *, discard: bool = False) -> None:
+        """Stop the bar; ``discard`` it (and the seed) when the sweep was refused, leaving nothing drawn."""
         if self._progress is not None:
+            if discard:  # a terminal's bar is erased; elsewhere its last state is not written at all
+                self._progress.live.transient = True
+                self._progress.console.quiet = not self._progress.console.is_terminal
             self._progress.stop()
             self._progress = None
+        if discard:
+            self._seed = None
+        self._say_seed()
 
 
 def register(app: typer.Typer) -> None:

@@ -31,7 +31,7 @@ from mailsim.sweep.grid import Grid, json_value, parse_vary
 from mailsim.sweep.plan import BATCH_DEFAULT, Plan, prepare
 from mailsim.sweep.plot import plot_sweep
 from mailsim.sweep.seeds import episode_seed
-from mailsim.sweep.spec import check_same, read_sidecar, write_sidecar
+from mailsim.sweep.spec import check_same, read_sidecar, sidecar_path, write_sidecar
 from mailsim.sweep.stats import CellStats, cell_stats, wilson
 from mailsim.sweep.table import COLUMNS, TableFile
 from mailsim.sweep.worker import Row, Task
@@ -325,6 +325,11 @@ def _run(
                     chunker.observe(rows)
         except KeyboardInterrupt:
             raise SweepInterrupted(table.out, count, plan.total) from None
+        except MailsimError as exc:
+            if worker.is_bad_input(exc) and not existing:  # refused as if before the first episode: no file left
+                for path in (table.stream, table.out, sidecar_path(table.out)):
+                    path.unlink(missing_ok=True)
+            raise  # a resumed table keeps its rows, and its spec still says it is not complete
     return count - resumed
 
 

@@ -15,7 +15,10 @@ have alone, to the bit, except ``wall_time_s``, which is the wall time it was in
 batch).
 
 An exception from the controller or the simulation ends only its own episode: the row records it in
-``error`` and the worker goes on with the next.
+``error`` and the worker goes on with the next. Bad input found only once an episode runs (a
+:class:`~mailsim.errors.ControllerError` that is not a :class:`~mailsim.errors.ContractError`: a ROS
+node importing something mailsim does not simulate, or subscribing to the camera in a type it does not
+publish) is no crash of one episode but the sweep's input: it is raised, and ends the sweep.
 """
 
 from __future__ import annotations
@@ -33,10 +36,11 @@ from mailsim.config import Config
 from mailsim.control.base import Controller
 from mailsim.control.registry import ControllerSpec, make_controller
 from mailsim.episode import Episode, EpisodeResult, step_together
+from mailsim.errors import ContractError, ControllerError
 from mailsim.sim import Lockstep, World
 from mailsim.task import RandomTargets
 
-__all__ = ["Job", "Task", "episode_row", "error_row", "init_worker", "run_chunk", "run_tasks"]
+__all__ = ["Job", "Task", "episode_row", "error_row", "init_worker", "is_bad_input", "run_chunk", "run_tasks"]
 
 Task = tuple[int, int, int]
 """(cell, episode, seed)"""
@@ -158,6 +162,11 @@ def error_row(cell: int, episode: int, seed: int, exc: BaseException, wall_time_
     }
 
 
+def is_bad_input(exc: BaseException) -> bool:
+    """``exc``, raised while an episode ran, is bad input that ends the sweep rather than an ``error`` row."""
+    return isinstance(exc, ControllerError) and not isinstance(exc, ContractError)
+
+
 @dataclass
 class _Slot:
     """An episode in flight."""
@@ -183,6 +192,8 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
     locksteps: dict[float, Lockstep] = {}  # cells may vary sim.dt; episodes step with their own
 
     def fail(task: Task, exc: BaseException, wall0: float) -> None:
+        if is_bad_input(exc):  # the same in every episode: the sweep's input, not this episode's crash
+            raise exc
         rows.append(error_row(*task, exc, time.perf_counter() - wall0, drawn))
 
     def start() -> bool:
