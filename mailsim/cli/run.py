@@ -25,7 +25,7 @@ from mailsim.cli.common import (
 from mailsim.cli.logs import event_line, summary_lines
 from mailsim.control.registry import ControllerSpec, load_planner
 from mailsim.episode import check_targets, run_episode
-from mailsim.errors import param
+from mailsim.errors import ContractError, MailsimError, param
 from mailsim.files import check_output
 from mailsim.layers import layered_settings, planner_setting
 from mailsim.rng import fresh_seed
@@ -71,12 +71,24 @@ def run(
     )
     config = world.config(settings)
     load_planner(config.controller.planner)  # refused before the episode runs
+    drawn = seed is None
     if seed is None:
         seed = fresh_seed()
-        err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")
-    result = run_episode(
-        world, config, targets, seed, robot_controller, controller_name=controller, record_trajectory=render is not None
-    )
+    try:
+        result = run_episode(
+            world, config, targets, seed, robot_controller, controller_name=controller,
+            record_trajectory=render is not None,
+        )  # fmt: skip
+    except MailsimError as exc:
+        if drawn and isinstance(exc, ContractError):  # the code being run failed (exit 3): say how to repeat it
+            _drawn_seed(seed)
+        raise  # bad input found as the episode began (a ROS node mailsim cannot run): its one line only
+    except BaseException:
+        if drawn:
+            _drawn_seed(seed)
+        raise
+    if drawn:  # before the episode's log, as if printed when it began
+        _drawn_seed(seed)
     if not quiet:
         err(f"mailsim: {map_path} deliver {' '.join(map(str, result.targets))} from {result.start_at:g}, seed {seed}")
         for event in result.events:
@@ -97,6 +109,10 @@ def run(
             frames = replay.render_gif(result, world, render, fps=fps, speedup=speedup)
             err(f"mailsim: wrote {render} ({frames} frames at {fps:g} fps, {speedup:g}x)")
     return 0 if result.success else 1
+
+
+def _drawn_seed(seed: int) -> None:
+    err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")
 
 
 def register(app: typer.Typer) -> None:
