@@ -136,7 +136,13 @@ def _node(tmp_path: Path, name: str, source: str) -> Path:
             "wrongtype.py",
             "import rospy\nfrom std_msgs.msg import Int32\nrospy.init_node('w')\n"
             "rospy.Subscriber('camera_rgb', Int32, print)\nrospy.spin()\n",
-            "wrongtype.py: subscribes to camera_rgb as std_msgs/Int32; mailsim publishes camera_rgb as String,",
+            "wrongtype.py:4: subscribes to camera_rgb as std_msgs/Int32; mailsim publishes camera_rgb as String,",
+        ),
+        (  # a Twist is what the node publishes, not a form the camera comes in
+            "twist.py",
+            "import rospy\nfrom geometry_msgs.msg import Twist\nrospy.init_node('w')\n\n"
+            "rospy.Subscriber('camera_rgb', Twist, print)\nrospy.spin()\n",
+            "twist.py:5: subscribes to camera_rgb as geometry_msgs/Twist; mailsim publishes camera_rgb as String,",
         ),
     ],
 )
@@ -144,13 +150,29 @@ def test_a_node_mailsim_cannot_run_is_one_line_and_exit_2(
     name: str, source: str | None, message: str, cli: Callable[..., CliResult], tmp_path: Path
 ) -> None:
     path = tmp_path / name if source is None else _node(tmp_path, name, source)
-    result = cli("ros", path, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "2", "--json")
+    # no --seed: the drawn seed's line is for runs that ran, not for refused input
+    result = cli("ros", path, "--map", "galbraith", "--deliver", "7", "--max-time", "2", "--json")
     assert result.code == 2
     assert result.out == ""
     [line] = result.err.splitlines()
     assert line.startswith("mailsim: error: ")
     assert message in line
     assert str(tmp_path) in line
+
+
+def test_a_missing_interpreter_is_refused_before_any_episode(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "stand.py", "import rospy\nrospy.init_node('stand')\nrospy.spin()\n")
+    missing = tmp_path / "no-venv" / "bin" / "python"
+    ros = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--python", missing)
+    out = tmp_path / "sweep.csv"
+    args = ["--deliver", "7", "--episodes", "2", "--seed", "3", "--workers", "1", "--out", out]
+    sweep = cli("sweep", "--map", "galbraith", *args, "--controller", f"ros:{node}", "--set", f"ros.python={missing}")
+    assert (ros.code, sweep.code) == (2, 2)
+    expected = "expected 'current' or the path of an executable Python interpreter"
+    assert ros.err == f"mailsim: error: --python: ros.python: no such interpreter: '{missing}'; {expected}\n"
+    assert sweep.err.startswith(f"mailsim: error: --set: ros.python: no such interpreter: '{missing}';")
+    assert sweep.err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == [node]
 
 
 def test_a_node_that_raises_shows_its_traceback_and_exits_3(cli: Callable[..., CliResult], tmp_path: Path) -> None:
@@ -206,6 +228,46 @@ def test_a_callback_that_raises_is_logged_and_a_silent_topic_named(
     assert logs[1]["text"] == "[INFO] [1600000000.260000, 0.260000]: still going"
     assert logs[-1]["node"] == "mailsim"
     assert "cb subscribes to camera_rbg, which nothing published" in logs[-1]["text"]
+
+
+DRIVER_TYPO = """\
+import rospy
+from geometry_msgs.msg import Twist
+rospy.init_node("driver")
+rospy.Publisher("cmd_vl", Twist, queue_size=1).publish(Twist())
+rospy.Publisher("relay", Twist, queue_size=1).publish(Twist())
+rospy.spin()
+"""
+
+
+def test_velocities_on_a_topic_nobody_reads_are_named_at_the_end(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    driver = _node(tmp_path, "driver.py", DRIVER_TYPO)
+    relay = _node(tmp_path, "relay.py", "import rospy\nfrom geometry_msgs.msg import Twist\nrospy.init_node('r')\n"
+                  "rospy.Subscriber('relay', Twist, print)\nrospy.spin()\n")  # fmt: skip
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "0.5", "--json"]
+    result = cli("ros", driver, relay, *args)
+    warnings = [e["text"] for e in json.loads(result.out)["events"] if e["kind"] == "log" and e["level"] == "WARN"]
+    # relay has a reader; cmd_vl has none, and nothing drives the robot
+    assert warnings == [
+        "driver publishes cmd_vl as geometry_msgs/Twist, which nothing subscribes to; mailsim drives the robot "
+        "from cmd_vel (remap the name with cmd_vl:=cmd_vel)"
+    ]
+
+
+def test_a_sweep_refuses_a_node_mailsim_cannot_run_leaving_no_table(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    node = _node(tmp_path, "camera.py", "import rospy\nfrom sensor_msgs.msg import Image\n")
+    out = tmp_path / "sweep.csv"
+    for workers in ("1", "2"):  # in this process, and from a pool's worker
+        args = ["--deliver", "7", "--episodes", "2", "--max-time", "1", "--workers", workers, "--out", out]
+        result = cli("sweep", "--map", "galbraith", *args, "--controller", f"ros:{node}")  # no -q, no --seed
+        assert result.code == 2
+        assert result.out == ""
+        assert len(result.err.splitlines()) == 1, result.err  # no bar, no seed, no crashed episodes
+        [line] = result.err.splitlines()
+        assert line.startswith(f"mailsim: error: {node}:2: import sensor_msgs is not simulated by mailsim")
+        assert list(tmp_path.iterdir()) == [node]
 
 
 def test_a_sweep_runs_a_node_as_its_controller(cli: Callable[..., CliResult], tmp_path: Path) -> None:
