@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -39,7 +41,7 @@ def test_defaults_are_the_seed_reports_constants() -> None:
     assert c.sim.dt == 0.02
 
 
-CANDIDATES: tuple[Any, ...] = (0.5, 0.25, 0.002, 1.0, 3.0, "random", (0.1, 0.2, 0.7))
+CANDIDATES: tuple[Any, ...] = (0.5, 0.25, 0.002, 1.0, 3.0, "random", (0.1, 0.2, 0.7), sys.executable)
 
 
 def test_every_key_can_be_set_and_read_back_alone() -> None:
@@ -155,3 +157,20 @@ def test_flatten_and_to_dict() -> None:
     tree = to_dict(Config())
     assert tree["localizer"]["forward"] == [0.0, 0.05, 0.95]
     assert set(tree) == {"sim", "robot", "camera", "motion", "start", "localizer", "controller", "ros"}
+
+
+def test_an_interpreter_to_run_ros_nodes_is_checked_where_it_is_given(tmp_path: Path) -> None:
+    script = tmp_path / "python"
+    script.write_text("#!/bin/sh\n", encoding="utf-8")  # not executable
+    expected = "expected 'current' or the path of an executable Python interpreter"
+    for value, why in [
+        (str(tmp_path / "missing"), "no such interpreter"),
+        (str(tmp_path), "not an executable file"),
+        (str(script), "not an executable file"),
+        ("no-such-python-here", "no such interpreter on PATH"),
+    ]:
+        with pytest.raises(ConfigError) as caught:
+            apply_settings(Config(), [Setting("ros.python", value, "test")])
+        assert str(caught.value) == f"test: ros.python: {why}: {value!r}; {expected}"
+    script.chmod(0o755)
+    assert apply_settings(Config(), [Setting("ros.python", str(script), "test")]).ros.python == str(script)
