@@ -41,6 +41,7 @@ from mailsim.cli.common import (
 from mailsim.errors import MailsimError
 from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, run_sweep
 from mailsim.sweep.grid import format_value
+from mailsim.sweep.worker import is_bad_input
 from mailsim.task import parse_targets
 
 
@@ -152,8 +153,8 @@ def sweep(
             f"run the same command with --resume to finish it"
         )
         return 128 + stopped_by[0] if stopped_by else 130
-    except MailsimError:  # bad input an episode found (a ROS node mailsim cannot run): its one line only
-        bar.close(discard=True)
+    except MailsimError as exc:  # bad input an episode found (a ROS node mailsim cannot run): its one line only
+        bar.close(discard=is_bad_input(exc))
         raise
     finally:
         bar.close()
