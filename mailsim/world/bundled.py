@@ -1,7 +1,7 @@
 """The maps that ship with mailsim, and ``--map PATH|NAME`` resolved to a file.
 
 The repository keeps the maps in its top-level ``maps/`` folder; the wheel installs that folder as the
-package ``mailsim.maps`` (``package-dir`` in ``pyproject.toml``), so :mod:`importlib.resources` finds
+package ``mailsim.maps`` (``package-dir`` in ``pyproject.toml``), so the import system finds
 them in an editable install and in an installed wheel alike. A source checkout that was never installed
 falls back to the ``maps/`` folder beside the ``mailsim`` package.
 
@@ -12,7 +12,7 @@ without ``.yaml``, is the bundled map of that name; otherwise it is an error tha
 
 from __future__ import annotations
 
-import importlib.resources
+import importlib.util
 import os
 from pathlib import Path
 
@@ -26,12 +26,14 @@ SUFFIXES = (".yaml", ".yml")
 
 
 def _maps_folder() -> Path | None:
-    try:
-        root = importlib.resources.files(MAPS_PACKAGE)
-    except ModuleNotFoundError:
-        root = None
-    if isinstance(root, Path) and root.is_dir():
-        return root
+    # The package's folder as the import system locates it, without importing importlib.resources
+    # (and the zipfile and tempfile it brings) at every start: the maps are files in a folder or nowhere.
+    spec = importlib.util.find_spec(MAPS_PACKAGE)
+    locations = spec.submodule_search_locations if spec is not None else None
+    for location in locations or ():
+        root = Path(location)
+        if root.is_dir():
+            return root
     checkout = Path(__file__).resolve().parent.parent.parent / "maps"  # a checkout that was never installed
     return checkout if checkout.is_dir() else None
 
