@@ -10,6 +10,7 @@ whole app.
 
 from __future__ import annotations
 
+import gc
 import importlib
 import os
 import sys
@@ -173,6 +174,28 @@ def missing_requirement(exc: ModuleNotFoundError) -> str | None:
     return REQUIREMENTS.get((exc.name or "").split(".")[0])
 
 
+def _startup_command(only: str | None, as_program: bool) -> typer.core.TyperGroup:
+    """The click command of :func:`build_app` (``only``), built with the cyclic garbage collector paused.
+
+    What start-up makes (modules, classes, the app) lives until the process ends, so collecting
+    among it finds nothing and only costs time. Run as the program (``as_program``), the collector
+    also freezes it afterwards: the episode's collections and the one at exit need not walk it
+    again. Called in-process, as by a test or a script, it freezes nothing, so that the caller's
+    garbage is collected as before.
+    """
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        command = typer.main.get_command(build_app(only))
+        _plain_flags(command)  # type: ignore[arg-type]
+    finally:
+        if collecting:
+            if as_program:
+                gc.freeze()
+            gc.enable()
+    return command  # type: ignore[return-value]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
     raw = list(sys.argv[1:] if argv is None else argv)
@@ -186,8 +209,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         from mailsim.cli.localize import observations_last
 
         args = observations_last(args)
-    command = typer.main.get_command(build_app(only))
-    _plain_flags(command)  # type: ignore[arg-type]
+    command = _startup_command(only, as_program=argv is None)
     try:
         status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
     except ContractError as exc:  # the code being run is at fault, not the command line's input
