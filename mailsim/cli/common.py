@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 from pathlib import Path
 from typing import Annotated, Any, TextIO
@@ -134,5 +133,7 @@ def err(line: str) -> None:
 
 def print_json(obj: Any, out: TextIO | None = None) -> None:
     """``obj`` as one JSON object on stdout (no NaN or Infinity: they are not JSON)."""
+    import json  # here, not at the top: only --json needs it, and every command's start would pay for it
+
     json.dump(obj, out or sys.stdout, allow_nan=False, separators=(",", ":"))
     (out or sys.stdout).write("\n")
