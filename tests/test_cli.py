@@ -550,3 +550,15 @@ def test_without_threadpoolctl_the_demo_runs_the_same(tmp_path: Path) -> None:
     runs = [{k: v for k, v in json.loads(done.stdout).items() if k != "wall_time_s"} for done in (without, with_it)]
     assert runs[0] == runs[1]
     assert json.loads(without.stdout)["success"] is True
+
+
+def test_the_program_freezes_its_start_up_and_an_in_process_call_leaves_the_collector_as_it_was(cli: Cli) -> None:
+    import gc
+
+    assert cli("--version").code == 0
+    assert gc.isenabled()
+    assert gc.get_freeze_count() == 0  # a caller's garbage is collected as before
+    code = "import gc, sys; from mailsim.cli import main; sys.argv = ['mailsim', '--version']; main(); "
+    code += "print(gc.isenabled(), gc.get_freeze_count() > 0)"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.splitlines() == [f"mailsim {__version__}", "True True"]
