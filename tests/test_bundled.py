@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -203,3 +205,13 @@ def test_the_l_building_is_larger_non_square_with_a_concave_corner_and_doors_out
         for a, b, c in zip(spec.path, spec.path[1:] + spec.path[:1], spec.path[2:] + spec.path[:2], strict=True)
     ]
     assert sum(t < 0 for t in turns) == 1  # one right turn on a counter-clockwise loop: a concave corner
+
+
+def test_resolving_a_bundled_name_imports_no_resource_machinery(tmp_path: Path) -> None:
+    # importlib.resources would bring zipfile and tempfile into every start that names a map.
+    code = (
+        "import sys; from mailsim.world.bundled import resolve_map; print(resolve_map('galbraith').name); "
+        "print(sorted({'importlib.resources', 'zipfile'} & set(sys.modules)))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=True)
+    assert done.stdout.splitlines() == ["galbraith.yaml", "[]"]
