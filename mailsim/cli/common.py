@@ -135,5 +135,6 @@ def print_json(obj: Any, out: TextIO | None = None) -> None:
     """``obj`` as one JSON object on stdout (no NaN or Infinity: they are not JSON)."""
     import json  # here, not at the top: only --json needs it, and every command's start would pay for it
 
-    json.dump(obj, out or sys.stdout, allow_nan=False, separators=(",", ":"))
-    (out or sys.stdout).write("\n")
+    # dumps, not dump: it encodes in C, where dump runs the pure-Python encoder chunk by chunk, and
+    # a value that cannot be written is refused before any of the object is.
+    (out or sys.stdout).write(json.dumps(obj, allow_nan=False, separators=(",", ":")) + "\n")
