@@ -562,3 +562,14 @@ def test_the_program_freezes_its_start_up_and_an_in_process_call_leaves_the_coll
     code += "print(gc.isenabled(), gc.get_freeze_count() > 0)"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.splitlines() == [f"mailsim {__version__}", "True True"]
+
+
+def test_json_that_cannot_be_written_leaves_no_partial_output() -> None:
+    import io
+
+    from mailsim.cli.common import print_json
+
+    out = io.StringIO()
+    with pytest.raises(ValueError, match="JSON compliant"):
+        print_json({"steps": 3, "reward": math.nan}, out)
+    assert out.getvalue() == ""
