@@ -3,12 +3,7 @@
 from __future__ import annotations
 
 import enum
-import signal
-import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
-from types import FrameType
 from typing import Annotated
 
 import typer
@@ -37,6 +32,7 @@ from mailsim.cli.common import (
     SetOption,
     err,
     print_json,
+    sigterm_as_interrupt,
 )
 from mailsim.errors import MailsimError
 from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, run_sweep
@@ -125,7 +121,7 @@ def sweep(
     """
     bar = _ProgressBar(out, enabled=not quiet)
     try:
-        with _terminate_as_interrupt() as stopped_by:
+        with sigterm_as_interrupt() as stopped_by:  # the workers ended, the table left ready for --resume
             result = run_sweep(
                 map_path=map_path,
                 targets=parse_targets(deliver),
@@ -167,27 +163,6 @@ def sweep(
     else:
         print("\n".join(summary_lines(result)))
     return 0
-
-
-@contextmanager
-def _terminate_as_interrupt() -> Iterator[list[int]]:
-    """While the sweep runs, SIGTERM (from ``timeout``, a CI runner, a batch scheduler) stops it as
-    Ctrl-C does: the workers are ended and the table is left ready for ``--resume``. Yields the list
-    of stop signals received."""
-    received: list[int] = []
-    if threading.current_thread() is not threading.main_thread():  # only the main thread may set handlers
-        yield received
-        return
-
-    def stop(signum: int, frame: FrameType | None) -> None:
-        received.append(signum)
-        raise KeyboardInterrupt
-
-    previous = signal.signal(signal.SIGTERM, stop)
-    try:
-        yield received
-    finally:
-        signal.signal(signal.SIGTERM, previous)
 
 
 def summary_lines(result: SweepResult) -> list[str]:
