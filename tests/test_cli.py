@@ -5,10 +5,12 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 from PIL import Image
@@ -167,6 +169,26 @@ def test_version_and_help_on_every_command(cli: Cli) -> None:
         result = cli(*command, "--help")
         assert result.code == 0, command
         assert "Usage: mailsim" in result.out
+
+
+def test_no_help_text_is_lost_to_rich_markup() -> None:
+    # Typer renders help with rich, which takes "[x, y]" for a markup tag and drops it from the text
+    import typer
+
+    from mailsim.cli import build_app
+
+    def commands(command: Any) -> Iterator[Any]:
+        yield command
+        for sub in getattr(command, "commands", {}).values():
+            yield from commands(sub)
+
+    texts = [
+        (command.name, text)
+        for command in commands(typer.main.get_command(build_app()))
+        for text in [command.help or "", *(getattr(p, "help", None) or "" for p in command.params)]
+    ]
+    assert len(texts) > 50  # every command's docstring and every option's help were looked at
+    assert [(name, text) for name, text in texts if re.search(r"(?<!\\)\[[^\]]*\]", text)] == []
 
 
 # --- bad input: one line on stderr, exit 2, nothing on stdout -----------------------------------------

@@ -133,7 +133,8 @@ def render(
     out: Annotated[Path, typer.Option("--out", metavar="FILE.png", help="Picture to write.", show_default=False)],
     scale: Annotated[float, typer.Option("--scale", min=0.1, max=8.0, help="Image pixels per floor pixel.")] = 1.0,
     grid: Annotated[
-        bool, typer.Option("--grid", help="Add a 0.5 m grid with coordinates, a scale bar and each office's [x, y].")
+        bool,
+        typer.Option("--grid", help="Add a 0.5 m grid with coordinates, a scale bar and each office's centre (x, y)."),
     ] = False,
 ) -> int:
     """Draw the rasterised map with its office ids and default start."""
