@@ -171,6 +171,21 @@ def test_version_and_help_on_every_command(cli: Cli) -> None:
         assert "Usage: mailsim" in result.out
 
 
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--fps", "5"], "--fps 5: only used with --render OUT.gif or OUT.mp4 (a replay)"),
+        (["--speedup", "40", "--render", "{d}/x.png"], "--speedup 40: only used with --render OUT.gif or OUT.mp4"),
+    ],
+    ids=["no-render", "a-picture"],
+)
+def test_replay_options_without_a_replay_are_refused(cli: Cli, tmp_path: Path, args: list[str], message: str) -> None:
+    result = cli(*DEMO, "--seed", "1", *(a.replace("{d}", str(tmp_path)) for a in args))
+    assert (result.code, result.out) == (2, "")
+    assert result.err.startswith(f"mailsim: error: {message}")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_no_help_text_is_lost_to_rich_markup() -> None:
     # Typer renders help with rich, which takes "[x, y]" for a markup tag and drops it from the text
     import typer

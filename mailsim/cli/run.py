@@ -25,7 +25,7 @@ from mailsim.cli.common import (
 from mailsim.cli.logs import event_line, summary_lines
 from mailsim.control.registry import ControllerSpec, check_planner
 from mailsim.episode import check_targets, run_episode
-from mailsim.errors import ContractError, MailsimError, param
+from mailsim.errors import ContractError, MailsimError, UsageError, param
 from mailsim.files import check_output
 from mailsim.layers import layered_settings, planner_setting
 from mailsim.rng import fresh_seed
@@ -48,13 +48,23 @@ def run(
     controller: ControllerOption = "seed",
     planner: PlannerOption = None,
     render: RenderOption = None,
-    fps: Annotated[float, typer.Option("--fps", min=0.1, max=60, help="Frames per second of a replay.")] = 10.0,
+    fps: Annotated[
+        float | None,
+        typer.Option("--fps", min=0.1, max=60, help="Frames per second of a replay (default 10).", show_default=False),
+    ] = None,
     speedup: Annotated[
-        float, typer.Option("--speedup", min=0.1, help="Simulated seconds shown per second of a replay.")
-    ] = 20.0,
+        float | None,
+        typer.Option(
+            "--speedup", min=0.1, help="Simulated seconds per second of a replay (default 20).", show_default=False
+        ),
+    ] = None,
     quiet: QuietOption = False,
 ) -> int:
     """Run one episode: follow the line, localize, deliver; exit 0 if every delivery was right, else 1."""
+    replay_only = [(flag, value) for flag, value in (("--fps", fps), ("--speedup", speedup)) if value is not None]
+    if replay_only and (render is None or render.suffix.lower() == ".png"):  # an option that would do nothing
+        flag, value = replay_only[0]
+        raise UsageError(f"{flag} {value:g}: only used with --render OUT.gif or OUT.mp4 (a replay)")
     if render is not None:  # refused before the episode runs, not after
         from mailsim.render import replay  # drawing code loads only when a picture is asked for
 
@@ -106,6 +116,7 @@ def run(
             summary.render_png(result, world, render)
             err(f"mailsim: wrote {render}")
         else:
+            fps, speedup = fps or 10.0, speedup or 20.0
             frames = replay.render_gif(result, world, render, fps=fps, speedup=speedup)
             err(f"mailsim: wrote {render} ({frames} frames at {fps:g} fps, {speedup:g}x)")
     return 0 if result.success else 1
