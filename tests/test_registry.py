@@ -86,6 +86,11 @@ def test_errors_say_what_was_wrong(spec: str, message: str) -> None:
     [
         ("def f(:\n", "X", "--controller {p}:X: {p}:1: syntax error: invalid syntax"),
         ("x = 1 / 0\n", "X", "--controller {p}:X: loading {p} failed at {p}:1: ZeroDivisionError: division by zero"),
+        (
+            "import math\nimport no_such_package_here\n",
+            "X",
+            "--controller {p}:X: cannot import '{p}': {p}:2: No module named 'no_such_package_here'",
+        ),
     ],
 )
 def test_a_controller_file_that_fails_to_load_is_one_line(tmp_path: Path, source: str, attr: str, message: str) -> None:

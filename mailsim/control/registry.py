@@ -197,8 +197,10 @@ def _import(target: str, spec: str, param: str = "controller") -> Factory:
         module = _import_file(Path(module_name), spec, param) if parsed.kind == "file" else _import_module(module_name)
     except ControllerError:
         raise
-    except ImportError as exc:
-        raise ControllerError(f"cannot import {module_name!r}: {exc}", param=param, value=spec) from None
+    except ImportError as exc:  # the module itself missing, or an import inside it failing (say where)
+        inside = _user_frame(exc)
+        where = f"{inside}: " if inside else ""
+        raise ControllerError(f"cannot import {module_name!r}: {where}{exc}", param=param, value=spec) from None
     except SyntaxError as exc:
         raise ControllerError(
             f"{exc.filename}:{exc.lineno}: syntax error: {exc.msg}", param=param, value=spec
@@ -273,6 +275,19 @@ def _where(exc: BaseException) -> str:
     while tb is not None and tb.tb_next is not None:
         tb = tb.tb_next
     return f"{tb.tb_frame.f_code.co_filename}:{tb.tb_lineno}" if tb is not None else "?"
+
+
+def _user_frame(exc: BaseException) -> str | None:
+    """``file:line`` of the innermost frame of ``exc``'s traceback in the user's code (not the import
+    machinery's, not this module's), or None when there is none: the module itself was not found."""
+    machinery = str(Path(importlib.__file__).parent)
+    found, tb = None, exc.__traceback__
+    while tb is not None:
+        name = tb.tb_frame.f_code.co_filename
+        if not name.startswith(("<frozen", machinery)) and name != __file__:
+            found = f"{name}:{tb.tb_lineno}"
+        tb = tb.tb_next
+    return found
 
 
 def _describe(exc: BaseException) -> str:
