@@ -24,7 +24,7 @@ from mailsim.ros.sim import PATH as SIM_PATH
 
 __all__ = ["NodeProcess", "Reply"]
 
-_encode = json.JSONEncoder(separators=(",", ":")).encode
+_encode = json.JSONEncoder(separators=(",", ":"), check_circular=False).encode
 """``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
 
 

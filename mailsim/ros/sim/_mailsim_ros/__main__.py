@@ -133,7 +133,7 @@ class _Lines:
 # --- talking to mailsim -------------------------------------------------------------------------
 
 
-_encode = json.JSONEncoder(separators=(",", ":")).encode
+_encode = json.JSONEncoder(separators=(",", ":"), check_circular=False).encode
 """``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
 
 
