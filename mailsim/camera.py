@@ -155,7 +155,7 @@ class Camera:
         self._visit = -1
         self._offset = (0.0, 0.0, 0.0)
 
-    def _gather(self, x: float, y: float, theta: float) -> tuple[list[float], float]:
+    def _gather(self, x: float, y: float, theta: float) -> tuple[Sequence[float], float]:
         """The footprint's [r, g, b, line, office, office_id] sums over the samples, and the line's column
         moment (its coverage weighted by each sample's column, in sixteenths)."""
         q = _ROT_Q
@@ -163,8 +163,10 @@ class Camera:
         inv, floor = self._inv_res, self.floor
         ox, oy = (x - floor.x0) * inv, (floor.y1 - y) * inv
         if _footprint_sums is not None:
-            sums, moment = _footprint_sums(self._grid, self._columns, self._table, self._width_px, c, d, ox, oy)
-            return list(sums), moment
+            sums_and_moment: tuple[Sequence[float], float] = _footprint_sums(
+                self._grid, self._columns, self._table, self._width_px, c, d, ox, oy
+            )
+            return sums_and_moment
         z = self._z
         np.multiply(self._grid, complex(c, d), out=z)
         np.add(z, complex(ox, oy), out=z)
@@ -172,7 +174,7 @@ class Camera:
         flat *= self._width_px
         flat += z.real.astype(np.intp)
         totals, moments = (self._weights @ self._table.take(flat, axis=0)).tolist()
-        return totals, moments[3]
+        return tuple(totals), moments[3]  # a tuple, as the compiled gather gives
 
     def _line_column(self, cover: float, moment: float) -> float:
         """The line's image column from the summed coverage (0-255 per sample) and its column moment;

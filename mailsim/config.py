@@ -473,13 +473,17 @@ def lookup(key: str, origin: str) -> KeyInfo:
 
 def check_value(info: KeyInfo, value: Any, origin: str) -> Any:
     """``value`` converted to the key's type, or a :class:`ConfigError` saying what was expected."""
-    shown = "null" if value is None else repr(value)  # as it was written
     try:
         return info.kind.parse(value)
     except Refused as exc:
-        raise ConfigError(f"{origin}: {exc}: {shown}; expected {info.kind.expect}") from None
+        raise ConfigError(f"{origin}: {exc}: {_written(value)}; expected {info.kind.expect}") from None
     except (ValueError, TypeError):
-        raise ConfigError(f"{origin}: expected {info.kind.expect}; got {shown}") from None
+        raise ConfigError(f"{origin}: expected {info.kind.expect}; got {_written(value)}") from None
+
+
+def _written(value: Any) -> str:
+    """``value`` as it was written, for a message."""
+    return "null" if value is None else repr(value)
 
 
 def apply_settings(config: Config, settings: Iterable[Setting]) -> Config:

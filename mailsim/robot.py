@@ -75,6 +75,8 @@ class Robot:
 
     def __init__(self, limits: RobotConfig, motion: MotionConfig, space: pymunk.Space | None = None) -> None:
         self.limits, self.motion = limits, motion
+        self._speed_only = limits.max_accel is None and limits.max_turn_accel is None
+        """no acceleration limit: a command within the speed limits is driven as it is"""
         self.shared = space is not None
         self.space = pymunk.Space() if space is None else space
         self.body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
@@ -118,7 +120,7 @@ class Robot:
         lim = self.limits
         v, w = command.v, command.w
         top, turn = lim.max_speed, lim.max_turn
-        if -top <= v <= top and -turn <= w <= turn and lim.max_accel is None and lim.max_turn_accel is None:
+        if -top <= v <= top and -turn <= w <= turn and self._speed_only:
             return v, w  # most commands, in most configs: nothing to clip (and no calls to make each step)
         v = min(max(v, -top), top)
         w = min(max(w, -turn), turn)

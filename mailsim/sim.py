@@ -173,9 +173,8 @@ class Simulation:
         x0, x1, y0, y1 = world.floor.bounds
         m = self.camera.reach + world.floor.resolution
         self._box = (x0 + m, x1 - m, y0 + m, y1 - m)
-        xs, ys = [p[0] for p in world.spec.path], [p[1] for p in world.spec.path]
-        if not (x0 + m < min(xs) and max(xs) < x1 - m and y0 + m < min(ys) and max(ys) < y1 - m):
-            room = min(min(xs) - x0, x1 - max(xs), min(ys) - y0, y1 - max(ys))
+        room = world.spec.room_within((x0, x1, y0, y1))  # MapSpec.config checks the same, naming the setting
+        if room <= m:
             raise ConfigError(
                 f"camera: the view reaches {self.camera.reach:.2f} m from the axle (camera.ahead, .width, .length), "
                 f"more than the {room:.2f} m of floor drawn around the line of {world.spec.shown}"

@@ -89,12 +89,11 @@ def run(
             world, config, targets, seed, robot_controller, controller_name=controller,
             record_trajectory=render is not None,
         )  # fmt: skip
-    except MailsimError as exc:
-        if drawn and isinstance(exc, ContractError):  # the code being run failed (exit 3): say how to repeat it
-            _drawn_seed(seed)
-        raise  # bad input found as the episode began (a ROS node mailsim cannot run): its one line only
-    except BaseException:
-        if drawn:
+    except BaseException as exc:
+        # Bad input found as the episode began (exit 2: a ROS node mailsim cannot run) is its one line
+        # alone; after anything else (a crash, a broken contract, Ctrl-C) say how to repeat the episode.
+        bad_input = isinstance(exc, MailsimError) and not isinstance(exc, ContractError)
+        if drawn and not bad_input:
             _drawn_seed(seed)
         raise
     if drawn:  # before the episode's log, as if printed when it began

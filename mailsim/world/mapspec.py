@@ -126,7 +126,7 @@ class MapSpec:
             origin = next((s.origin for s in reversed(layered) if s.key == "start.at"), "start.at")
             expected = f"a position in [0, {n}) office units of {self.shown} or 'random'"
             raise ConfigError(f"{origin}: expected {expected}; got {float(at):g}")
-        room = self.floor_room(self.resolution) - self.resolution
+        room = self.room_within(self.floor_bounds(self.resolution)) - self.resolution
         if config.camera.reach >= room:
             keys = ("camera.ahead", "camera.width", "camera.length")
             origin = next((s.origin for s in reversed(layered) if s.key in keys), "camera")
@@ -139,17 +139,13 @@ class MapSpec:
     def floor_bounds(self, resolution: float) -> tuple[float, float, float, float]:
         """(x_min, x_max, y_min, y_max) of the floor raster drawn at ``resolution``, m: whole pixels
         around the path with :data:`FLOOR_MARGIN` beyond its widest office."""
-        xs, ys = [p[0] for p in self.path], [p[1] for p in self.path]
-        reach = max(o.width for o in self.offices) / 2 + FLOOR_MARGIN
-        x0 = math.floor((min(xs) - reach) / resolution) * resolution
-        y1 = math.ceil((max(ys) + reach) / resolution) * resolution
-        cols = math.ceil((max(xs) + reach - x0) / resolution)
-        rows = math.ceil((y1 - (min(ys) - reach)) / resolution)
+        x0, y1, cols, rows = floor_grid(self.path, max(o.width for o in self.offices), resolution)
         return x0, x0 + cols * resolution, y1 - rows * resolution, y1
 
-    def floor_room(self, resolution: float) -> float:
-        """The least distance from the path's extremes to the floor raster's edges, m."""
-        x0, x1, y0, y1 = self.floor_bounds(resolution)
+    def room_within(self, bounds: tuple[float, float, float, float]) -> float:
+        """The least distance from the path's extremes to the edges of ``bounds`` (x_min, x_max, y_min,
+        y_max, as :meth:`floor_bounds` gives them), m."""
+        x0, x1, y0, y1 = bounds
         xs, ys = [p[0] for p in self.path], [p[1] for p in self.path]
         return min(min(xs) - x0, x1 - max(xs), min(ys) - y0, y1 - max(ys))
 
@@ -511,14 +507,24 @@ class _Validator:
         return tuple(settings)
 
 
-def floor_size(path: Sequence[tuple[float, float]], office_width: float, resolution: float) -> tuple[int, int]:
-    """(columns, rows) of the floor raster around ``path`` with :data:`FLOOR_MARGIN` beyond the offices."""
+def floor_grid(
+    path: Sequence[tuple[float, float]], office_width: float, resolution: float
+) -> tuple[float, float, int, int]:
+    """(x_min, y_max, columns, rows) of the floor raster around ``path``: whole pixels of ``resolution``
+    m, with :data:`FLOOR_MARGIN` beyond offices ``office_width`` wide (what :func:`~mailsim.world.raster.rasterise`
+    draws)."""
     reach = office_width / 2 + FLOOR_MARGIN
     xs, ys = [p[0] for p in path], [p[1] for p in path]
-    return (
-        math.ceil((max(xs) - min(xs) + 2 * reach) / resolution) + 1,
-        math.ceil((max(ys) - min(ys) + 2 * reach) / resolution) + 1,
-    )
+    x0 = math.floor((min(xs) - reach) / resolution) * resolution
+    y1 = math.ceil((max(ys) + reach) / resolution) * resolution
+    cols = math.ceil((max(xs) + reach - x0) / resolution)
+    rows = math.ceil((y1 - (min(ys) - reach)) / resolution)
+    return x0, y1, cols, rows
+
+
+def floor_size(path: Sequence[tuple[float, float]], office_width: float, resolution: float) -> tuple[int, int]:
+    """(columns, rows) of the floor raster around ``path`` (see :func:`floor_grid`)."""
+    return floor_grid(path, office_width, resolution)[2:]
 
 
 def _show(value: Any) -> str:
