@@ -96,14 +96,14 @@ def whole_command(repeat: int) -> None:
         peaks.append(peak)
         overheads.append(wall - json.loads(out)["wall_time_s"])
         imports.append(_timed([sys.executable, "-c", "import numpy, pymunk"])[0])
-    peak_mb = max(peaks)
     print(f"whole `mailsim run` command ({repeat} runs, fresh process each, map cache warm, modules byte-compiled):")
     print(f"  wall               median {statistics.median(walls):8.3f} s   (min {min(walls):.3f} s)")
     print(f"  start-up overhead  median {statistics.median(overheads):8.3f} s   (wall minus the episode's wall_time_s)")
     print(f"  import numpy, pymunk median {statistics.median(imports):6.3f} s")
     ratio = statistics.median(overheads) / statistics.median(imports)
     print(f"  start-up overhead / import numpy, pymunk: {ratio:.2f}x")
-    print(f"  peak memory        {peak_mb:8.1f} MB")
+    # every run's peak: one far above the others is a run that did more (rasterised its map, say)
+    print(f"  peak memory        {max(peaks):8.1f} MB   (each run: {', '.join(f'{p:.1f}' for p in peaks)})")
 
 
 SPIN = "import time; t = time.perf_counter(); s = 0\nfor i in range(2_000_000): s += i\nprint(time.perf_counter() - t)"
