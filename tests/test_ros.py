@@ -230,6 +230,30 @@ def test_a_callback_that_raises_is_logged_and_a_silent_topic_named(
     assert "cb subscribes to camera_rbg, which nothing published" in logs[-1]["text"]
 
 
+RANDOM_NODE = """\
+import random
+import numpy as np
+import rospy
+rospy.init_node("dice")
+rospy.loginfo("%r %r %r %s", random.random(), np.random.rand(), np.random.default_rng().random() < 2,
+              list({"north", "east", "south", "west"}))
+rospy.spin()
+"""
+
+
+def test_a_node_s_random_numbers_follow_the_episode_s_seed(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "dice.py", RANDOM_NODE)
+
+    def drawn(seed: str) -> str:
+        result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", seed, "--max-time", "0.1", "--json")
+        [line] = [t for t in _log_texts(json.loads(result.out)) if "True" in t]
+        return line
+
+    first = drawn("1")
+    assert drawn("1") == first  # random, numpy's global state and the order of a set of strings
+    assert drawn("2") != first
+
+
 DRIVER_TYPO = """\
 import rospy
 from geometry_msgs.msg import Twist

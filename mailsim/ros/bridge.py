@@ -134,8 +134,9 @@ class RosNodes:
         self.next_contact = 0.0
         self.t = 0.0
         self.next_wake: list[float | None] = [None] * len(self.paths)
-        for path in self.paths:
-            self.procs.append(NodeProcess(path, self.args, python, cfg.wall_guard, self.dt))
+        for path in self.paths:  # each node's random numbers drawn from the controller's stream
+            seed = int(ctx.rng.integers(2**32))
+            self.procs.append(NodeProcess(path, self.args, python, cfg.wall_guard, self.dt, seed))
         for i, proc in enumerate(self.procs):
             self._take(i, proc.receive())
 

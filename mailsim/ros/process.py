@@ -4,7 +4,9 @@ The child is ``python -m _mailsim_ros`` with :data:`mailsim.ros.sim.PATH` first 
 (so ``import rospy`` finds the simulated one, in that process only), its working directory the node
 file's directory, its stdin the slave side of a new pseudo-terminal, its stdout and stderr mailsim's
 stderr (the simulated rospy sends what the node prints over the pipe instead), and a session of its own
-(a Ctrl-C typed at mailsim's terminal does not reach it: mailsim ends it).
+(a Ctrl-C typed at mailsim's terminal does not reach it: mailsim ends it). Its randomness is seeded
+from the episode: Python's hash seed (unless ``PYTHONHASHSEED`` is set already), ``random`` and numpy's
+global random state.
 """
 
 from __future__ import annotations
@@ -52,9 +54,10 @@ class NodeProcess:
         python: the interpreter to run it with.
         guard: wall-clock seconds a node thread may run without waiting.
         poll_step: how far a busy poller of the clock waits, simulated seconds.
+        seed: the seed of the node's random numbers, 0 to 2**32 - 1.
     """
 
-    def __init__(self, path: Path, args: list[str], python: str, guard: float, poll_step: float) -> None:
+    def __init__(self, path: Path, args: list[str], python: str, guard: float, poll_step: float, seed: int = 0) -> None:
         self.path, self.guard = path, guard
         to_child, self._w = os.pipe()
         self._r, from_child = os.pipe()
@@ -63,7 +66,11 @@ class NodeProcess:
         env["PYTHONPATH"] = os.pathsep.join([str(SIM_PATH), *filter(None, [env.get("PYTHONPATH")])])
         env.pop("PYTHONSTARTUP", None)
         env["PYTHONDONTWRITEBYTECODE"] = "1"
-        command = [python, "-m", "_mailsim_ros", str(to_child), str(from_child), repr(guard), repr(poll_step)]
+        env.setdefault("PYTHONHASHSEED", str(seed))  # the order of a set of strings, the same run to run
+        command = [
+            *(python, "-m", "_mailsim_ros", str(to_child), str(from_child)),
+            *(repr(guard), repr(poll_step), str(seed)),
+        ]
         try:
             self.proc = subprocess.Popen(
                 [*command, str(path), *args],

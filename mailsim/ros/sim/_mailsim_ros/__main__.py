@@ -1,8 +1,9 @@
-"""A node's process: ``python -m _mailsim_ros IN_FD OUT_FD GUARD POLL_STEP NODE.py [ARGS...]``.
+"""A node's process: ``python -m _mailsim_ros IN_FD OUT_FD GUARD POLL_STEP SEED NODE.py [ARGS...]``.
 
 The node file runs as ``__main__`` in this process's main thread, with ``sys.argv`` as rosrun gives
 it. Before it starts, the process is made the node's world: its ``time`` functions follow simulated
-time, ``select`` on stdin (a terminal) waits in simulated time, SIGINT handlers are kept rather than
+time, its random numbers (Python's ``random``, numpy's global random state) follow the episode's seed,
+``select`` on stdin (a terminal) waits in simulated time, SIGINT handlers are kept rather than
 installed (mailsim delivers the signal itself, at a simulated moment), and what it prints is sent to
 mailsim stamped with simulated time. A runtime thread talks to mailsim over two pipes, one JSON
 object a line: mailsim says what time it is, what messages arrive and how far the node may run; the
@@ -74,6 +75,54 @@ def _select(rlist, wlist, xlist, timeout=None):
         ready = _real_select(rlist, wlist, xlist, 0)
         if any(ready) or (deadline is not None and SCHED.now >= deadline - EPS):
             return ready
+
+
+class _SeedNumpy:
+    """Seeds numpy's global random state (``np.random.rand`` and the like) as the node first imports
+    ``numpy.random``: numpy itself seeds it from the operating system's entropy. An import finder, so that
+    a node that never uses numpy does not pay for importing it."""
+
+    def __init__(self, seed):
+        self.seed = seed
+
+    def find_spec(self, fullname, path=None, target=None):
+        if fullname != "numpy.random":
+            return None
+        sys.meta_path.remove(self)
+        for finder in sys.meta_path:
+            spec = finder.find_spec(fullname, path, target) if hasattr(finder, "find_spec") else None
+            if spec is not None:
+                if spec.loader is not None and hasattr(spec.loader, "exec_module"):
+                    spec.loader = _SeedingLoader(spec.loader, self.seed % 2**32)
+                return spec
+        return None
+
+
+class _SeedingLoader:
+    """``loader``, which then seeds the module it made (numpy.random) with ``seed``."""
+
+    def __init__(self, loader, seed):
+        self.loader, self.seed = loader, seed
+
+    def create_module(self, spec):
+        return self.loader.create_module(spec)
+
+    def exec_module(self, module):
+        self.loader.exec_module(module)
+        if callable(getattr(module, "seed", None)):
+            module.seed(self.seed)
+
+    def __getattr__(self, name):
+        return getattr(self.loader, name)
+
+
+def _seed_random(seed):
+    """The node's own random numbers follow the episode's seed, as mailsim's do: a node that draws them
+    runs the same for the same seed (its hash seed is set by mailsim, in its environment)."""
+    import random
+
+    random.seed(seed)
+    sys.meta_path.insert(0, _SeedNumpy(seed))
 
 
 _handlers = {}
@@ -286,21 +335,23 @@ def _traceback(exc):
 
 
 def main():
-    fd_in, fd_out, guard, poll_step, path = (
+    fd_in, fd_out, guard, poll_step, seed, path = (
         int(sys.argv[1]),
         int(sys.argv[2]),
         float(sys.argv[3]),
         sys.argv[4],
-        sys.argv[5],
+        int(sys.argv[5]),
+        sys.argv[6],
     )
     POLL_STEP[0] = float(poll_step)
     path = os.path.abspath(path)
     NODE_FILES.add(path)
     channel = Channel(fd_in, fd_out)
     runtime = Runtime(channel, guard)
-    sys.argv = [path, *sys.argv[6:]]
+    sys.argv = [path, *sys.argv[7:]]
     sys.path[0] = os.path.dirname(path)
     install()
+    _seed_random(seed)
     _patch_time()
     select.select = _select
     signal.signal, signal.getsignal = _signal, _getsignal
