@@ -6,15 +6,18 @@ against the built-in seed controller on the same episodes.
 Runs the Galbraith demo (deliver 7 9 0, seeds 1..repeat) alternately with ``ros:examples/ros/node_2020.py``
 and with the seed controller, in this process with the map loaded once, and prints each one's median
 real-time factor (simulated seconds per wall second, the node's start and shutdown included) and the ratio
-of the node's wall time to the seed controller's. Gazebo runs the same node at 1x. Two more figures say
-what the machine was like: how long the node's process takes to start (to its first wait, numpy imported),
-and a pure-Python loop of 2M additions, timed before and after (about 0.14 s on a free core of the 2-core
-Xeon the figures in docs/ros.md come from), so that runs on a loaded machine can be told apart.
+of the node's wall time to the seed controller's. Gazebo runs the same node at 1x. From the third episode
+on, the node's process has been started ahead, during the episode before (as in a sweep's worker): the
+medians of the episodes with and without are printed too, and how long the node's process takes to reach
+its first wait either way (numpy imported). Last, a pure-Python loop of 2M additions, timed before and
+after (about 0.14 s on a free core of the 2-core Xeon the figures in docs/ros.md come from), so that runs
+on a loaded machine can be told apart.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import platform
 import resource
@@ -54,18 +57,27 @@ def main() -> None:
         cpu_ratios.append((cpu1 - cpu0) / (cpu2 - cpu1))
         print(
             f"seed {seed}: node {ros.outcome} {ros.sim_time_s:.1f} s in {ros.wall_time_s:.2f} s "
-            f"({ros.real_time_factor:.0f}x); seed controller {base.outcome} {base.sim_time_s:.1f} s in "
-            f"{base.wall_time_s:.2f} s ({base.real_time_factor:.0f}x)"
+            f"({ros.real_time_factor:.0f}x{', started ahead' if seed > 2 else ''}); seed controller "
+            f"{base.outcome} {base.sim_time_s:.1f} s in {base.wall_time_s:.2f} s ({base.real_time_factor:.0f}x)"
         )
-    starts = [_node_start() for _ in range(3)]
+    starts = [_node_start(ahead=False) for _ in range(3)]
+    ahead = [_node_start(ahead=True) for _ in range(3)] if repeat > 2 else [math.nan]
     spin_after = _spin()
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"{repeat} episodes each, alternating; {os.cpu_count()} cores, load {load:.1f}, {platform.system().lower()}")
     print(f"  2020-style node     real-time factor median {statistics.median(node_rtf):6.0f}x   (Gazebo: 1x)")
+    if repeat > 2:
+        print(
+            f"    episodes 1-2 {statistics.median(node_rtf[:2]):.0f}x, their process started with them; "
+            f"episodes 3-{repeat} {statistics.median(node_rtf[2:]):.0f}x, started ahead"
+        )
     print(f"  seed controller     real-time factor median {statistics.median(seed_rtf):6.0f}x")
     print(f"  node / seed controller wall time, median {statistics.median(ratios):.2f}x")
     print(f"  node / seed controller CPU time (both processes), median {statistics.median(cpu_ratios):.2f}x")
-    print(f"  the node's process starting (to its first wait), median of 3 {statistics.median(starts):.2f} s")
+    print(
+        f"  the node's process starting (to its first wait), median of 3 {statistics.median(starts):.2f} s; "
+        f"started ahead {statistics.median(ahead):.2f} s"
+    )
     print(f"  pure-Python loop of 2M additions: {spin_before:.2f} s before, {spin_after:.2f} s after")
 
 
@@ -78,15 +90,18 @@ def _spin() -> float:
     return time.perf_counter() - t
 
 
-def _node_start() -> float:
-    """Wall seconds from starting the node's process to its first answer (when all its threads wait)."""
+def _node_start(*, ahead: bool) -> float:
+    """Wall seconds from asking for the node's process to its first answer (when all its threads wait),
+    ``ahead``: taking the process started ahead for it (after a pause, as if an episode ran meanwhile)."""
     from mailsim.ros.process import NodeProcess
 
     t = time.perf_counter()
-    proc = NodeProcess(NODE, [], sys.executable, 10.0, 0.02)
+    proc = NodeProcess(NODE, [], sys.executable, 10.0, 0.02, ahead=ahead)
     proc.receive()
     elapsed = time.perf_counter() - t
     proc.close()
+    if ahead:
+        time.sleep(1.0)
     return elapsed
 
 

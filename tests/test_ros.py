@@ -254,6 +254,25 @@ def test_a_node_s_random_numbers_follow_the_episode_s_seed(cli: Callable[..., Cl
     assert drawn("2") != first
 
 
+def test_a_process_started_ahead_runs_the_node_as_one_started_for_its_episode(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    from mailsim.ros import process
+
+    node = _node(tmp_path, "dice.py", RANDOM_NODE)  # it imports numpy, which a process started ahead imports early
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "3", "--max-time", "0.5", "--json"]
+    runs, ahead = [], []
+    for _ in range(3):
+        data = json.loads(cli("ros", node, *args).out)
+        del data["wall_time_s"]
+        runs.append(json.dumps(data, sort_keys=True))
+        ahead.append([started[0] for launch, started in process._SPARES.waiting.items() if launch.path == node])
+    assert ahead[0] == []  # a node run once: nothing started ahead
+    [second], [third] = ahead[1], ahead[2]  # from the second run on, one waits for the next
+    assert third is not second  # the third run took the process started during the second
+    assert runs[0] == runs[1] == runs[2]
+
+
 DRIVER_TYPO = """\
 import rospy
 from geometry_msgs.msg import Twist

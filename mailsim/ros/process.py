@@ -11,6 +11,8 @@ global random state.
 
 from __future__ import annotations
 
+import ast
+import atexit
 import contextlib
 import json
 import os
@@ -28,6 +30,12 @@ __all__ = ["NodeProcess", "Reply"]
 
 _encode = json.JSONEncoder(separators=(",", ":"), check_circular=False).encode
 """``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
+_decode = json.JSONDecoder().raw_decode
+"""``json.loads`` of a line already known to be one JSON value, without guessing its encoding."""
+
+WARM = ("numpy",)
+"""What a process started ahead of its episode imports while it waits, if the node imports it: numpy is
+most of a course node's start (about 0.2 s of 0.3 s), and imports nothing that depends on the time."""
 
 
 @dataclass
@@ -55,49 +63,45 @@ class NodeProcess:
         guard: wall-clock seconds a node thread may run without waiting.
         poll_step: how far a busy poller of the clock waits, simulated seconds.
         seed: the seed of the node's random numbers, 0 to 2**32 - 1.
+        ahead: take a process started ahead of time for the same launch, if one waits (see :class:`_Spares`).
     """
 
-    def __init__(self, path: Path, args: list[str], python: str, guard: float, poll_step: float, seed: int = 0) -> None:
+    def __init__(
+        self,
+        path: Path,
+        args: list[str],
+        python: str,
+        guard: float,
+        poll_step: float,
+        seed: int = 0,
+        *,
+        ahead: bool = True,
+    ) -> None:
         self.path, self.guard = path, guard
-        to_child, self._w = os.pipe()
-        self._r, from_child = os.pipe()
-        self._master, slave = os.openpty()
-        env = dict(os.environ)
-        env["PYTHONPATH"] = os.pathsep.join([str(SIM_PATH), *filter(None, [env.get("PYTHONPATH")])])
-        env.pop("PYTHONSTARTUP", None)
-        env["PYTHONDONTWRITEBYTECODE"] = "1"
-        env.setdefault("PYTHONHASHSEED", str(seed))  # the order of a set of strings, the same run to run
-        command = [
-            *(python, "-m", "_mailsim_ros", str(to_child), str(from_child)),
-            *(repr(guard), repr(poll_step), str(seed)),
-        ]
-        try:
-            self.proc = subprocess.Popen(
-                [*command, str(path), *args],
-                stdin=slave,
-                stdout=sys.stderr.fileno() if _has_fileno(sys.stderr) else subprocess.DEVNULL,
-                stderr=sys.stderr.fileno() if _has_fileno(sys.stderr) else subprocess.DEVNULL,
-                cwd=path.parent,
-                env=env,
-                pass_fds=(to_child, from_child),
-                start_new_session=True,
-            )
-        finally:
-            os.close(to_child)
-            os.close(from_child)
-            os.close(slave)
+        launch = _Launch.of(path, python)
+        started = (_SPARES.take(launch) if ahead else None) or launch.start(warm=False)
+        self.proc, self._w, self._r, self._master = started
+        self._ahead = launch if launch.started_before() and ahead else None
+        """the launch to start the next process of once this one has answered (so that the two do not start at once)"""
         self._pending = b""
         self.alive = True
+        start = {"op": "start", "guard": guard, "poll_step": poll_step, "seed": seed, "args": list(args)}
+        self._write((_encode(start) + "\n").encode())
 
     def send(self, obj: dict[str, Any]) -> Reply:
         """Send one command and wait for the answer (a :class:`Reply` with state ``busy`` if none comes)."""
-        data = (_encode(obj) + "\n").encode()
+        if not self._write((_encode(obj) + "\n").encode()):
+            return self._gone()
+        return self.receive()
+
+    def _write(self, data: bytes) -> bool:
+        """Write ``data`` to the process; False if it has gone."""
         try:
             while data:
                 data = data[os.write(self._w, data) :]
         except BrokenPipeError:
-            return self._gone()
-        return self.receive()
+            return False
+        return True
 
     def receive(self) -> Reply:
         # The child enforces the guard itself and names the busy thread; this backstop covers a child
@@ -115,7 +119,10 @@ class NodeProcess:
                 return self._gone()
             self._pending += chunk
         line, self._pending = self._pending.split(b"\n", 1)
-        data = json.loads(line)
+        data = _decode(line.decode())[0]
+        if self._ahead is not None:
+            _SPARES.prepare(self._ahead)
+            self._ahead = None
         return Reply(data["t"], data["next"], data["out"], data["state"], data["failure"], data["code"])
 
     def _gone(self) -> Reply:
@@ -149,6 +156,146 @@ class NodeProcess:
         for fd in (self._w, self._r, self._master):
             with contextlib.suppress(OSError):
                 os.close(fd)
+
+
+Started = tuple[subprocess.Popen[bytes], int, int, int]
+"""A node's process with its ends of the pipes and its terminal: (process, to it, from it, terminal)."""
+
+
+@dataclass(frozen=True)
+class _Launch:
+    """How a node file's process is started: the same launch, the same process, whenever it was started."""
+
+    python: str
+    path: Path
+    env: tuple[tuple[str, str], ...]
+    err: tuple[int, int] | None
+    """the device and inode the process's stdout and stderr go to (mailsim's stderr), or None for nowhere"""
+
+    @classmethod
+    def of(cls, path: Path, python: str) -> _Launch:
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join([str(SIM_PATH), *filter(None, [env.get("PYTHONPATH")])])
+        env.pop("PYTHONSTARTUP", None)
+        env["PYTHONDONTWRITEBYTECODE"] = "1"
+        env.setdefault("PYTHONHASHSEED", "0")  # the order of a set of strings: the same run to run
+        err = None
+        if _has_fileno(sys.stderr):
+            st = os.fstat(sys.stderr.fileno())
+            err = (st.st_dev, st.st_ino)
+        return cls(python, path, tuple(sorted(env.items())), err)
+
+    def started_before(self) -> bool:
+        """Count this start; whether this launch has started a node in this process before."""
+        count = _SPARES.starts.get(self, 0)
+        _SPARES.starts[self] = count + 1
+        return count > 0
+
+    def start(self, *, warm: bool) -> Started:
+        """Start the process (``warm``: importing :data:`WARM` modules the node imports while it waits)."""
+        to_child, w = os.pipe()
+        r, from_child = os.pipe()
+        master, slave = os.openpty()
+        ahead = ",".join(_imported(self.path) & set(WARM)) if warm else ""
+        out = sys.stderr.fileno() if self.err is not None else subprocess.DEVNULL
+        try:
+            proc = subprocess.Popen(
+                [self.python, "-m", "_mailsim_ros", str(to_child), str(from_child), ahead or "-", str(self.path)],
+                stdin=slave,
+                stdout=out,
+                stderr=out,
+                cwd=self.path.parent,
+                env=dict(self.env),
+                pass_fds=(to_child, from_child),
+                start_new_session=True,
+            )
+        except BaseException:
+            for fd in (w, r, master):
+                os.close(fd)
+            raise
+        finally:
+            for fd in (to_child, from_child, slave):
+                os.close(fd)
+        return proc, w, r, master
+
+
+class _Spares:
+    """Processes started ahead of their episodes, one per launch.
+
+    A process that has run a node file twice is likely to run it again (a sweep, a benchmark): from the
+    second start on, the next episode's process is started at once, and imports while this episode runs.
+    It is the same process, given the same start, as one started when its episode begins: only the time
+    its episode waits for it differs.
+    """
+
+    def __init__(self) -> None:
+        self.waiting: dict[_Launch, Started] = {}
+        self.starts: dict[_Launch, int] = {}
+        self.pid = os.getpid()
+        self.at_exit = False
+
+    def take(self, launch: _Launch) -> Started | None:
+        self._own()
+        started = self.waiting.pop(launch, None)
+        if started is not None and started[0].poll() is not None:  # it has gone meanwhile
+            _discard(started)
+            return None
+        return started
+
+    def prepare(self, launch: _Launch) -> None:
+        self._own()
+        if launch not in self.waiting:
+            if not self.at_exit:
+                atexit.register(self.close)
+                self.at_exit = True
+            self.waiting[launch] = launch.start(warm=True)
+
+    def close(self) -> None:
+        """End every process still waiting (at exit)."""
+        if os.getpid() != self.pid:
+            return
+        waiting, self.waiting = self.waiting, {}
+        for started in waiting.values():
+            _discard(started)
+
+    def _own(self) -> None:
+        # a forked child of this process does not own its parent's spares: forget them, and close its copies of
+        # their pipes so that they still see their end when the parent goes
+        if os.getpid() != self.pid:
+            for _proc, w, r, master in self.waiting.values():
+                for fd in (w, r, master):
+                    with contextlib.suppress(OSError):
+                        os.close(fd)
+            self.waiting, self.starts, self.pid = {}, {}, os.getpid()
+
+
+def _discard(started: Started) -> None:
+    """End a process that waits for its start: it has run nothing of a node's, so nothing is lost."""
+    proc, w, r, master = started
+    if proc.poll() is None:
+        proc.kill()
+    proc.wait()
+    for fd in (w, r, master):
+        with contextlib.suppress(OSError):
+            os.close(fd)
+
+
+_SPARES = _Spares()
+
+
+def _imported(path: Path) -> set[str]:
+    """The top-level names of the modules ``path`` imports (absolute imports, anywhere in it)."""
+    try:
+        tree = ast.parse(path.read_bytes())
+    except (OSError, SyntaxError, ValueError):
+        return set()
+    names: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names.update(alias.name.partition(".")[0] for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names.add(node.module.partition(".")[0])
+    return names
 
 
 def _has_fileno(stream: Any) -> bool:

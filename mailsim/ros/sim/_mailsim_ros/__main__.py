@@ -1,13 +1,16 @@
-"""A node's process: ``python -m _mailsim_ros IN_FD OUT_FD GUARD POLL_STEP SEED NODE.py [ARGS...]``.
+"""A node's process: ``python -m _mailsim_ros IN_FD OUT_FD WARM NODE.py``.
 
-The node file runs as ``__main__`` in this process's main thread, with ``sys.argv`` as rosrun gives
-it. Before it starts, the process is made the node's world: its ``time`` functions follow simulated
-time, its random numbers (Python's ``random``, numpy's global random state) follow the episode's seed,
-``select`` on stdin (a terminal) waits in simulated time, SIGINT handlers are kept rather than
-installed (mailsim delivers the signal itself, at a simulated moment), and what it prints is sent to
-mailsim stamped with simulated time. A runtime thread talks to mailsim over two pipes, one JSON
-object a line: mailsim says what time it is, what messages arrive and how far the node may run; the
-runtime lets the node's threads run to that point and answers with what they did.
+The process imports the ``WARM`` modules (comma-separated, or ``-``), if it can, then waits for
+mailsim's ``start`` (the node's arguments, the wall-clock guard, the busy poller's step and the seed of
+its random numbers), so that it can be started before its episode begins. The node file then runs as
+``__main__`` in this process's main thread, with ``sys.argv`` as rosrun gives it. Before it starts, the
+process is made the node's world: its ``time`` functions follow simulated time, its random numbers
+(Python's ``random``, numpy's global random state) follow the episode's seed, ``select`` on stdin (a
+terminal) waits in simulated time, SIGINT handlers are kept rather than installed (mailsim delivers the
+signal itself, at a simulated moment), and what it prints is sent to mailsim stamped with simulated
+time. A runtime thread talks to mailsim over two pipes, one JSON object a line: mailsim says what time
+it is, what messages arrive and how far the node may run; the runtime lets the node's threads run to
+that point and answers with what they did.
 """
 
 from __future__ import annotations
@@ -118,11 +121,25 @@ class _SeedingLoader:
 
 def _seed_random(seed):
     """The node's own random numbers follow the episode's seed, as mailsim's do: a node that draws them
-    runs the same for the same seed (its hash seed is set by mailsim, in its environment)."""
+    runs the same for the same seed (its hash seed is fixed by mailsim, in its environment)."""
     import random
 
     random.seed(seed)
-    sys.meta_path.insert(0, _SeedNumpy(seed))
+    imported = sys.modules.get("numpy.random")
+    if imported is not None:  # imported ahead (an older numpy imports it with numpy)
+        imported.seed(seed % 2**32)
+    else:
+        sys.meta_path.insert(0, _SeedNumpy(seed))
+
+
+def _warm(name):
+    """Import ``name`` ahead of the node, while the process waits for its episode. Whatever goes wrong is
+    left for the node's own import of it to show, in its place."""
+    try:
+        __import__(name)
+    except Exception:
+        for loaded in [m for m in sys.modules if m == name or m.startswith(name + ".")]:
+            del sys.modules[loaded]
 
 
 _handlers = {}
@@ -184,6 +201,8 @@ class _Lines:
 
 _encode = json.JSONEncoder(separators=(",", ":"), check_circular=False).encode
 """``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
+_decode = json.JSONDecoder().raw_decode
+"""``json.loads`` of a line known to be one JSON value, without guessing its encoding."""
 
 
 class Channel:
@@ -197,7 +216,7 @@ class Channel:
                 os._exit(0)  # mailsim has gone: so does the node
             self.pending += chunk
         line, self.pending = self.pending.split(b"\n", 1)
-        return json.loads(line)
+        return _decode(line.decode())[0]
 
     def write(self, obj):
         data = (_encode(obj) + "\n").encode()
@@ -335,20 +354,19 @@ def _traceback(exc):
 
 
 def main():
-    fd_in, fd_out, guard, poll_step, seed, path = (
-        int(sys.argv[1]),
-        int(sys.argv[2]),
-        float(sys.argv[3]),
-        sys.argv[4],
-        int(sys.argv[5]),
-        sys.argv[6],
-    )
-    POLL_STEP[0] = float(poll_step)
-    path = os.path.abspath(path)
-    NODE_FILES.add(path)
+    fd_in, fd_out, warm, path = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3], os.path.abspath(sys.argv[4])
     channel = Channel(fd_in, fd_out)
-    runtime = Runtime(channel, guard)
-    sys.argv = [path, *sys.argv[7:]]
+    for name in warm.split(","):
+        if name != "-":
+            _warm(name)
+    start = channel.read()
+    if start.get("op") != "start":
+        os._exit(0)
+    POLL_STEP[0] = float(start["poll_step"])
+    seed = int(start["seed"])
+    NODE_FILES.add(path)
+    runtime = Runtime(channel, float(start["guard"]))
+    sys.argv = [path, *start["args"]]
     sys.path[0] = os.path.dirname(path)
     install()
     _seed_random(seed)
