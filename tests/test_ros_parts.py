@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -93,3 +94,22 @@ def test_a_remapped_name_gets_the_camera_in_the_node_s_types(cli: Callable[..., 
     assert 222 < float(r) < 224
     assert 300 < int(line) < 340
     assert argv == f"['{node}', 'plain']"  # myargv() without the remapping
+
+
+def test_processes_started_ahead_are_few_and_ended_at_the_end(tmp_path: Path) -> None:
+    from mailsim.ros.process import _Launch, _Spares
+
+    spares = _Spares()
+    launches = []
+    for i in range(spares.LIMIT + 1):
+        node = tmp_path / f"n{i}.py"
+        node.write_text("import rospy\n", encoding="utf-8")
+        launches.append(_Launch.of(node, sys.executable))
+        spares.prepare(launches[-1])
+    first = spares.take(launches[0])
+    assert first is None  # the oldest was ended to keep the limit
+    waiting = [spares.waiting[launch][0] for launch in launches[1:]]
+    assert len(spares.waiting) == spares.LIMIT
+    spares.close()
+    assert spares.waiting == {}
+    assert all(proc.poll() is not None for proc in waiting)  # ended, not left behind

@@ -225,8 +225,11 @@ class _Spares:
     A process that has run a node file twice is likely to run it again (a sweep, a benchmark): from the
     second start on, the next episode's process is started at once, and imports while this episode runs.
     It is the same process, given the same start, as one started when its episode begins: only the time
-    its episode waits for it differs.
+    its episode waits for it differs. At most :attr:`LIMIT` wait at a time, the oldest ended first, so that
+    a process that runs many node files in turn does not gather them.
     """
+
+    LIMIT = 4
 
     def __init__(self) -> None:
         self.waiting: dict[_Launch, Started] = {}
@@ -248,6 +251,8 @@ class _Spares:
             if not self.at_exit:
                 atexit.register(self.close)
                 self.at_exit = True
+            while len(self.waiting) >= self.LIMIT:
+                _discard(self.waiting.pop(next(iter(self.waiting))))
             self.waiting[launch] = launch.start(warm=True)
 
     def close(self) -> None:
