@@ -127,6 +127,16 @@ def _node(tmp_path: Path, name: str, source: str) -> Path:
             "import rospy\nfrom sensor_msgs.msg import Image\n",
             "camera.py:2: import sensor_msgs is not simulated by mailsim (no camera images are simulated;",
         ),
+        (  # a module of a simulated package that mailsim does not have
+            "srv.py",
+            "import rospy\nfrom std_msgs.srv import Trigger\n",
+            "srv.py:2: import std_msgs.srv is not simulated by mailsim (services are not simulated;",
+        ),
+        (
+            "numpy_msg.py",
+            "import rospy\nfrom rospy.numpy_msg import numpy_msg\n",
+            "numpy_msg.py:2: import rospy.numpy_msg is not simulated by mailsim (no camera images are simulated;",
+        ),
         (
             "service.py",
             "import rospy\nrospy.init_node('s')\nrospy.ServiceProxy('add', None)\n",
@@ -271,6 +281,31 @@ def test_a_process_started_ahead_runs_the_node_as_one_started_for_its_episode(
     [second], [third] = ahead[1], ahead[2]  # from the second run on, one waits for the next
     assert third is not second  # the third run took the process started during the second
     assert runs[0] == runs[1] == runs[2]
+
+
+GEOMETRY_NODE = """\
+import rospy
+from rospy.exceptions import ROSInterruptException
+from rospy.timer import Rate
+from geometry_msgs.msg import Point32, Polygon, PoseWithCovarianceStamped, TransformStamped
+rospy.init_node("shapes")
+got = []
+rospy.Subscriber("outline", Polygon, got.append)
+rospy.Publisher("outline", Polygon, queue_size=1).publish(Polygon([Point32(1, 2, 3), Point32()]))
+rospy.Publisher("pose", PoseWithCovarianceStamped, queue_size=1).publish(PoseWithCovarianceStamped())
+Rate(10).sleep()
+pose = PoseWithCovarianceStamped()
+rospy.loginfo("%s %s %s %s", got[0].points[0], len(pose.pose.covariance), TransformStamped().child_frame_id == "",
+              ROSInterruptException is rospy.ROSInterruptException)
+"""
+
+
+def test_rospy_s_own_modules_and_the_rest_of_geometry_msgs(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "shapes.py", GEOMETRY_NODE)
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "0.5", "--json")
+    [line] = [t for t in _log_texts(json.loads(result.out)) if "True" in t]
+    # the polygon crossed a topic as genpy would carry it; a covariance is 36 zeros by default
+    assert line.endswith("]: x: 1\ny: 2\nz: 3 36 True True")
 
 
 DRIVER_TYPO = """\

@@ -28,6 +28,9 @@ def _default(slot_type):
         return value
     if slot_type.endswith("[]"):
         return []
+    if slot_type.endswith("]"):  # a fixed-size array, e.g. float64[36]: that many defaults, as genpy gives
+        element, _, size = slot_type[:-1].partition("[")
+        return [_default(element) for _ in range(int(size))]
     if slot_type == "time":
         return Time()
     if slot_type == "duration":

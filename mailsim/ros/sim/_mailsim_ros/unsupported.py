@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from importlib.machinery import PathFinder as _PathFinder
 
 CAMERA = (
     "mailsim publishes the camera as camera_rgb / mean_img_rgb / color_rgb (String or a *MultiArray) and "
@@ -10,6 +11,9 @@ CAMERA = (
 )
 
 INSTEAD = {
+    "srv": "services are not simulated; publish and subscribe to topics instead",
+    "service": "services are not simulated; publish and subscribe to topics instead",
+    "numpy_msg": "no camera images are simulated; " + CAMERA,
     "sensor_msgs": "no camera images are simulated; " + CAMERA,
     "cv_bridge": "no camera images are simulated; " + CAMERA,
     "image_transport": "no camera images are simulated; " + CAMERA,
@@ -41,24 +45,20 @@ def unsupported(what, instead=None):
     raise Unsupported(f"{what} is not simulated by mailsim ({instead or 'mailsim simulates ' + SIMULATED})")
 
 
+SIM_PACKAGES = ("rospy", "std_msgs", "geometry_msgs", "roslib", "_mailsim_ros")
+
+
 class _Finder:
     """A meta path finder (``find_spec`` is all the import system asks of one; the ``importlib.abc`` base
     class would cost the node's start-up a dozen modules it may never use)."""
 
     def find_spec(self, fullname, path, target=None):
         top = fullname.split(".")[0]
-        if (
-            top in INSTEAD
-            or top in ROS_PACKAGES
-            or (
-                top.endswith(("_msgs", "_srvs"))
-                and top
-                not in (
-                    "std_msgs",
-                    "geometry_msgs",
-                )
-            )
-        ):
+        if top in SIM_PACKAGES:
+            if path is not None and _PathFinder.find_spec(fullname, path) is None:  # std_msgs.srv, rospy.impl
+                unsupported(f"import {fullname}", INSTEAD.get(fullname.split(".")[1]))
+            return
+        if top in INSTEAD or top in ROS_PACKAGES or top.endswith(("_msgs", "_srvs")):
             unsupported(f"import {fullname}", INSTEAD.get(top))
         return
 
