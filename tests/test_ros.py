@@ -295,8 +295,9 @@ rospy.Publisher("outline", Polygon, queue_size=1).publish(Polygon([Point32(1, 2,
 rospy.Publisher("pose", PoseWithCovarianceStamped, queue_size=1).publish(PoseWithCovarianceStamped())
 Rate(10).sleep()
 pose = PoseWithCovarianceStamped()
-rospy.loginfo("%s %s %s %s", got[0].points[0], len(pose.pose.covariance), TransformStamped().child_frame_id == "",
-              ROSInterruptException is rospy.ROSInterruptException)
+rospy.loginfo("%s %s %s %s %s", got[0].points[0], len(pose.pose.covariance), TransformStamped().child_frame_id == "",
+              ROSInterruptException is rospy.ROSInterruptException,  # as import rospy makes rospy.core:
+              (rospy.core.is_initialized(), rospy.rostime.get_time(), rospy.resolve_name("~x")))
 """
 
 
@@ -305,7 +306,7 @@ def test_rospy_s_own_modules_and_the_rest_of_geometry_msgs(cli: Callable[..., Cl
     result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "0.5", "--json")
     [line] = [t for t in _log_texts(json.loads(result.out)) if "True" in t]
     # the polygon crossed a topic as genpy would carry it; a covariance is 36 zeros by default
-    assert line.endswith("]: x: 1\ny: 2\nz: 3 36 True True")
+    assert line.endswith("]: x: 1\ny: 2\nz: 3 36 True True (True, 0.1, '/shapes/x')")
 
 
 DRIVER_TYPO = """\

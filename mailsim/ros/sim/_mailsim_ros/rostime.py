@@ -39,6 +39,10 @@ class _TVal:
     def to_sec(self):
         return self._ns / 1e9
 
+    def to_time(self):
+        """Seconds as a float (genpy's name for :meth:`to_sec` on a Time)."""
+        return self._ns / 1e9
+
     def to_nsec(self):
         return self._ns
 

@@ -41,7 +41,9 @@ __all__ = [
     "get_time",
     "has_param",
     "init_node",
+    "is_initialized",
     "is_shutdown",
+    "is_shutdown_requested",
     "logdebug",
     "logerr",
     "logfatal",
@@ -49,6 +51,8 @@ __all__ = [
     "logwarn",
     "myargv",
     "on_shutdown",
+    "remap_name",
+    "resolve_name",
     "search_param",
     "set_param",
     "signal_shutdown",
@@ -154,6 +158,21 @@ def get_namespace():
     return NODE.namespace
 
 
+def resolve_name(name, caller_id=None):
+    """``name`` made global (``~x`` private to the node, ``x`` relative to its namespace), remapped."""
+    return NODE.resolve(name)
+
+
+def remap_name(name, caller_id=None, resolved=True):
+    """What ``name`` is remapped to (by ``name:=value`` arguments), or ``name``."""
+    return NODE.remaps.get(NODE.resolve(name), name)
+
+
+def is_initialized():
+    """Whether :func:`init_node` has been called."""
+    return NODE.initialized
+
+
 def myargv(argv=None):
     """``argv`` (default ``sys.argv``) without remapping arguments (``name:=value``)."""
     return [a for a in (sys.argv if argv is None else argv) if ":=" not in str(a)]
@@ -161,6 +180,10 @@ def myargv(argv=None):
 
 def is_shutdown():
     SCHED.poll()
+    return NODE.shutdown
+
+
+def is_shutdown_requested():
     return NODE.shutdown
 
 
@@ -471,7 +494,15 @@ _INSTEAD = {
 }
 
 
+_MODULES = ("client", "core", "exceptions", "names", "rostime", "timer", "topics")
+"""rospy's own modules, which ``import rospy`` makes attributes of it (``rospy.core.is_shutdown()``)."""
+
+
 def __getattr__(name):
     if name.startswith("__"):
         raise AttributeError(name)
-    _unsupported(f"rospy.{name}", _INSTEAD.get(name))
+    if name not in _MODULES:
+        _unsupported(f"rospy.{name}", _INSTEAD.get(name))
+    import importlib
+
+    return importlib.import_module(f"rospy.{name}")
