@@ -82,8 +82,10 @@ def test_a_remapped_name_gets_the_camera_in_the_node_s_types(cli: Callable[..., 
     node = tmp_path / "remap.py"
     node.write_text(REMAP_NODE, encoding="utf-8")
     args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "0.5", "--noise", "none", "--json"]
-    result = cli("ros", node, *args, "--", "my_colour:=camera_rgb", "plain")
+    # an empty side is ignored and a second := refused, as rosgraph does: line_idx keeps its name
+    result = cli("ros", node, *args, "--", "my_colour:=camera_rgb", "plain", "line_idx:= ", "a:=b:=c")
     logs = [e["text"] for e in json.loads(result.out)["events"] if e["kind"] == "log"]
+    assert logs.pop(0) == "ERROR: Invalid remapping argument 'a:=b:=c'"
     # on the line at the start, with no noise: the line's grey as 'r:R, g:G, b:B', the line mid-view as an int
     found = re.fullmatch(
         r"\[INFO\] \[1600000000\.100000, 0\.100000\]: r:([\d.]+), g:([\d.]+), b:([\d.]+) (\d+) (.*)", logs[0]

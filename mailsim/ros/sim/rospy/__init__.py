@@ -118,21 +118,33 @@ def init_node(name, argv=None, anonymous=False, log_level=None, disable_rostime=
     NODE.disable_signals = bool(disable_signals)
     if log_level is not None:
         _log_level[0] = LEVELS.get(_LEVEL_NAMES.get(log_level, "INFO"), 20)
-    for arg in sys.argv[1:] if argv is None else argv:
-        key, sep, value = str(arg).partition(":=")
-        if not sep:
-            continue
+    mappings = _mappings(sys.argv[1:] if argv is None else argv)
+    for key, value in mappings:
         if key == "__name":
             NODE.name = "/" + value.strip("/")
         elif key == "__ns":
             NODE.namespace = "/" + value.strip("/")
         elif key.startswith("_") and not key.startswith("__"):
             NODE.params[NODE.name + "/" + key[1:]] = _param_value(value)
-    for arg in sys.argv[1:] if argv is None else argv:  # remappings, resolved now that the name is known
-        key, sep, value = str(arg).partition(":=")
-        if sep and not key.startswith("_"):
+    for key, value in mappings:  # remappings, resolved now that the name is known
+        if not key.startswith("_"):
             NODE.remaps[NODE.resolve(key)] = NODE.resolve(value)
     NODE.record("init", NODE.name)
+
+
+def _mappings(argv):
+    """The ``name:=value`` arguments of ``argv`` as (name, value), by rosgraph's rules: both sides stripped,
+    an empty side ignored, more than one ``:=`` refused with the line rospy writes."""
+    found = []
+    for arg in argv:
+        parts = [part.strip() for part in str(arg).split(":=")]
+        if len(parts) == 1:
+            continue
+        if len(parts) > 2:
+            sys.stderr.write(f"ERROR: Invalid remapping argument '{arg}'\n")
+        elif parts[0] and parts[1]:
+            found.append((parts[0], parts[1]))
+    return found
 
 
 def _param_value(text):
