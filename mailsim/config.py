@@ -17,10 +17,11 @@ import math
 import os
 import shutil
 from collections.abc import Iterable, Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
 
 from mailsim.errors import ConfigError, closest, param
+from mailsim.frozen import frozen
 from mailsim.source import parse_value
 
 __all__ = [
@@ -46,7 +47,7 @@ __all__ = [
 # --- value kinds ---------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@frozen
 class Number:
     """A real number in a range; ``optional`` admits ``null`` (meaning "no limit")."""
 
@@ -78,7 +79,7 @@ class Number:
         return value
 
 
-@dataclass(frozen=True)
+@frozen
 class Position:
     """A place along the loop in office units (``3.5`` is midway between office 3 and 4) or ``random``."""
 
@@ -92,7 +93,7 @@ class Position:
         return value
 
 
-@dataclass(frozen=True)
+@frozen
 class Moves:
     """Probabilities of ending one office back, at the same office and one office on; they sum to 1."""
 
@@ -109,7 +110,7 @@ class Moves:
         return probs  # type: ignore[return-value]
 
 
-@dataclass(frozen=True)
+@frozen
 class Name:
     """A name or ``module:Class`` spec (a planner); whether it names something is checked where it is used."""
 
@@ -125,7 +126,7 @@ class Refused(ValueError):
     """A value of the right form that is still refused; the reason goes into the message."""
 
 
-@dataclass(frozen=True)
+@frozen
 class Interpreter:
     """``current`` (mailsim's own Python) or a Python interpreter to run ROS nodes under: a path, or a
     name found on ``PATH``. It is checked where it is given, so that a missing one is refused before any
@@ -162,7 +163,7 @@ def _key(default: Any, kind: Kind, doc: str, unit: str = "") -> Any:
 # --- the tree -------------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@frozen
 class SimConfig:
     """The clock."""
 
@@ -172,7 +173,7 @@ class SimConfig:
     )
 
 
-@dataclass(frozen=True)
+@frozen
 class RobotConfig:
     """The TurtleBot3 Waffle Pi's limits (ROBOTIS e-Manual specifications)."""
 
@@ -189,7 +190,7 @@ class RobotConfig:
     )
 
 
-@dataclass(frozen=True)
+@frozen
 class CameraConfig:
     """The synthetic downward camera: where it looks and how noisy its two topics are."""
 
@@ -221,7 +222,7 @@ class CameraConfig:
         return self.ahead + math.hypot(self.length / 2, self.width / 2)
 
 
-@dataclass(frozen=True)
+@frozen
 class MotionConfig:
     """Actuation noise: the wheels do not do exactly what they are told."""
 
@@ -233,7 +234,7 @@ class MotionConfig:
     turn_bias: float = _key(0.0, Number(lo=0.0), "relative sigma of a constant turn-rate error, drawn once per episode")
 
 
-@dataclass(frozen=True)
+@frozen
 class StartConfig:
     """Where the robot starts."""
 
@@ -248,7 +249,7 @@ class StartConfig:
     heading_noise: float = _key(0.0, Number(lo=0.0), "sigma of a random heading error added per episode", "rad")
 
 
-@dataclass(frozen=True)
+@frozen
 class LocalizerConfig:
     """The discrete Bayes filter's models (seed report, measurement_model and statePredict)."""
 
@@ -266,7 +267,7 @@ class LocalizerConfig:
     )
 
 
-@dataclass(frozen=True)
+@frozen
 class ControllerConfig:
     """The seed controller's constants (seed report, Appendix A)."""
 
@@ -303,7 +304,7 @@ class ControllerConfig:
     )
 
 
-@dataclass(frozen=True)
+@frozen
 class RosConfig:
     """The ROS bridge: how a rospy node's world behaves (``ros:NODE.py`` controllers only)."""
 
@@ -343,7 +344,7 @@ class RosConfig:
     )
 
 
-@dataclass(frozen=True)
+@frozen
 class Timings:
     """What the seed controller's moves cost in simulated time, as a planner prices a plan.
 
@@ -374,7 +375,7 @@ class Timings:
         )
 
 
-@dataclass(frozen=True)
+@frozen
 class Config:
     """The whole tree; ``Config()`` is the seed report's system with mailsim's default noise."""
 
@@ -396,7 +397,7 @@ lists such a section only when its controller is one of them, so other results s
 # --- reading and writing keys ---------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@frozen
 class KeyInfo:
     """What one dotted key is: its section, field name, kind, unit and description."""
 
@@ -422,7 +423,7 @@ def config_keys() -> Mapping[str, KeyInfo]:
     return keys
 
 
-@dataclass(frozen=True)
+@frozen
 class Setting:
     """One ``key = value`` to apply.
 

@@ -16,7 +16,6 @@ import operator
 import time
 from collections import deque
 from collections.abc import Sequence
-from dataclasses import dataclass
 from types import TracebackType
 from typing import Any, NamedTuple, NoReturn
 
@@ -27,6 +26,7 @@ from mailsim.camera import single_threaded_blas
 from mailsim.config import Config, to_dict
 from mailsim.control.base import Controller, ControllerContext
 from mailsim.errors import ContractError
+from mailsim.frozen import frozen
 from mailsim.localize import most_likely
 from mailsim.messages import (
     Action,
@@ -58,7 +58,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, eq=False)
+@frozen(eq=False)
 class EpisodeResult:
     """Everything about one finished episode."""
 

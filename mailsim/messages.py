@@ -15,9 +15,11 @@ equal to their strings and appear as those strings in JSON, CSV and logs.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import StrEnum
 from typing import Any, NamedTuple
+
+from mailsim.frozen import frozen
 
 __all__ = [
     "RGB",
@@ -215,7 +217,7 @@ class EventKind(StrEnum):
     LOG = "log"
 
 
-@dataclass(frozen=True)
+@frozen
 class Event:
     """Something that happened at simulated time ``t``; ``data`` is JSON-ready.
 

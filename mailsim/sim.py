@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +17,7 @@ import pymunk
 from mailsim.camera import Camera, CameraNoise, CameraReading, read_together, stack_grids
 from mailsim.config import Config, Setting
 from mailsim.errors import ConfigError, UsageError
+from mailsim.frozen import frozen
 from mailsim.rng import Gaussian, SeedLike, Uniform, streams
 from mailsim.robot import AXLE_TO_CENTRE, FOOTPRINT, Pose, Robot, Velocity
 from mailsim.source import parse_yaml, read_text
@@ -42,7 +42,7 @@ def _start_position(at: float | str, n_offices: int, u: float) -> float:
     return value
 
 
-@dataclass(frozen=True, eq=False)
+@frozen(eq=False)
 class World:
     """A map and its rasterised floor: built once, shared by every episode on that map.
 

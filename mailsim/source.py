@@ -11,12 +11,13 @@ import os
 import re
 import stat
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import field
 from functools import cache
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from mailsim.errors import MailsimError, MapError
+from mailsim.frozen import frozen
 
 if TYPE_CHECKING:
     import yaml
@@ -85,7 +86,7 @@ def format_path(path: KeyPath) -> str:
     return out
 
 
-@dataclass(frozen=True)
+@frozen
 class Document:
     """A parsed YAML file: its data and the line of every key path in it."""
 

@@ -10,10 +10,10 @@ from __future__ import annotations
 import math
 import operator
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from mailsim.errors import UsageError
+from mailsim.frozen import frozen
 from mailsim.messages import Delivery, Outcome
 
 if TYPE_CHECKING:
@@ -25,7 +25,7 @@ OUTCOMES = tuple(str(o) for o in Outcome)
 """How an episode can end, as the strings of :class:`~mailsim.messages.Outcome`."""
 
 
-@dataclass(frozen=True)
+@frozen
 class DeliveryRecord:
     """A delivery as scored: what the controller claimed, and where the robot truly was."""
 
@@ -57,7 +57,7 @@ class DeliveryRecord:
         return {**self.fields(), "t": round(self.t, 6)}
 
 
-@dataclass(frozen=True)
+@frozen
 class RandomTargets:
     """``count`` distinct targets drawn from each episode's seed (its ``targets`` stream), in drawn order.
 

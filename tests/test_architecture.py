@@ -18,7 +18,8 @@ from support import ROOT
 PACKAGE = ROOT / "mailsim"
 
 LAYERS: list[set[str]] = [
-    {"_version", "errors", "messages"},
+    {"_version", "frozen"},
+    {"errors", "messages"},
     {"source"},
     {"config"},
     {"rng", "files", "presets"},

@@ -14,10 +14,10 @@ This module imports no numpy, pymunk or Pillow at run time: a light process can 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
 from mailsim.config import Config, Timings
+from mailsim.frozen import frozen
 from mailsim.messages import RGB, Action, CameraReading, Delivery, Direction, OfficeSpot
 
 if TYPE_CHECKING:
@@ -45,7 +45,7 @@ class Recorder(Protocol):
         """``node`` logged or printed ``text`` (a ROS node's output; ``node`` ``mailsim`` for the bridge's)."""
 
 
-@dataclass(frozen=True)
+@frozen
 class ControllerContext:
     """Everything a controller may know at the start of an episode. Ground truth is not in it."""
 

@@ -21,13 +21,13 @@ import importlib
 import importlib.util
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
 
 from mailsim.config import Config, Setting
 from mailsim.control.base import Controller
 from mailsim.errors import ControllerError, did_you_mean, param
+from mailsim.frozen import frozen
 from mailsim.plan import PLANNERS, Planner, PlanningContext
 
 if TYPE_CHECKING:
@@ -73,7 +73,7 @@ def register_scheme(scheme: str, make: Callable[[str], Factory]) -> None:
 Kind = Literal["name", "module", "file", "scheme"]
 
 
-@dataclass(frozen=True)
+@frozen
 class ControllerSpec:
     """A controller's name as given, parsed once: what it names and how to load it."""
 

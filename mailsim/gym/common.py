@@ -9,7 +9,7 @@ sequence of resets replays from its first seed. Nothing draws from numpy's globa
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -19,6 +19,7 @@ from PIL import ImageDraw
 
 from mailsim.config import Config
 from mailsim.errors import UsageError
+from mailsim.frozen import frozen
 from mailsim.layers import layered_settings
 from mailsim.render.mapimage import MapView, font
 from mailsim.render.marks import BODY, BODY_EDGE, CAMERA, HEADING, INK, camera_outline, heading_mark, robot_outline
@@ -47,7 +48,7 @@ def world(ref: str | Path) -> World:
     return _load(resolve_map(ref).resolve())
 
 
-@dataclass(frozen=True)
+@frozen
 class Setup:
     """The episode settings an environment is made with, and that ``reset(options=...)`` may change.
 

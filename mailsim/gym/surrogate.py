@@ -33,6 +33,7 @@ import numpy as np
 
 from mailsim.episode import Episode, draw_targets
 from mailsim.errors import UsageError
+from mailsim.frozen import frozen
 from mailsim.gym.agent import AgentAction
 from mailsim.gym.delivery import MailDeliveryEnv
 from mailsim.localize import BayesLocalizer
@@ -60,7 +61,7 @@ _MIX = (0.70, 0.25, 0.05)
 yields many of them before its delivery ends it"""
 
 
-@dataclass(frozen=True)
+@frozen
 class Transition:
     """What the full simulation did between one decision and the next."""
 

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from collections.abc import Set
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
 from mailsim.config import Config, Timings
+from mailsim.frozen import frozen
 from mailsim.messages import RGB, Decision, Direction, OfficeSpot
 
 if TYPE_CHECKING:
@@ -15,7 +15,7 @@ if TYPE_CHECKING:
 __all__ = ["Decision", "Planner", "PlanningContext", "Situation", "Timings"]
 
 
-@dataclass(frozen=True)
+@frozen
 class Situation:
     """What a planner is told at a measured office (and again after delivering there)."""
 

@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
+from mailsim.frozen import frozen
 from mailsim.sim import World
 
 __all__ = ["INK", "MapView", "draw_map", "font", "world_to_image"]
@@ -37,7 +37,7 @@ def world_to_image(world: World, x: float, y: float, scale: float = 1.0) -> tupl
     return col * scale, row * scale
 
 
-@dataclass(frozen=True, eq=False)
+@frozen(eq=False)
 class MapView:
     """A window onto the floor: the world rectangle from ``x_min`` / ``y_max`` drawn at ``px_per_m``.
 

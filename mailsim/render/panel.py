@@ -8,12 +8,12 @@ bars' geometry, which is what is drawn and what tests measure.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 from PIL import ImageDraw
 
 from mailsim.episode import Event
+from mailsim.frozen import frozen
 from mailsim.render.mapimage import font
 from mailsim.render.marks import (
     BAD,
@@ -46,7 +46,7 @@ LEFT = 34
 """room left of the bars for the axis labels"""
 
 
-@dataclass(frozen=True)
+@frozen
 class Bar:
     """One office's bar, in image pixels: columns ``x0..x1``, rows ``top`` to ``bottom - 1``.
 

@@ -11,13 +11,13 @@ from __future__ import annotations
 import math
 from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 from PIL import Image, ImageDraw
 
 from mailsim.episode import EpisodeResult
 from mailsim.files import check_output, save_atomic
+from mailsim.frozen import frozen
 from mailsim.messages import Event, EventKind
 from mailsim.render.mapimage import XY, MapView, font
 from mailsim.render.marks import (
@@ -59,7 +59,7 @@ MARK_SPACING = 0.13
 """metres along the loop between the discs of repeated visits to one office"""
 
 
-@dataclass(frozen=True)
+@frozen
 class MeasureMark:
     """Where a measurement is drawn on the map, in image pixels, and how."""
 

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from mailsim.episode import EpisodeResult, Event
 from mailsim.errors import OutputError, UsageError
+from mailsim.frozen import frozen
 from mailsim.robot import Pose
 
 __all__ = ["TargetStatus", "Timeline", "frame_times"]
@@ -42,7 +42,7 @@ def frame_times(duration: float, fps: float, speedup: float) -> list[float]:
     return [min(k * step, duration) for k in range(n + 1)]
 
 
-@dataclass(frozen=True)
+@frozen
 class TargetStatus:
     """Where one target stands at some time."""
 

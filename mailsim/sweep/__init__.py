@@ -17,13 +17,13 @@ import itertools
 import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import AbstractContextManager
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from mailsim.errors import MailsimError, OutputError, param
+from mailsim.frozen import frozen
 from mailsim.rng import fresh_seed
 from mailsim.sweep import backends, worker
 from mailsim.sweep.backends import SweepError
@@ -55,7 +55,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
+@frozen
 class SweepProgress:
     """Where a sweep is: sent once before the first episode and after every finished one."""
 
@@ -83,7 +83,7 @@ class SweepInterrupted(KeyboardInterrupt):
         self.out, self.done, self.total = out, done, total
 
 
-@dataclass(frozen=True)
+@frozen
 class CellSummary:
     cell: int
     values: dict[str, Any]
@@ -97,7 +97,7 @@ class CellSummary:
         return {"cell": self.cell, "values": values, **self.stats.to_json(), "reproduce": self.reproduce}
 
 
-@dataclass(frozen=True)
+@frozen
 class SweepResult:
     spec: dict[str, Any]
     out: Path

@@ -19,17 +19,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 from mailsim.config import Setting, check_value, lookup
 from mailsim.errors import ConfigError, param
+from mailsim.frozen import frozen
 from mailsim.source import parse_value
 
 __all__ = ["Axis", "Grid", "format_value", "json_value", "parse_vary"]
 
 
-@dataclass(frozen=True)
+@frozen
 class Axis:
     """One varied key and its values, each already checked against the key's type."""
 
@@ -37,7 +37,7 @@ class Axis:
     values: tuple[Any, ...]
 
 
-@dataclass(frozen=True)
+@frozen
 class Grid:
     """The axes of a sweep; cell ``i`` is the ``i``-th combination of their values."""
 

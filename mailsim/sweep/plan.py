@@ -16,7 +16,6 @@ import hashlib
 import os
 import shlex
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +26,7 @@ from mailsim.control.registry import ControllerSpec, check_planner
 from mailsim.episode import check_targets
 from mailsim.errors import ConfigError, OutputError, UsageError, param
 from mailsim.files import check_output
+from mailsim.frozen import frozen
 from mailsim.layers import layered_settings, planner_setting
 from mailsim.sim import World
 from mailsim.source import read_text
@@ -49,7 +49,7 @@ and its bookkeeping costs more than stepping the episodes one by one; with numpy
 the gather's and the product's per-call overhead."""
 
 
-@dataclass(frozen=True, eq=False)
+@frozen(eq=False)
 class Plan:
     """A checked sweep, ready to run (seed aside: it may come from the table being resumed)."""
 

@@ -10,8 +10,10 @@ from __future__ import annotations
 import math
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import field
 from typing import Any
+
+from mailsim.frozen import frozen
 
 __all__ = ["Z95", "CellStats", "cell_stats", "quantile", "wilson"]
 
@@ -67,7 +69,7 @@ def quantile(values: Sequence[float], q: float) -> float:
     return round(xs[i] + (pos - i) * (xs[i + 1] - xs[i]), 12)
 
 
-@dataclass(frozen=True)
+@frozen
 class CellStats:
     """What one cell's episodes add up to; times are simulated seconds over successful episodes."""
 

@@ -21,12 +21,12 @@ import json
 import os
 from collections.abc import Iterator, Sequence
 from contextlib import suppress
-from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any, Protocol
 
 from mailsim.errors import OutputError, param
 from mailsim.files import save_atomic
+from mailsim.frozen import frozen
 from mailsim.source import parse_value
 from mailsim.sweep.grid import Grid, format_value, json_value
 
@@ -163,7 +163,7 @@ class RowWriter:
         self.close()
 
 
-@dataclass(frozen=True)
+@frozen
 class TableFile:
     """The output of one sweep: where its rows stream to, and how it is finished."""
 

@@ -37,6 +37,7 @@ from mailsim.control.base import Controller
 from mailsim.control.registry import ControllerSpec, make_controller
 from mailsim.episode import Episode, EpisodeResult, step_together
 from mailsim.errors import ContractError, ControllerError
+from mailsim.frozen import frozen
 from mailsim.sim import Lockstep, World
 from mailsim.task import RandomTargets
 
@@ -48,7 +49,7 @@ Task = tuple[int, int, int]
 Row = dict[str, Any]
 
 
-@dataclass(frozen=True, eq=False)
+@frozen(eq=False)
 class Job:
     """One sweep's fixed inputs, as a worker needs them."""
 

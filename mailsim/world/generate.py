@@ -23,11 +23,11 @@ import math
 import re
 import textwrap
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
 from mailsim.errors import UsageError, did_you_mean, param
+from mailsim.frozen import frozen
 
 __all__ = [
     "CLEARANCE",
@@ -79,7 +79,7 @@ _R, _C, _S = round(CORNER_RADIUS * _T), round(CLEARANCE * _T), round(SPACING * _
 Point = tuple[int, int]
 
 
-@dataclass(frozen=True)
+@frozen
 class Layout:
     """A loop and its offices on the 5 cm grid: ``vertices`` counter-clockwise, ``offices`` in travel order."""
 

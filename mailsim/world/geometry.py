@@ -9,14 +9,15 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass
+
+from mailsim.frozen import frozen
 
 __all__ = ["Arc", "Loop", "Segment", "Straight", "build_loop"]
 
 Point = tuple[float, float]
 
 
-@dataclass(frozen=True)
+@frozen
 class Straight:
     """A straight piece from ``start`` in direction ``heading`` for ``length`` metres."""
 
@@ -38,7 +39,7 @@ class Straight:
         return u, lateral, math.hypot(x - px, y - py)
 
 
-@dataclass(frozen=True)
+@frozen
 class Arc:
     """A circular fillet about ``centre``; ``sweep`` is signed (CCW positive), ``start_angle`` polar."""
 
@@ -75,7 +76,7 @@ class Arc:
 Segment = Straight | Arc
 
 
-@dataclass(frozen=True)
+@frozen
 class Loop:
     """A closed path of segments with cumulative arc lengths."""
 

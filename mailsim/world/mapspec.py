@@ -10,12 +10,12 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TypeVar
 
 from mailsim.config import Config, Number, Setting, apply_settings, flatten
 from mailsim.errors import ConfigError, MailsimError, did_you_mean
+from mailsim.frozen import frozen
 from mailsim.source import Document, KeyPath, format_path, load_yaml
 from mailsim.world.bundled import resolve_map
 from mailsim.world.geometry import Loop, build_loop
@@ -53,7 +53,7 @@ MAX_PIXELS = 25_000_000
 """Largest floor raster (pixels): 25 M is a 25 m loop at the default 5 mm, about 1 GB while drawing."""
 
 
-@dataclass(frozen=True)
+@frozen
 class Office:
     """One office patch across the line, in travel order; ``s`` is the arc length of its centre."""
 
@@ -69,7 +69,7 @@ class Office:
         return self.s - self.length / 2, self.s + self.length / 2
 
 
-@dataclass(frozen=True)
+@frozen
 class MapSpec:
     """A validated map."""
 

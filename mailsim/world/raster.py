@@ -9,11 +9,11 @@ camera's readings vary smoothly as it moves.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from mailsim.frozen import frozen
 from mailsim.world.mapspec import MapSpec
 
 if TYPE_CHECKING:
@@ -32,7 +32,7 @@ RASTER_VERSION = 1
 """Changes whenever the rasteriser draws differently, so that floors cached on disk are rebuilt."""
 
 
-@dataclass(frozen=True, eq=False)
+@frozen(eq=False)
 class Floor:
     """The rasterised floor and its metre <-> pixel transform.
 
