@@ -6,9 +6,11 @@ line on stderr and exit status 2; anything else is a bug and keeps its traceback
 A command line that names a command builds the app with that command alone, so that ``mailsim run``
 imports neither the sweep nor rich's progress bar; ``--help``, completion and unknown commands get the
 whole app.
-"""
 
-from __future__ import annotations
+These modules do without ``from __future__ import annotations``: Typer reads the signatures of the
+commands it builds at every start, and annotations kept as strings would be compiled and evaluated
+there, twice each.
+"""
 
 import gc
 import importlib

@@ -1,7 +1,5 @@
 """``mailsim config``: every config key with its value, unit and meaning."""
 
-from __future__ import annotations
-
 from pathlib import Path
 from typing import Annotated
 

@@ -1,7 +1,5 @@
 """``mailsim localize``: the Bayes filter alone, on a sequence of observed colours."""
 
-from __future__ import annotations
-
 from typing import Annotated, Any
 
 import typer

@@ -1,7 +1,5 @@
 """``mailsim maps check|list|new`` and ``mailsim render``: validating, listing, generating and drawing maps."""
 
-from __future__ import annotations
-
 import os
 from pathlib import Path
 from typing import Annotated, Any

@@ -4,8 +4,6 @@ The same episode, output, JSON and exit statuses as ``mailsim run --controller r
 this command runs: the nodes and their arguments become that controller's name.
 """
 
-from __future__ import annotations
-
 import shlex
 from collections.abc import Sequence
 from pathlib import Path

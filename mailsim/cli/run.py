@@ -1,7 +1,5 @@
 """``mailsim run``: one episode of the mail-delivery robot, logged and scored."""
 
-from __future__ import annotations
-
 from typing import Annotated
 
 import typer

@@ -1,7 +1,5 @@
 """``mailsim sweep``: many seeded episodes over a grid of settings, as a table, a summary and a plot."""
 
-from __future__ import annotations
-
 import enum
 from pathlib import Path
 from typing import Annotated
