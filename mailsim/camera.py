@@ -17,13 +17,13 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
 import numpy as np
 
 from mailsim.config import CameraConfig
+from mailsim.frozen import frozen
 from mailsim.messages import CameraReading
 from mailsim.rng import Gaussian, Uniform
 from mailsim.world.raster import COVER_SCALE, Floor
@@ -97,7 +97,7 @@ def single_threaded_blas() -> Iterator[None]:
         yield
 
 
-@dataclass
+@frozen
 class CameraNoise:
     """An episode's camera noise sources: the lighting gain and one stream per frame-noise kind."""
 

@@ -13,8 +13,8 @@ equal to their strings and appear as those strings in JSON, CSV and logs.
 (Decision(kind=<DecisionKind.DELIVER: 'deliver'>, target=7), True)
 """
 
-from __future__ import annotations
-
+# No `from __future__ import annotations` here: typing.NamedTuple compiles every annotation given as a
+# string as its class is made, and these classes are made at every start.
 from dataclasses import field
 from enum import StrEnum
 from typing import Any, NamedTuple
@@ -120,7 +120,7 @@ class Direction(StrEnum):
         return 1 if self is Direction.FORWARD else -1
 
     @property
-    def reverse(self) -> Direction:
+    def reverse(self) -> "Direction":
         """The other direction: what a U-turn makes of this one."""
         return Direction.BACK if self is Direction.FORWARD else Direction.FORWARD
 
@@ -141,15 +141,15 @@ class Decision(NamedTuple):
     """the pending target delivered here, for :attr:`DecisionKind.DELIVER` only"""
 
     @classmethod
-    def deliver(cls, target: int) -> Decision:
+    def deliver(cls, target: int) -> "Decision":
         return cls(DecisionKind.DELIVER, target)
 
     @classmethod
-    def drive_on(cls) -> Decision:
+    def drive_on(cls) -> "Decision":
         return cls(DecisionKind.DRIVE_ON)
 
     @classmethod
-    def turn_around(cls) -> Decision:
+    def turn_around(cls) -> "Decision":
         return cls(DecisionKind.TURN_AROUND)
 
 
