@@ -7,7 +7,6 @@ something fails is never left under the name the user asked for.
 from __future__ import annotations
 
 import os
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -47,6 +46,8 @@ def save_atomic(path: Path, write: Callable[[Path], object], what: str = "") -> 
     old content or the new. An OS error becomes an :class:`OutputError`; the temporary file never
     outlives the call.
     """
+    import tempfile  # here, not at the top: most runs write no file
+
     folder = path.parent if str(path.parent) else Path(".")
     try:
         fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)

@@ -20,7 +20,6 @@ from __future__ import annotations
 import hashlib
 import os
 import pickle
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import BinaryIO
@@ -104,6 +103,8 @@ def _write(folder: Path, key: str, spec: MapSpec, floor: Floor) -> None:
 
 def _replace(path: Path, write: Callable[[BinaryIO], object]) -> None:
     """Write ``path`` under a temporary name beside it, then rename it into place."""
+    import tempfile  # here, not at the top: a run that reads a warm cache writes nothing
+
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as f:
