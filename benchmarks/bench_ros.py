@@ -7,9 +7,11 @@ Runs the Galbraith demo (deliver 7 9 0, seeds 1..repeat) alternately with ``ros:
 and with the seed controller, in this process with the map loaded once, and prints each one's median
 real-time factor (simulated seconds per wall second, the node's start and shutdown included) and the ratio
 of the node's wall time to the seed controller's. Gazebo runs the same node at 1x. From the third episode
-on, the node's process has been started ahead, during the episode before (as in a sweep's worker): the
-medians of the episodes with and without are printed too, and how long the node's process takes to reach
-its first wait either way (numpy imported). Last, a pure-Python loop of 2M additions, timed before and
+on, the node's process has been started ahead, during the episode before (as in a sweep's worker); the
+same episodes are then run again, with a process started ahead and without, interleaved, and the ratio of
+their wall times printed, with how long the node's process takes to reach its first wait either way (numpy
+imported). A minimal node (both camera topics, one line of steering) run for
+as long says what the bridge itself costs. Last, a pure-Python loop of 2M additions, timed before and
 after (about 0.14 s on a free core of the 2-core Xeon the figures in docs/ros.md come from), so that runs
 on a loaded machine can be told apart.
 """
@@ -25,6 +27,10 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from mailsim import Config, World
 
 ROOT = Path(__file__).resolve().parent.parent
 MAP = ROOT / "maps" / "galbraith.yaml"
@@ -60,18 +66,24 @@ def main() -> None:
             f"({ros.real_time_factor:.0f}x{', started ahead' if seed > 2 else ''}); seed controller "
             f"{base.outcome} {base.sim_time_s:.1f} s in {base.wall_time_s:.2f} s ({base.real_time_factor:.0f}x)"
         )
+    cold, warm = [], []  # interleaved: a process started with its episode, then one started ahead
+    for seed in range(1, repeat + 1):
+        for nodes, walls in ((RosNodes([NODE], ahead=False), cold), (RosNodes([NODE]), warm)):
+            walls.append(run_episode(world, config, [7, 9, 0], seed, nodes, controller_name="ros:node_2020.py",
+                                     record_trajectory=False).wall_time_s)  # fmt: skip
+    minimal = _minimal_node(world, config, repeat)
     starts = [_node_start(ahead=False) for _ in range(3)]
     ahead = [_node_start(ahead=True) for _ in range(3)] if repeat > 2 else [math.nan]
     spin_after = _spin()
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"{repeat} episodes each, alternating; {os.cpu_count()} cores, load {load:.1f}, {platform.system().lower()}")
     print(f"  2020-style node     real-time factor median {statistics.median(node_rtf):6.0f}x   (Gazebo: 1x)")
-    if repeat > 2:
-        print(
-            f"    episodes 1-2 {statistics.median(node_rtf[:2]):.0f}x, their process started with them; "
-            f"episodes 3-{repeat} {statistics.median(node_rtf[2:]):.0f}x, started ahead"
-        )
+    print(
+        f"    with its process started ahead / started with the episode, wall time: "
+        f"{statistics.median(warm) / statistics.median(cold):.2f}x ({repeat} of each, interleaved)"
+    )
     print(f"  seed controller     real-time factor median {statistics.median(seed_rtf):6.0f}x")
+    print(f"  a minimal node      real-time factor median {statistics.median(minimal):6.0f}x   (the bridge's own cost)")
     print(f"  node / seed controller wall time, median {statistics.median(ratios):.2f}x")
     print(f"  node / seed controller CPU time (both processes), median {statistics.median(cpu_ratios):.2f}x")
     print(
@@ -88,6 +100,51 @@ def _spin() -> float:
     for i in range(2_000_000):
         s += i
     return time.perf_counter() - t
+
+
+MINIMAL_NODE = """\
+import rospy
+from geometry_msgs.msg import Twist
+from std_msgs.msg import String
+
+rospy.init_node("minimal")
+cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+twist = Twist()
+twist.linear.x = 0.1
+
+
+def on_line(msg):
+    twist.angular.z = 0.005 * (320 - int(msg.data))
+    cmd.publish(twist)
+
+
+rospy.Subscriber("camera_rgb", String, lambda msg: None)
+rospy.Subscriber("line_idx", String, on_line)
+rospy.spin()
+"""
+"""A node that subscribes to both camera topics and steers on the line with one line of code: what is left of
+a node's run is the bridge (its process, its threads' turns, the pipe)."""
+
+
+def _minimal_node(world: World, config: Config, repeat: int) -> list[float]:
+    """Real-time factors of :data:`MINIMAL_NODE` on the demo's first ``repeat`` seeds, for as long as the demo
+    takes (it delivers nothing, so it runs to that time limit)."""
+    import dataclasses
+    import tempfile
+
+    from mailsim import run_episode
+    from mailsim.ros.bridge import RosNodes
+
+    limited = dataclasses.replace(config, sim=dataclasses.replace(config.sim, max_time=232.5))
+    rtf = []
+    with tempfile.TemporaryDirectory() as tmp:
+        node = Path(tmp) / "minimal_node.py"
+        node.write_text(MINIMAL_NODE, encoding="utf-8")
+        for seed in range(1, repeat + 1):
+            result = run_episode(world, limited, [7, 9, 0], seed, RosNodes([node]),
+                                 controller_name="ros:minimal_node.py", record_trajectory=False)  # fmt: skip
+            rtf.append(result.real_time_factor)
+    return rtf
 
 
 def _node_start(*, ahead: bool) -> float:

@@ -93,10 +93,14 @@ def scheme(argument: str) -> Callable[[], Controller]:
 
 
 class RosNodes:
-    """The nodes in ``paths``, run with ``args``, as one controller (see the module's description)."""
+    """The nodes in ``paths``, run with ``args``, as one controller (see the module's description).
 
-    def __init__(self, paths: Sequence[Path], args: Sequence[str] = ()) -> None:
-        self.paths, self.args = list(paths), list(args)
+    ``ahead``: a node's process may be one started ahead, during an earlier episode of the same node file
+    (see :class:`~mailsim.ros.process.NodeProcess`); the run is the same either way, only its start is quicker.
+    """
+
+    def __init__(self, paths: Sequence[Path], args: Sequence[str] = (), *, ahead: bool = True) -> None:
+        self.paths, self.args, self.ahead = list(paths), list(args), ahead
         self.procs: list[NodeProcess] = []
 
     # --- the protocol --------------------------------------------------------------------------
@@ -136,7 +140,7 @@ class RosNodes:
         self.next_wake: list[float | None] = [None] * len(self.paths)
         for path in self.paths:  # each node's random numbers drawn from the controller's stream
             seed = int(ctx.rng.integers(2**32))
-            self.procs.append(NodeProcess(path, self.args, python, cfg.wall_guard, self.dt, seed))
+            self.procs.append(NodeProcess(path, self.args, python, cfg.wall_guard, self.dt, seed, ahead=self.ahead))
         for i, proc in enumerate(self.procs):
             self._take(i, proc.receive())
 
