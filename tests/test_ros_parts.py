@@ -115,3 +115,35 @@ def test_processes_started_ahead_are_few_and_ended_at_the_end(tmp_path: Path) ->
     spares.close()
     assert spares.waiting == {}
     assert all(proc.poll() is not None for proc in waiting)  # ended, not left behind
+
+
+def test_a_node_run_with_ahead_false_leaves_the_process_started_ahead_waiting(tmp_path: Path) -> None:
+    import dataclasses
+
+    from support import ROOT
+
+    from mailsim import run_episode
+    from mailsim.ros import process
+    from mailsim.ros.bridge import RosNodes
+
+    node = tmp_path / "idle.py"
+    node.write_text("import random\nimport rospy\nrospy.init_node('idle')\nrospy.loginfo('%r', random.random())\n"
+                    "rospy.spin()\n", encoding="utf-8")  # fmt: skip
+    world = World.load(ROOT / "maps" / "galbraith.yaml")
+    config = world.config()
+    config = dataclasses.replace(config, sim=dataclasses.replace(config.sim, max_time=0.1))
+
+    def run(ahead: bool) -> tuple[object, list[object]]:
+        result = run_episode(world, config, [7], 1, RosNodes([node], ahead=ahead), controller_name="ros:idle.py")
+        waiting = [started[0] for launch, started in process._SPARES.waiting.items() if launch.path == node]
+        data = result.to_json()
+        del data["wall_time_s"]
+        return data, waiting
+
+    first, _ = run(True)
+    second, [spare] = run(True)  # run twice: the next one is started ahead
+    third, [still] = run(False)
+    fourth, [after] = run(True)
+    assert still is spare  # not taken by the run that starts its own
+    assert after is not spare  # taken by the next run that may
+    assert first == second == third == fourth
