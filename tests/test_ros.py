@@ -285,6 +285,7 @@ def test_a_process_started_ahead_runs_the_node_as_one_started_for_its_episode(
 
 GEOMETRY_NODE = """\
 import rospy
+import service  # the node's own module beside it, not a ROS one
 from rospy.exceptions import ROSInterruptException
 from rospy.timer import Rate
 from geometry_msgs.msg import Point32, Polygon, PoseWithCovarianceStamped, TransformStamped
@@ -303,6 +304,7 @@ rospy.loginfo("%s %s %s %s %s", got[0].points[0], len(pose.pose.covariance), Tra
 
 def test_rospy_s_own_modules_and_the_rest_of_geometry_msgs(cli: Callable[..., CliResult], tmp_path: Path) -> None:
     node = _node(tmp_path, "shapes.py", GEOMETRY_NODE)
+    _node(tmp_path, "service.py", "NAME = 'service'\n")
     result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "0.5", "--json")
     [line] = [t for t in _log_texts(json.loads(result.out)) if "True" in t]
     # the polygon crossed a topic as genpy would carry it; a covariance is 36 zeros by default

@@ -147,3 +147,22 @@ def test_a_node_run_with_ahead_false_leaves_the_process_started_ahead_waiting(tm
     assert still is spare  # not taken by the run that starts its own
     assert after is not spare  # taken by the next run that may
     assert first == second == third == fourth
+
+
+def test_a_forked_child_forgets_the_processes_started_ahead_and_leaves_them_to_the_parent(tmp_path: Path) -> None:
+    import os
+
+    from mailsim.ros import process
+
+    node = tmp_path / "n.py"
+    node.write_text("import rospy\n", encoding="utf-8")
+    launch = process._Launch.of(node, sys.executable)
+    process._SPARES.prepare(launch)
+    pid = os.fork()
+    if pid == 0:  # the child: none of them is its own, and ending at exit touches none
+        os._exit(0 if launch not in process._SPARES.waiting else 1)
+    _, status = os.waitpid(pid, 0)
+    assert os.waitstatus_to_exitcode(status) == 0
+    spare = process._SPARES.take(launch)  # still the parent's, and alive
+    assert spare is not None
+    process._discard(spare)

@@ -4,9 +4,9 @@ The child is ``python -m _mailsim_ros`` with :data:`mailsim.ros.sim.PATH` first 
 (so ``import rospy`` finds the simulated one, in that process only), its working directory the node
 file's directory, its stdin the slave side of a new pseudo-terminal, its stdout and stderr mailsim's
 stderr (the simulated rospy sends what the node prints over the pipe instead), and a session of its own
-(a Ctrl-C typed at mailsim's terminal does not reach it: mailsim ends it). Its randomness is seeded
-from the episode: Python's hash seed (unless ``PYTHONHASHSEED`` is set already), ``random`` and numpy's
-global random state.
+(a Ctrl-C typed at mailsim's terminal does not reach it: mailsim ends it). Its hash seed is fixed
+(unless ``PYTHONHASHSEED`` is set already); ``random`` and numpy's global random state are seeded from
+the episode, with its start.
 """
 
 from __future__ import annotations
@@ -81,7 +81,7 @@ class NodeProcess:
         launch = _Launch.of(path, python)
         started = (_SPARES.take(launch) if ahead else None) or launch.start(warm=False)
         self.proc, self._w, self._r, self._master = started
-        self._ahead = launch if launch.started_before() and ahead else None
+        self._ahead = launch if _SPARES.started(launch) and ahead else None
         """the launch to start the next process of once this one has answered (so that the two do not start at once)"""
         self._pending = b""
         self.alive = True
@@ -185,22 +185,16 @@ class _Launch:
             err = (st.st_dev, st.st_ino)
         return cls(python, path, tuple(sorted(env.items())), err)
 
-    def started_before(self) -> bool:
-        """Count this start; whether this launch has started a node in this process before."""
-        count = _SPARES.starts.get(self, 0)
-        _SPARES.starts[self] = count + 1
-        return count > 0
-
     def start(self, *, warm: bool) -> Started:
         """Start the process (``warm``: importing :data:`WARM` modules the node imports while it waits)."""
         to_child, w = os.pipe()
         r, from_child = os.pipe()
         master, slave = os.openpty()
-        ahead = ",".join(_imported(self.path) & set(WARM)) if warm else ""
+        modules = ",".join(sorted(_imported(self.path) & set(WARM))) if warm else ""
         out = sys.stderr.fileno() if self.err is not None else subprocess.DEVNULL
         try:
             proc = subprocess.Popen(
-                [self.python, "-m", "_mailsim_ros", str(to_child), str(from_child), ahead or "-", str(self.path)],
+                [self.python, "-m", "_mailsim_ros", str(to_child), str(from_child), modules or "-", str(self.path)],
                 stdin=slave,
                 stdout=out,
                 stderr=out,
@@ -234,11 +228,15 @@ class _Spares:
     def __init__(self) -> None:
         self.waiting: dict[_Launch, Started] = {}
         self.starts: dict[_Launch, int] = {}
-        self.pid = os.getpid()
         self.at_exit = False
 
+    def started(self, launch: _Launch) -> bool:
+        """Count a start of ``launch``; whether it has started a node in this process before."""
+        count = self.starts.get(launch, 0)
+        self.starts[launch] = count + 1
+        return count > 0
+
     def take(self, launch: _Launch) -> Started | None:
-        self._own()
         started = self.waiting.pop(launch, None)
         if started is not None and started[0].poll() is not None:  # it has gone meanwhile
             _discard(started)
@@ -246,7 +244,6 @@ class _Spares:
         return started
 
     def prepare(self, launch: _Launch) -> None:
-        self._own()
         if launch not in self.waiting:
             if not self.at_exit:
                 atexit.register(self.close)
@@ -257,21 +254,18 @@ class _Spares:
 
     def close(self) -> None:
         """End every process still waiting (at exit)."""
-        if os.getpid() != self.pid:
-            return
         waiting, self.waiting = self.waiting, {}
         for started in waiting.values():
             _discard(started)
 
-    def _own(self) -> None:
-        # a forked child of this process does not own its parent's spares: forget them, and close its copies of
-        # their pipes so that they still see their end when the parent goes
-        if os.getpid() != self.pid:
-            for _proc, w, r, master in self.waiting.values():
-                for fd in (w, r, master):
-                    with contextlib.suppress(OSError):
-                        os.close(fd)
-            self.waiting, self.starts, self.pid = {}, {}, os.getpid()
+    def forget(self) -> None:
+        """In a forked child of this process: its parent's spares are not its own. Close its copies of their
+        pipes (so that they still see their end when the parent goes) and forget them."""
+        for _proc, w, r, master in self.waiting.values():
+            for fd in (w, r, master):
+                with contextlib.suppress(OSError):
+                    os.close(fd)
+        self.waiting, self.starts = {}, {}
 
 
 def _discard(started: Started) -> None:
@@ -286,6 +280,7 @@ def _discard(started: Started) -> None:
 
 
 _SPARES = _Spares()
+os.register_at_fork(after_in_child=_SPARES.forget)
 
 
 def _imported(path: Path) -> set[str]:

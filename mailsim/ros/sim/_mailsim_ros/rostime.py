@@ -39,10 +39,6 @@ class _TVal:
     def to_sec(self):
         return self._ns / 1e9
 
-    def to_time(self):
-        """Seconds as a float (genpy's name for :meth:`to_sec` on a Time)."""
-        return self._ns / 1e9
-
     def to_nsec(self):
         return self._ns
 
@@ -74,6 +70,9 @@ class Time(_TVal):
     """A point in ROS time."""
 
     __slots__ = ()
+
+    to_time = _TVal.to_sec
+    """genpy's other name for :meth:`to_sec` on a Time"""
 
     def _kind(self):
         return "time"

@@ -11,9 +11,6 @@ CAMERA = (
 )
 
 INSTEAD = {
-    "srv": "services are not simulated; publish and subscribe to topics instead",
-    "service": "services are not simulated; publish and subscribe to topics instead",
-    "numpy_msg": "no camera images are simulated; " + CAMERA,
     "sensor_msgs": "no camera images are simulated; " + CAMERA,
     "cv_bridge": "no camera images are simulated; " + CAMERA,
     "image_transport": "no camera images are simulated; " + CAMERA,
@@ -47,6 +44,13 @@ def unsupported(what, instead=None):
 
 SIM_PACKAGES = ("rospy", "std_msgs", "geometry_msgs", "roslib", "_mailsim_ros")
 
+MODULE_INSTEAD = {
+    "srv": "services are not simulated; publish and subscribe to topics instead",
+    "service": "services are not simulated; publish and subscribe to topics instead",
+    "numpy_msg": "no camera images are simulated; " + CAMERA,
+}
+"""What to use instead of a module of a simulated package that mailsim does not have, by its name."""
+
 
 class _Finder:
     """A meta path finder (``find_spec`` is all the import system asks of one; the ``importlib.abc`` base
@@ -56,7 +60,7 @@ class _Finder:
         top = fullname.split(".")[0]
         if top in SIM_PACKAGES:
             if path is not None and _PathFinder.find_spec(fullname, path) is None:  # std_msgs.srv, rospy.impl
-                unsupported(f"import {fullname}", INSTEAD.get(fullname.split(".")[1]))
+                unsupported(f"import {fullname}", MODULE_INSTEAD.get(fullname.split(".")[1]))
             return
         if top in INSTEAD or top in ROS_PACKAGES or top.endswith(("_msgs", "_srvs")):
             unsupported(f"import {fullname}", INSTEAD.get(top))
