@@ -51,6 +51,7 @@ def main() -> None:
     run_episode(world, config, [7, 9, 0], 0, SeedController())  # warm-up: builds the floor table
     node_rtf, seed_rtf, ratios, cpu_ratios = [], [], [], []
     for seed in range(1, repeat + 1):
+        ahead = _waiting_for(NODE)
         cpu0 = _cpu()
         ros = run_episode(world, config, [7, 9, 0], seed, RosNodes([NODE]), controller_name="ros:node_2020.py",
                           record_trajectory=False)  # fmt: skip
@@ -63,7 +64,7 @@ def main() -> None:
         cpu_ratios.append((cpu1 - cpu0) / (cpu2 - cpu1))
         print(
             f"seed {seed}: node {ros.outcome} {ros.sim_time_s:.1f} s in {ros.wall_time_s:.2f} s "
-            f"({ros.real_time_factor:.0f}x{', started ahead' if seed > 2 else ''}); seed controller "
+            f"({ros.real_time_factor:.0f}x{', started ahead' if ahead else ''}); seed controller "
             f"{base.outcome} {base.sim_time_s:.1f} s in {base.wall_time_s:.2f} s ({base.real_time_factor:.0f}x)"
         )
     cold, warm = [], []  # interleaved: a process started with its episode, then one started ahead
@@ -145,6 +146,13 @@ def _minimal_node(world: World, config: Config, repeat: int) -> list[float]:
                                  controller_name="ros:minimal_node.py", record_trajectory=False)  # fmt: skip
             rtf.append(result.real_time_factor)
     return rtf
+
+
+def _waiting_for(node: Path) -> bool:
+    """Whether a process started ahead waits for ``node``'s next episode."""
+    from mailsim.ros import process
+
+    return any(launch.path == node for launch in process._SPARES.waiting)
 
 
 def _node_start(*, ahead: bool) -> float:
