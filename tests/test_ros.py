@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -183,6 +184,19 @@ def test_a_missing_interpreter_is_refused_before_any_episode(cli: Callable[..., 
     assert sweep.err.startswith(f"mailsim: error: --set: ros.python: no such interpreter: '{missing}';")
     assert sweep.err.count("\n") == 1
     assert list(tmp_path.iterdir()) == [node]
+
+
+def test_an_interpreter_path_is_taken_as_it_is_written(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    folder = tmp_path / "my #env's yes"  # a YAML comment, a quote and a boolean word in one path
+    folder.mkdir()
+    (folder / "python").symlink_to(sys.executable)
+    node = _node(tmp_path, "idle.py", "import sys\nimport rospy\nrospy.init_node('idle')\n"
+                 "rospy.loginfo(sys.executable)\nrospy.spin()\n")  # fmt: skip
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "0.1", "--json"]
+    result = cli("ros", node, *args, "--python", folder / "python")
+    data = json.loads(result.out)
+    assert data["config"]["ros"]["python"] == str(folder / "python")
+    assert _log_texts(data)[0].endswith(f"]: {folder / 'python'}")
 
 
 def test_a_node_that_raises_shows_its_traceback_and_exits_3(cli: Callable[..., CliResult], tmp_path: Path) -> None:

@@ -76,7 +76,9 @@ def ros(
     (name:=value remappings, _param:=value parameters). Exit 0 if every delivery was right, else 1."""
     if python is not None:  # checked here too, so that the message names the option given
         check_value(lookup("ros.python", "--python"), python, "--python: ros.python")
-    settings = [*(sets or ()), *([f"ros.python={python}"] if python is not None else [])]
+    # as a YAML single-quoted string, so that the path is the value whatever it holds (" #", "yes", ": ")
+    quoted = None if python is None else "'" + python.replace("'", "''") + "'"
+    settings = [*(sets or ()), *([f"ros.python={quoted}"] if quoted is not None else [])]
     return run_cmd.run(
         map_path,
         deliver,
