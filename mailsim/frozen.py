@@ -1,6 +1,6 @@
 """Frozen dataclasses that compile no code when their class is made.
 
-``@frozen`` is ``@frozen``: the same fields, defaults and metadata, so that
+``@frozen`` is ``@dataclass(frozen=True)``: the same fields, defaults and metadata, so that
 :func:`dataclasses.fields`, :func:`dataclasses.replace`, :func:`dataclasses.asdict`, pickling and
 ``__match_args__`` work as before, instances are immutable (:class:`dataclasses.FrozenInstanceError`),
 and they compare, hash and print as the standard ones do (``eq=False``: by identity).
@@ -31,6 +31,7 @@ dataclasses.FrozenInstanceError: cannot assign to field 'x'
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import operator
 import reprlib
 from collections.abc import Callable
@@ -57,7 +58,13 @@ def frozen(cls: T | None = None, /, *, eq: bool = True) -> T | Callable[[T], T]:
 
 def _make_frozen(cls: T, eq: bool) -> T:
     documented = bool(cls.__dict__.get("__doc__"))
-    frozen_base = any(getattr(getattr(b, "__dataclass_params__", None), "frozen", False) for b in cls.__mro__[1:])
+    params_of = (getattr(b, "__dataclass_params__", None) for b in cls.__mro__[1:])
+    bases = [params.frozen for params in params_of if params is not None]
+    if not all(bases):  # the standard decorator's rule
+        raise TypeError("cannot inherit frozen dataclass from a non-frozen one")
+    frozen_base = bool(bases)  # then the standard decorator adds its own __setattr__ and __delattr__, below
+    class_hash = cls.__dict__.get("__hash__", dataclasses.MISSING)  # as the body wrote it, before __eq__ is added
+    own_hash = not (class_hash is dataclasses.MISSING or (class_hash is None and "__eq__" in cls.__dict__))
     # the fields, their defaults on the class, __match_args__, and the checks of a mutable default
     dataclasses.dataclass(cls, init=False, repr=False, eq=False, frozen=frozen_base)
     fields = dataclasses.fields(cls)
@@ -77,21 +84,19 @@ def _make_frozen(cls: T, eq: bool) -> T:
     params.eq = eq
     names = tuple(f.name for f in fields)
     _add(cls, "__init__", _LazyInit(cls))
-    _add(cls, "__repr__", _repr(cls, tuple(f.name for f in fields if f.repr)))
+    _add(cls, "__repr__", _repr(tuple(f.name for f in fields if f.repr)))
     if eq:
         compared = _values([f.name for f in fields if f.compare])
-        _add(cls, "__eq__", _eq(cls, compared))
-        class_hash = cls.__dict__.get("__hash__", dataclasses.MISSING)
-        own_hash = not (class_hash is dataclasses.MISSING or (class_hash is None and "__eq__" in cls.__dict__))
+        _add(cls, "__eq__", _eq(compared))
         if not own_hash:  # the standard decorator's rule for a frozen class compared by value
             hashed = _values([f.name for f in fields if (f.compare if f.hash is None else f.hash)])
             cls.__hash__ = _hash(cls, hashed)  # type: ignore[method-assign,assignment]
-    if not frozen_base:  # a frozen dataclass base has given the class the standard decorator's own
-        _add(cls, "__setattr__", _setattr(cls, frozenset(names)))
-        _add(cls, "__delattr__", _delattr(cls, frozenset(names)))
-    if not documented:  # the standard decorator's docstring: the class's signature
-        import inspect
-
+    if not frozen_base:
+        for name, method in (("__setattr__", _setattr), ("__delattr__", _delattr)):
+            if name in cls.__dict__:  # the standard decorator's rule for a frozen class
+                raise TypeError(f"Cannot overwrite attribute {name} in class {cls.__name__}")
+            _add(cls, name, method(cls, frozenset(names)))
+    if not documented:  # the standard decorator's docstring: the class's signature (which compiles __init__)
         cls.__doc__ = cls.__name__ + str(inspect.signature(cls)).replace(" -> None", "")
     return cls
 
@@ -115,7 +120,7 @@ def _values(names: list[str]) -> Callable[[Any], tuple[Any, ...]]:
     return lambda obj: ()
 
 
-def _repr(cls: type, names: tuple[str, ...]) -> Callable[[Any], str]:
+def _repr(names: tuple[str, ...]) -> Callable[[Any], str]:
     @reprlib.recursive_repr()
     def __repr__(self: Any) -> str:
         return f"{self.__class__.__qualname__}({', '.join(f'{n}={getattr(self, n)!r}' for n in names)})"
@@ -123,7 +128,7 @@ def _repr(cls: type, names: tuple[str, ...]) -> Callable[[Any], str]:
     return __repr__
 
 
-def _eq(cls: type, values: Callable[[Any], tuple[Any, ...]]) -> Callable[[Any, Any], Any]:
+def _eq(values: Callable[[Any], tuple[Any, ...]]) -> Callable[[Any, Any], Any]:
     def __eq__(self: Any, other: Any) -> Any:
         if other.__class__ is self.__class__:
             return values(self) == values(other)

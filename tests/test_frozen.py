@@ -101,6 +101,20 @@ def test_a_subclass_made_either_way_stays_frozen() -> None:
             made.extra = 3  # type: ignore[misc]
 
 
+def test_hash_none_in_the_body_is_kept_as_the_standard_one_keeps_it() -> None:
+    body = {"__annotations__": {"a": "int"}, "__module__": __name__, "__hash__": None}
+    for cls in (dataclass(frozen=True)(type("NoHash", (), dict(body))), frozen(type("NoHash", (), dict(body)))):
+        with pytest.raises(TypeError, match="unhashable"):
+            hash(cls(1))
+
+
+def test_init_is_compiled_only_when_first_used() -> None:
+    cls = frozen(type("Lazy", (), {**_body(), "__doc__": "documented, so no signature is made for it"}))
+    assert not inspect.isfunction(cls.__dict__["__init__"])  # not compiled as the class was made
+    assert cls(1).a == 1
+    assert inspect.isfunction(cls.__dict__["__init__"])  # compiled, and in its place
+
+
 def test_post_init_runs_and_mailsim_values_work() -> None:
     assert Event(1.0, "end").kind.value == "end"  # __post_init__ makes the member
     assert Config() == Config()
@@ -110,14 +124,26 @@ def test_post_init_runs_and_mailsim_values_work() -> None:
 
 
 @pytest.mark.parametrize(
-    ("body", "error"),
+    ("body", "error", "standard_too"),
     [
-        ({"__annotations__": {"a": "int", "b": "int"}, "a": 1}, "non-default argument 'b' follows default argument"),
-        ({"__annotations__": {"a": "list[int]"}, "a": []}, "mutable default"),
-        ({"__annotations__": {"a": "int"}, "a": field(default=1, kw_only=True)}, "kw_only or init=False"),
-        ({"__annotations__": {"a": ClassVar[int]}, "a": 1}, "ClassVar and InitVar"),
+        ({"__annotations__": {"a": "int", "b": "int"}, "a": 1}, "non-default argument 'b' follows", True),
+        ({"__annotations__": {"a": "list[int]"}, "a": []}, "mutable default", True),
+        ({"__annotations__": {"a": "int"}, "__setattr__": object.__setattr__}, "Cannot overwrite attribute", True),
+        # what the standard decorator allows and mailsim does not use
+        ({"__annotations__": {"a": "int"}, "a": field(default=1, kw_only=True)}, "kw_only or init=False", False),
+        ({"__annotations__": {"a": ClassVar[int]}, "a": 1}, "ClassVar and InitVar", False),
     ],
 )
-def test_what_it_refuses(body: dict[str, Any], error: str) -> None:
+def test_what_it_refuses(body: dict[str, Any], error: str, standard_too: bool) -> None:
+    if standard_too:
+        with pytest.raises((TypeError, ValueError), match=error):
+            dataclass(frozen=True)(type("Bad", (), dict(body)))
     with pytest.raises((TypeError, ValueError), match=error):
         frozen(type("Bad", (), body))
+
+
+def test_a_frozen_subclass_of_a_mutable_dataclass_is_refused_as_the_standard_one_refuses_it() -> None:
+    mutable = dataclass(type("Mutable", (), {"__annotations__": {"a": "int"}, "__module__": __name__}))
+    for make in (dataclass(frozen=True), frozen):
+        with pytest.raises(TypeError, match="cannot inherit frozen dataclass from a non-frozen one"):
+            make(type("Sub", (mutable,), {"__annotations__": {"b": "int"}, "__module__": __name__}))

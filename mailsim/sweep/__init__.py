@@ -85,6 +85,8 @@ class SweepInterrupted(KeyboardInterrupt):
 
 @frozen
 class CellSummary:
+    """One cell of a sweep: its varied values, its episodes' statistics and how to replay one of them."""
+
     cell: int
     values: dict[str, Any]
     """the cell's value of each varied key"""
@@ -99,6 +101,8 @@ class CellSummary:
 
 @frozen
 class SweepResult:
+    """A finished sweep: what it ran, the table it wrote, its grid and each cell's summary."""
+
     spec: dict[str, Any]
     out: Path
     grid: Grid
