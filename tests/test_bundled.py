@@ -215,3 +215,10 @@ def test_resolving_a_bundled_name_imports_no_resource_machinery(tmp_path: Path) 
     )
     done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=True)
     assert done.stdout.splitlines() == ["galbraith.yaml", "[]"]
+
+
+def test_messages_name_a_bundled_map_by_its_name_and_a_copy_by_its_path(tmp_path: Path) -> None:
+    copy = tmp_path / "galbraith.yaml"
+    copy.write_bytes(GALBRAITH.read_bytes())
+    assert load_map("galbraith").shown == "galbraith"
+    assert load_map(copy).shown == str(copy)  # the same name and text, but not the bundled file

@@ -221,7 +221,6 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         args = observations_last(args)
     command = _startup_command(only, as_program=argv is None)
-    terminated: list[int] = []
     try:
         with sigterm_as_interrupt() as terminated:
             status = command.main(args=args, prog_name="mailsim", standalone_mode=False)

@@ -7,6 +7,7 @@ the value and what was expected. See ``maps/galbraith.yaml`` for a commented exa
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from collections.abc import Callable, Mapping, Sequence
@@ -17,7 +18,7 @@ from mailsim.config import Config, Number, Setting, apply_settings, flatten
 from mailsim.errors import ConfigError, MailsimError, did_you_mean
 from mailsim.frozen import frozen
 from mailsim.source import Document, KeyPath, format_path, load_yaml
-from mailsim.world.bundled import resolve_map
+from mailsim.world.bundled import bundled_maps, resolve_map
 from mailsim.world.geometry import Loop, build_loop
 
 __all__ = ["RGB", "MapSpec", "Office", "load_map", "map_document", "map_from_document"]
@@ -149,11 +150,11 @@ class MapSpec:
         xs, ys = [p[0] for p in self.path], [p[1] for p in self.path]
         return min(min(xs) - x0, x1 - max(xs), min(ys) - y0, y1 - max(ys))
 
-    @property
+    @functools.cached_property
     def shown(self) -> str:
-        """How messages name this map: a bundled map by its name (``galbraith``), a file by its path."""
-        from mailsim.world.bundled import bundled_maps
-
+        """How messages name this map: a bundled map by its name (``galbraith``), a file by its path.
+        Worked out once per map (it lists the bundled maps' folder): each episode's check of its targets
+        asks for it."""
         source = Path(self.source)
         return source.stem if bundled_maps().get(source.stem) == source else self.source
 

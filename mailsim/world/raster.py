@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from mailsim.frozen import frozen
-from mailsim.world.mapspec import MapSpec
+from mailsim.world.mapspec import MapSpec, floor_grid
 
 if TYPE_CHECKING:
     from PIL import ImageDraw
@@ -100,8 +100,7 @@ def rasterise(spec: MapSpec, resolution: float | None = None) -> Floor:
     from PIL import Image, ImageDraw  # only when a floor is drawn, not when it comes from the cache
 
     res = spec.resolution if resolution is None else resolution
-    x0, x1, y0, y1 = spec.floor_bounds(res)
-    size = (round((x1 - x0) / res), round((y1 - y0) / res))
+    x0, y1, *size = floor_grid(spec.path, max(o.width for o in spec.offices), res)
     loop = spec.loop
     step = max(res, 0.01)
 
