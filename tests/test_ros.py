@@ -297,6 +297,41 @@ def test_a_process_started_ahead_runs_the_node_as_one_started_for_its_episode(
     assert runs[0] == runs[1] == runs[2]
 
 
+TAKEN = """\
+import sys
+from mailsim.cli import main
+from mailsim.ros import bridge, process
+
+if sys.argv[1] == "cold":  # no process started before the episode asks for one
+    bridge.start_early = lambda *args: None
+take = process._Spares.take
+taken = []
+process._Spares.take = lambda self, launch: taken.append(take(self, launch)) or taken[-1]
+code = main(sys.argv[2:])
+print("taken", [started is not None for started in taken], "left", len(process._SPARES.waiting), file=sys.stderr)
+sys.exit(code)
+"""
+"""``mailsim ARGS...`` in a fresh process (``early`` or ``cold``), saying whether each node process its episode
+asked for had been started already, and how many were left unused."""
+
+
+@pytest.mark.parametrize("python", [[], ["--python", sys.executable]])
+def test_the_command_starts_its_node_processes_before_it_loads_the_simulator(tmp_path: Path, python: list[str]) -> None:
+    import subprocess
+
+    node = _node(tmp_path, "dice.py", RANDOM_NODE)  # it imports numpy: its process's start is mostly that
+    args = ["ros", str(node), *python, "--map", "galbraith", "--deliver", "7", "--seed", "3", "--max-time", "0.5"]
+    runs = {}
+    for start in ("early", "cold"):
+        proc = subprocess.run([sys.executable, "-c", TAKEN, start, *args, "--json"], capture_output=True, text=True)
+        assert proc.returncode == 1, proc.stderr  # the time ran out with the mail left
+        runs[start] = json.loads(proc.stdout)
+        del runs[start]["wall_time_s"]
+        assert f"taken [{start == 'early'}] left 0" in proc.stderr
+    assert runs["early"] == runs["cold"]  # the same episode, to the bit: only its start was sooner
+    assert _log_texts(runs["early"])  # the node ran and logged
+
+
 GEOMETRY_NODE = """\
 import rospy
 import service  # the node's own module beside it, not a ROS one

@@ -25,7 +25,7 @@ from mailsim.cli.common import (
     StartOption,
 )
 from mailsim.config import check_value, lookup
-from mailsim.ros.bridge import node_spec
+from mailsim.ros.bridge import node_spec, start_early
 
 NODE_ARGS = "--node-args"
 """The hidden option that carries what followed ``--`` (see :func:`split_node_args`)."""
@@ -79,6 +79,9 @@ def ros(
     # as a YAML single-quoted string, so that the path is the value whatever it holds (" #", "yes", ": ")
     quoted = None if python is None else "'" + python.replace("'", "''") + "'"
     settings = [*(sets or ()), *([f"ros.python={quoted}"] if quoted is not None else [])]
+    spec = node_spec([str(n) for n in nodes], shlex.split(node_args))
+    if python is not None:  # (without it, run starts them: under mailsim's own interpreter)
+        start_early(spec.removeprefix("ros:"), python)
     return run_cmd.run(
         map_path,
         deliver,
@@ -88,7 +91,7 @@ def ros(
         sets=settings,
         json_out=json_out,
         max_time=max_time,
-        controller=node_spec([str(n) for n in nodes], shlex.split(node_args)),
+        controller=spec,
         render=render,
         quiet=quiet,
     )

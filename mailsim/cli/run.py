@@ -20,16 +20,7 @@ from mailsim.cli.common import (
     err,
     print_json,
 )
-from mailsim.cli.logs import event_line, summary_lines
-from mailsim.control.registry import ControllerSpec, check_planner
-from mailsim.episode import check_targets, run_episode
 from mailsim.errors import ContractError, MailsimError, UsageError, param
-from mailsim.files import check_output
-from mailsim.layers import layered_settings, planner_setting
-from mailsim.rng import fresh_seed
-from mailsim.sim import World
-from mailsim.source import parse_value
-from mailsim.task import parse_targets
 
 RENDER_SUFFIXES = (".png", ".gif", ".mp4")
 
@@ -63,11 +54,27 @@ def run(
     if replay_only and (render is None or render.suffix.lower() == ".png"):  # an option that would do nothing
         flag, value = replay_only[0]
         raise UsageError(f"{flag} {value:g}: only used with --render OUT.gif or OUT.mp4 (a replay)")
+    if controller.startswith("ros:") and not any(s.startswith("ros.python=") for s in sets or ()):
+        from mailsim.ros.bridge import start_early  # (``mailsim ros --python`` starts its nodes itself)
+
+        start_early(controller.removeprefix("ros:"))
     if render is not None:  # refused before the episode runs, not after
+        from mailsim.files import check_output
         from mailsim.render import replay  # drawing code loads only when a picture is asked for
 
         check_output(render, RENDER_SUFFIXES, param("render"))
         replay.require_video_writer(render, param("render"))
+    # The simulator's modules (numpy, pymunk) are imported here, after the nodes' processes have started:
+    # the two starts then take one core each.
+    from mailsim.cli.logs import event_line, summary_lines
+    from mailsim.control.registry import ControllerSpec, check_planner
+    from mailsim.episode import check_targets, run_episode
+    from mailsim.layers import layered_settings, planner_setting
+    from mailsim.rng import fresh_seed
+    from mailsim.sim import World
+    from mailsim.source import parse_value
+    from mailsim.task import parse_targets
+
     robot_controller = ControllerSpec.parse(controller).make()
     world = World.load(map_path)
     targets = check_targets(world, parse_targets(deliver))

@@ -19,6 +19,7 @@ With several node files (a launch file's worth), topics between them are routed 
 from __future__ import annotations
 
 import ast
+import contextlib
 import math
 import os
 import shlex
@@ -32,10 +33,10 @@ from mailsim.control.base import Controller, ControllerContext, Recorder
 from mailsim.errors import ControllerCrash, ControllerError
 from mailsim.messages import Action, CameraReading, Delivery
 from mailsim.ros.manoeuvre import ManoeuvreDetector
-from mailsim.ros.process import NodeProcess, Reply
+from mailsim.ros.process import NodeProcess, Reply, start_ahead
 from mailsim.ros.topics import CMD_VEL, OFFERED, TWISTS, camera_message, camera_types, velocity
 
-__all__ = ["RosNodes", "check_node_file", "node_spec", "parse_node_spec", "scheme"]
+__all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_node_spec", "scheme", "start_early"]
 
 EPS = 1e-9
 CTRL_C = b"\x03"
@@ -81,6 +82,33 @@ def check_node_file(path: Path) -> None:
         raise ControllerError(f"{path}:{exc.lineno}: syntax error: {exc.msg}") from None
 
 
+def interpreter(python: str) -> str:
+    """The interpreter ``ros.python`` names: mailsim's own for ``current``; a relative path from here (not from
+    the node's directory, where its process starts)."""
+    python = sys.executable if python == "current" else python
+    return os.path.abspath(python) if os.sep in python else python
+
+
+def start_early(argument: str, python: str = "current") -> None:
+    """Start the processes of the nodes ``argument`` names (a ``ros:`` controller's argument) under ``python``
+    now, for their episode to take: a process started early is the same process, given the same start,
+    as one started when the episode begins (see :class:`~mailsim.ros.process.NodeProcess`). Its start,
+    mostly importing numpy, then takes the other core while mailsim imports its own modules and loads the
+    map. A file that is not a node mailsim can run is left for the controller's own checks to refuse.
+    """
+    # The episode imports threadpoolctl before its nodes start, and importing it sets KMP_DUPLICATE_LIB_OK:
+    # imported now, the processes started now get the environment those would have.
+    with contextlib.suppress(ImportError):
+        import threadpoolctl  # noqa: F401
+    files, _args = parse_node_spec(argument)
+    for given in files:
+        try:
+            check_node_file(Path(given))
+        except ControllerError:
+            continue
+        start_ahead(Path(given).resolve(), interpreter(python))
+
+
 def scheme(argument: str) -> Callable[[], Controller]:
     """The ``ros:`` scheme: ``ros:NODE.py[,NODE2.py...][ NODE_ARGS...]`` names the nodes run together."""
     files, args = parse_node_spec(argument)
@@ -110,9 +138,7 @@ class RosNodes:
         cfg: RosConfig = ctx.config.ros
         self.cfg, self.dt, self.recorder = cfg, ctx.config.sim.dt, ctx.recorder
         self.n_targets = len(ctx.targets)
-        python = sys.executable if cfg.python == "current" else cfg.python
-        if os.sep in python:  # a relative path means from here, not from the node's directory it starts in
-            python = os.path.abspath(python)
+        python = interpreter(cfg.python)
         self.names = [p.stem for p in self.paths]
         self.subs: list[dict[str, str]] = [{} for _ in self.paths]
         self.published: set[str] = set(OFFERED)

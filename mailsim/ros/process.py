@@ -26,7 +26,7 @@ from typing import Any
 
 from mailsim.ros.sim import PATH as SIM_PATH
 
-__all__ = ["NodeProcess", "Reply"]
+__all__ = ["NodeProcess", "Reply", "start_ahead"]
 
 _encode = json.JSONEncoder(separators=(",", ":"), check_circular=False).encode
 """``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
@@ -156,6 +156,12 @@ class NodeProcess:
         for fd in (self._w, self._r, self._master):
             with contextlib.suppress(OSError):
                 os.close(fd)
+
+
+def start_ahead(path: Path, python: str) -> None:
+    """Start a process for the node file ``path`` under ``python`` now, for the next :class:`NodeProcess` of
+    them to take."""
+    _SPARES.prepare(_Launch.of(path, python))
 
 
 Started = tuple[subprocess.Popen[bytes], int, int, int]
