@@ -633,6 +633,13 @@ def test_the_program_freezes_its_start_up_and_an_in_process_call_leaves_the_coll
     code += "print(gc.isenabled(), gc.get_freeze_count() > 0)"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert done.stdout.splitlines() == [f"mailsim {__version__}", "True True"]
+    # run imports the simulator inside the command (after a ROS node's process has started): frozen too
+    code = "import gc, sys; from mailsim.cli import main; import mailsim.cli.run; "
+    argv = ["mailsim", *map(str, DEMO), "--max-time", "0.1", "-q"]
+    code += f"sys.argv = {argv!r}; main(); "
+    code += "import mailsim.episode as e; print(gc.is_tracked(vars(e)), any(o is vars(e) for o in gc.get_objects()))"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.stdout.splitlines()[-1] == "True False", done.stderr  # its module is tracked, and frozen
 
 
 def test_json_that_cannot_be_written_leaves_no_partial_output() -> None:

@@ -12,7 +12,6 @@ commands it builds at every start, and annotations kept as strings would be comp
 there, twice each.
 """
 
-import gc
 import importlib
 import os
 import sys
@@ -23,7 +22,7 @@ from typing import Annotated, Any
 import typer
 
 from mailsim._version import __version__
-from mailsim.cli.common import Terminated, cli_message, sigterm_as_interrupt
+from mailsim.cli.common import Terminated, cli_message, freeze_start_up, sigterm_as_interrupt, start_up
 from mailsim.errors import ContractError, ControllerCrash, MailsimError
 
 __all__ = ["COMMANDS", "app", "build_app", "main"]
@@ -186,24 +185,12 @@ def _interrupted(exc: BaseException | None) -> int:
 
 
 def _startup_command(only: str | None, as_program: bool) -> typer.core.TyperGroup:
-    """The click command of :func:`build_app` (``only``), built with the cyclic garbage collector paused.
-
-    What start-up makes (modules, classes, the app) lives until the process ends, so collecting
-    among it finds nothing and only costs time. Run as the program (``as_program``), the collector
-    also freezes it afterwards: the episode's collections and the one at exit need not walk it
-    again. Called in-process, as by a test or a script, it freezes nothing, so that the caller's
-    garbage is collected as before.
-    """
-    collecting = gc.isenabled()
-    gc.disable()
-    try:
+    """The click command of :func:`build_app` (``only``), built during :func:`~mailsim.cli.common.start_up`
+    (frozen afterwards when ``as_program``, as everything start-up makes is from then on)."""
+    freeze_start_up(as_program)
+    with start_up():
         command = typer.main.get_command(build_app(only))
         _plain_flags(command)  # type: ignore[arg-type]
-    finally:
-        if collecting:
-            if as_program:
-                gc.freeze()
-            gc.enable()
     return command  # type: ignore[return-value]
 
 

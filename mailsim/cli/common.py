@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import signal
 import sys
 import threading
@@ -119,6 +120,36 @@ FLAGS = {
     "size": "--size",
 }
 """The command line's flag for each library parameter an error can name (see :class:`MailsimError`)."""
+
+
+_FREEZE = [False]
+"""Whether :func:`start_up` freezes what it made: when mailsim runs as the program (see :func:`start_up`)."""
+
+
+def freeze_start_up(freeze: bool) -> None:
+    """Set whether :func:`start_up` freezes what it makes (``main`` sets it: True run as the program)."""
+    _FREEZE[0] = freeze
+
+
+@contextmanager
+def start_up() -> Iterator[None]:
+    """Run the block (imports, building the app) with the cyclic garbage collector paused.
+
+    What start-up makes (modules, classes, the app) lives until the process ends, so collecting
+    among it finds nothing and only costs time. Run as the program, the collector also freezes it
+    afterwards: the episode's collections and the one at exit need not walk it again. Called
+    in-process, as by a test or a script, it freezes nothing, so that the caller's garbage is
+    collected as before.
+    """
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if collecting:
+            if _FREEZE[0]:
+                gc.freeze()
+            gc.enable()
 
 
 class Terminated(KeyboardInterrupt):

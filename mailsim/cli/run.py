@@ -19,6 +19,7 @@ from mailsim.cli.common import (
     StartOption,
     err,
     print_json,
+    start_up,
 )
 from mailsim.errors import ContractError, MailsimError, UsageError, param
 
@@ -66,14 +67,15 @@ def run(
         replay.require_video_writer(render, param("render"))
     # The simulator's modules (numpy, pymunk) are imported here, after the nodes' processes have started:
     # the two starts then take one core each.
-    from mailsim.cli.logs import event_line, summary_lines
-    from mailsim.control.registry import ControllerSpec, check_planner
-    from mailsim.episode import check_targets, run_episode
-    from mailsim.layers import layered_settings, planner_setting
-    from mailsim.rng import fresh_seed
-    from mailsim.sim import World
-    from mailsim.source import parse_value
-    from mailsim.task import parse_targets
+    with start_up():
+        from mailsim.cli.logs import event_line, summary_lines
+        from mailsim.control.registry import ControllerSpec, check_planner
+        from mailsim.episode import check_targets, run_episode
+        from mailsim.layers import layered_settings, planner_setting
+        from mailsim.rng import fresh_seed
+        from mailsim.sim import World
+        from mailsim.source import parse_value
+        from mailsim.task import parse_targets
 
     robot_controller = ControllerSpec.parse(controller).make()
     world = World.load(map_path)
