@@ -432,6 +432,29 @@ def test_a_crash_keeps_its_traceback_and_exits_3(cli: Cli, tmp_path: Path) -> No
     assert result.err.endswith("mailsim: error: crashed with the ValueError above (exit status 3)\n")
 
 
+def test_a_crash_without_a_seed_names_the_drawn_seed_that_repeats_it(cli: Cli, tmp_path: Path) -> None:
+    module = tmp_path / "noisy_crash.py"
+    module.write_text(
+        "from mailsim import SeedController\n"
+        "class Crashy(SeedController):\n"
+        "    def act(self, reading, t):\n"
+        "        if t > 1:\n"
+        "            raise ValueError(f'at {reading}')  # the camera's noise: the seed's\n"
+        "        return super().act(reading, t)\n"
+    )
+    args = [*DEMO, "-q", "--controller", f"{module}:Crashy"]
+    first = cli(*args)
+    assert first.code == 3
+    [seed] = re.findall(r"mailsim: seed (\d+) \(pass --seed \1 to run this episode again\)", first.err)
+    crash = first.err.splitlines()[-2]
+    assert crash.startswith("ValueError: at CameraReading(")
+    again = cli(*args, "--seed", seed)
+    assert again.code == 3
+    assert again.err.splitlines()[-2] == crash  # the same episode, to the same crash
+    assert "mailsim: seed" not in again.err
+    assert cli(*args, "--seed", str(int(seed) + 1)).err.splitlines()[-2] != crash
+
+
 def test_a_map_default_start_outside_the_map_is_refused_with_its_line(cli: Cli, write_map: Callable[..., Path]) -> None:
     path = write_map(SMALL_MAP + "defaults:\n  start: {at: 4}\n", "far.yaml")
     result = cli("maps", "check", path)
