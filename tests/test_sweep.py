@@ -248,6 +248,55 @@ def test_kill_9_then_resume_runs_only_the_missing_episodes(
     assert json.loads(Path(f"{out}.spec.json").read_text())["complete"]
 
 
+KILLER = """\
+import os
+from mailsim import SeedController
+
+RUN = [0]
+
+
+class Killer(SeedController):
+    \"\"\"The seed controller, which ends its worker's process in its second episode while KILL is set.\"\"\"
+
+    def reset(self, ctx):
+        super().reset(ctx)
+        RUN[0] += 1
+
+    def act(self, reading, t):
+        if RUN[0] == 2 and t > 1 and os.environ.get("KILL"):
+            os._exit(9)
+        return super().act(reading, t)
+"""
+
+
+@pytest.mark.parametrize("backend", [["--workers", "2"], ["--backend", "dask", "--workers", "2"]], ids=["pool", "dask"])
+def test_a_worker_process_that_dies_stops_the_sweep_with_exit_3_and_a_resume_hint(
+    cli: Cli, tmp_path: Path, reference: Path, monkeypatch: pytest.MonkeyPatch, backend: list[str]
+) -> None:
+    module = tmp_path / "killer.py"
+    module.write_text(KILLER, encoding="utf-8")
+    out = tmp_path / "died.csv"
+    args: list[str | Path] = [*DEMO, *GRID, "--episodes", "4", "--seed", "11", "--out", out, *backend]
+    args += ["--controller", f"{module}:Killer"]
+    monkeypatch.setenv("KILL", "1")  # the workers' processes inherit it
+    result = cli("sweep", *args)
+    assert result.code == 3
+    assert "Traceback" not in result.err
+    last = result.err.strip().splitlines()[-1]
+    found = re.fullmatch(
+        r"mailsim: error: a (?:worker process|Dask worker) died while running episodes \(cell \d, episode \d\).*; "
+        rf"(\d) of 8 episodes are in {re.escape(str(out))}: run the same command with --resume to finish it "
+        r"\(exit status 3\)",
+        last,
+    )
+    assert found, last
+    assert len(read_table(out)) == int(found[1])  # the table holds what it says, and the spec says unfinished
+    assert not json.loads(Path(f"{out}.spec.json").read_text())["complete"]
+    monkeypatch.delenv("KILL")
+    assert cli("sweep", *args, "--resume", "-q").code == 0
+    assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
+
+
 @pytest.mark.parametrize("workers", ["1", "2"])
 def test_ctrl_c_exits_130_with_a_resume_hint(
     cli: Cli, tmp_path: Path, reference: Path, session_kill: list[subprocess.Popen[bytes]], workers: str

@@ -28,12 +28,13 @@ from mailsim.cli.common import (
     NoiseOption,
     PlannerOption,
     SetOption,
+    cli_message,
     err,
     print_json,
     sigterm_as_interrupt,
 )
 from mailsim.errors import MailsimError
-from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, run_sweep
+from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, WorkerDied, run_sweep
 from mailsim.sweep.grid import format_value
 from mailsim.sweep.worker import is_bad_input
 from mailsim.task import parse_targets
@@ -114,8 +115,8 @@ def sweep(
     """Run seeded episodes over a grid of settings; stream a row per episode to --out; summarise each cell.
 
     Episodes start anywhere on the loop (start.at=random) unless --set or --vary give start.at.
-    Exit 0 when the sweep completes, 2 on bad input, 130 on Ctrl-C and 143 on SIGTERM (then --resume
-    finishes it).
+    Exit 0 when the sweep completes, 2 on bad input, 3 when a worker process dies, 130 on Ctrl-C and 143
+    on SIGTERM (then --resume finishes it).
     """
     bar = _ProgressBar(out, enabled=not quiet)
     try:
@@ -147,6 +148,13 @@ def sweep(
             f"run the same command with --resume to finish it"
         )
         return 128 + stopped_by[0] if stopped_by else 130
+    except WorkerDied as exc:  # not bad input: the run is at fault, and the table is left for --resume
+        bar.close()
+        err(
+            f"mailsim: error: {cli_message(exc)}; {exc.done} of {exc.total} episodes are in {exc.out}: "
+            "run the same command with --resume to finish it (exit status 3)"
+        )
+        return 3
     except MailsimError as exc:  # bad input an episode found (a ROS node mailsim cannot run): its one line only
         bar.close(discard=is_bad_input(exc))
         raise

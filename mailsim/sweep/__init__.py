@@ -26,7 +26,7 @@ from mailsim.errors import MailsimError, OutputError, param
 from mailsim.frozen import frozen
 from mailsim.rng import fresh_seed
 from mailsim.sweep import backends, worker
-from mailsim.sweep.backends import SweepError
+from mailsim.sweep.backends import SweepError, WorkerDied
 from mailsim.sweep.grid import Grid, json_value, parse_vary
 from mailsim.sweep.plan import BATCH_DEFAULT, Plan, prepare
 from mailsim.sweep.plot import plot_sweep
@@ -47,6 +47,7 @@ __all__ = [
     "SweepInterrupted",
     "SweepProgress",
     "SweepResult",
+    "WorkerDied",
     "cell_stats",
     "episode_seed",
     "parse_vary",
@@ -200,7 +201,8 @@ def run_sweep(
     Raises:
         MailsimError: bad input (naming the parameter), before any episode runs.
         SweepInterrupted: Ctrl-C; every finished episode is in the table, which ``resume`` continues.
-        SweepError: a worker process died or the cluster could not be reached.
+        WorkerDied: a worker process died; every finished episode is in the table, which ``resume`` continues.
+        SweepError: the cluster could not be reached.
     """
     wall0 = time.perf_counter()
     plan = prepare(
@@ -329,6 +331,9 @@ def _run(
                     chunker.observe(rows)
         except KeyboardInterrupt:
             raise SweepInterrupted(table.out, count, plan.total) from None
+        except backends.WorkerDied as exc:
+            exc.out, exc.done, exc.total = table.out, count, plan.total
+            raise
         except MailsimError as exc:
             if worker.is_bad_input(exc) and not existing:  # refused as if before the first episode: no file left
                 for path in (table.stream, table.out, sidecar_path(table.out)):

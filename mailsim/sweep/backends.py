@@ -22,16 +22,17 @@ import multiprocessing
 import signal
 import threading
 from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, CancelledError, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import ExitStack, contextmanager, suppress
+from pathlib import Path
 from typing import Any
 
 from mailsim.errors import MailsimError, UsageError, param
 from mailsim.sweep import worker
 from mailsim.sweep.worker import Job, Row, Task
 
-__all__ = ["BACKENDS", "Runner", "SweepError", "check_dask", "dask", "inprocess", "pool"]
+__all__ = ["BACKENDS", "Runner", "SweepError", "WorkerDied", "check_dask", "dask", "inprocess", "pool"]
 
 BACKENDS = ("local", "dask")
 
@@ -42,6 +43,16 @@ Runner = Callable[[Iterable[Chunk]], Generator[list[Row], None, None]]
 
 class SweepError(MailsimError):
     """A sweep that cannot go on (a worker process died, a cluster cannot be reached)."""
+
+
+class WorkerDied(SweepError):
+    """A worker process died while it ran episodes (killed, out of memory, a crash in compiled code): not
+    input a user can fix, but the table keeps every finished episode, and ``--resume`` continues it."""
+
+    done = total = 0
+    """how many of the sweep's episodes were in the table when it stopped (set by the sweep), of how many"""
+    out: Path | None = None
+    """the table"""
 
 
 @contextmanager
@@ -101,7 +112,7 @@ def pool(job: Job, workers: int) -> Iterator[Runner]:
                 try:
                     rows = future.result()
                 except BrokenProcessPool:
-                    raise SweepError(
+                    raise WorkerDied(
                         f"a worker process died while running episodes {_describe(chunk)} (or others in flight)"
                     ) from None
                 yield rows
@@ -175,17 +186,28 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
         def run(chunks: Iterable[Chunk]) -> Generator[list[Row], None, None]:
             source = iter(chunks)
             running = distributed.as_completed()
+            future_chunks: dict[str, Chunk] = {}
 
             def fill() -> None:
                 while running.count() < limit:
                     chunk = next(source, None)
                     if chunk is None:
                         return
-                    running.add(client.submit(worker.run_tasks, shipped, list(chunk), pure=False))
+                    future = client.submit(worker.run_tasks, shipped, list(chunk), pure=False)
+                    future_chunks[future.key] = chunk
+                    running.add(future)
 
             fill()
             for future in running:
-                rows: list[Row] = future.result()
+                chunk = future_chunks.pop(future.key)
+                try:
+                    rows: list[Row] = future.result()
+                # A task whose workers kept dying, or one the cluster dropped when a dying worker took the
+                # sweep's scattered job with it (nothing else cancels the sweep's tasks while it runs)
+                except (distributed.KilledWorker, CancelledError):
+                    raise WorkerDied(
+                        f"a Dask worker died while running episodes {_describe(chunk)} (or others in flight)"
+                    ) from None
                 future.release()
                 yield rows
                 fill()
