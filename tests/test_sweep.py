@@ -284,7 +284,8 @@ def test_a_worker_process_that_dies_stops_the_sweep_with_exit_3_and_a_resume_hin
     assert "Traceback" not in result.err
     last = result.err.strip().splitlines()[-1]
     found = re.fullmatch(
-        r"mailsim: error: a (?:worker process|Dask worker) died while running episodes \(cell \d, episode \d\).*; "
+        r"mailsim: error: (?:a (?:worker process|Dask worker) died while running|the Dask cluster dropped) "
+        r"episodes \(cell \d, episode \d\).*; "
         rf"(\d) of 8 episodes are in {re.escape(str(out))}: run the same command with --resume to finish it "
         r"\(exit status 3\)",
         last,
@@ -295,6 +296,31 @@ def test_a_worker_process_that_dies_stops_the_sweep_with_exit_3_and_a_resume_hin
     monkeypatch.delenv("KILL")
     assert cli("sweep", *args, "--resume", "-q").code == 0
     assert without_wall_time(read_table(out)) == without_wall_time(read_table(reference))
+
+
+def test_a_worker_that_dies_while_rows_are_written_stops_the_sweep_the_same_way(
+    cli: Cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from mailsim.sweep import table
+
+    module = tmp_path / "killer.py"
+    module.write_text(KILLER, encoding="utf-8")
+    out = tmp_path / "died.csv"
+    write = table.RowWriter.write
+
+    def slow_write(self: table.RowWriter, row: dict[str, Any]) -> None:  # a slow disk: the pool breaks meanwhile
+        time.sleep(0.5)
+        write(self, row)
+
+    monkeypatch.setattr(table.RowWriter, "write", slow_write)
+    monkeypatch.setenv("KILL", "1")
+    args = [*DEMO, *GRID, "--episodes", "4", "--seed", "11", "--out", out, "--workers", "2", "--batch", "1"]
+    result = cli("sweep", *args, "--controller", f"{module}:Killer", "-q")
+    assert result.code == 3, result.err
+    assert "Traceback" not in result.err
+    assert result.err.strip().splitlines()[-1].endswith(
+        f"episodes are in {out}: run the same command with --resume to finish it (exit status 3)"
+    )
 
 
 @pytest.mark.parametrize("workers", ["1", "2"])

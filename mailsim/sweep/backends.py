@@ -101,7 +101,11 @@ def pool(job: Job, workers: int) -> Iterator[Runner]:
                 chunk = next(source, None)
                 if chunk is None:
                     return
-                pending[executor.submit(worker.run_chunk, chunk)] = chunk
+                try:
+                    pending[executor.submit(worker.run_chunk, chunk)] = chunk
+                except BrokenProcessPool:  # a worker died while the rows before were being written
+                    in_flight = ", ".join(_describe(c) for c in pending.values()) or "in flight"
+                    raise WorkerDied(f"a worker process died while running episodes {in_flight}") from None
 
         with _stop_signals_ignored():  # the first submissions start the processes
             fill()
@@ -202,11 +206,14 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
                 chunk = future_chunks.pop(future.key)
                 try:
                     rows: list[Row] = future.result()
-                # A task whose workers kept dying, or one the cluster dropped when a dying worker took the
-                # sweep's scattered job with it (nothing else cancels the sweep's tasks while it runs)
-                except (distributed.KilledWorker, CancelledError):
+                except distributed.KilledWorker:  # a task whose workers kept dying
                     raise WorkerDied(
                         f"a Dask worker died while running episodes {_describe(chunk)} (or others in flight)"
+                    ) from None
+                except CancelledError as exc:  # nothing of the sweep's cancels its tasks while it runs
+                    raise WorkerDied(
+                        f"the Dask cluster dropped episodes {_describe(chunk)}: a worker that died took the "
+                        f"sweep's job with it, or the scheduler was lost ({getattr(exc, 'reason', exc) or 'cancelled'})"
                     ) from None
                 future.release()
                 yield rows
