@@ -298,12 +298,13 @@ def test_a_process_started_ahead_runs_the_node_as_one_started_for_its_episode(
 
 
 TAKEN = """\
+import contextlib
 import sys
 from mailsim.cli import main
 from mailsim.ros import bridge, process
 
 if sys.argv[1] == "cold":  # no process started before the episode asks for one
-    bridge.start_early = lambda *args: None
+    bridge.started_early = lambda *args: contextlib.nullcontext()
 take = process._Spares.take
 taken = []
 process._Spares.take = lambda self, launch: taken.append(take(self, launch)) or taken[-1]
@@ -330,6 +331,48 @@ def test_the_command_starts_its_node_processes_before_it_loads_the_simulator(tmp
         assert f"taken [{start == 'early'}] left 0" in proc.stderr
     assert runs["early"] == runs["cold"]  # the same episode, to the bit: only its start was sooner
     assert _log_texts(runs["early"])  # the node ran and logged
+
+
+def test_a_process_started_early_that_its_episode_does_not_take_is_ended_with_the_command(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    from mailsim.ros import process
+
+    node = _node(tmp_path, "dice.py", RANDOM_NODE)
+    other = tmp_path / "python"  # the same interpreter under another name: another launch than mailsim's own
+    other.symlink_to(sys.executable)
+    noise = tmp_path / "noise.yaml"
+    noise.write_text(f"ros:\n  python: {other}\n", encoding="utf-8")  # known only once the config is
+    args = ["--map", "galbraith", "--seed", "3", "--max-time", "0.5", "-q"]
+    for extra, code in ((["--deliver", "7", "--noise", noise], 1), (["--deliver", "77"], 2)):  # an error after it
+        assert cli("ros", node, *args, *extra).code == code
+        assert [launch for launch in process._SPARES.waiting if launch.path == node] == []
+
+
+def test_an_interpreter_the_system_cannot_run_is_refused_in_one_line(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    fake = tmp_path / "fakepy"
+    fake.write_text("not a program\n", encoding="utf-8")
+    fake.chmod(0o755)  # executable, but neither a binary nor a script with #!
+    node = _node(tmp_path, "dice.py", RANDOM_NODE)
+    result = cli("ros", node, "--python", fake, "--map", "galbraith", "--deliver", "7", "--max-time", "0.5")
+    assert result.code == 2
+    assert (
+        result.err
+        == f"mailsim: error: ros.python {fake}: cannot run it: Exec format error; expected a Python interpreter\n"
+    )
+
+
+def test_an_interpreter_that_fails_to_start_the_node_says_so_once(tmp_path: Path) -> None:
+    import subprocess
+
+    node = _node(tmp_path, "dice.py", RANDOM_NODE)
+    args = ["ros", node, "--python", "/bin/sh", "--map", "galbraith", "--deliver", "7", "--max-time", "0.5"]
+    proc = subprocess.run([sys.executable, "-m", "mailsim", *args], capture_output=True, text=True)
+    assert proc.returncode == 3
+    assert "the node's process ended unexpectedly" in proc.stderr
+    assert proc.stderr.count("_mailsim_ros") == 1, proc.stderr  # sh's own complaint: one process, started early
 
 
 GEOMETRY_NODE = """\

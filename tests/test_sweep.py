@@ -318,8 +318,10 @@ def test_a_worker_that_dies_while_rows_are_written_stops_the_sweep_the_same_way(
     result = cli("sweep", *args, "--controller", f"{module}:Killer", "-q")
     assert result.code == 3, result.err
     assert "Traceback" not in result.err
-    assert result.err.strip().splitlines()[-1].endswith(
-        f"episodes are in {out}: run the same command with --resume to finish it (exit status 3)"
+    assert (
+        result.err.strip()
+        .splitlines()[-1]
+        .endswith(f"episodes are in {out}: run the same command with --resume to finish it (exit status 3)")
     )
 
 

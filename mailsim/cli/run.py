@@ -1,6 +1,9 @@
 """``mailsim run``: one episode of the mail-delivery robot, logged and scored."""
 
-from typing import Annotated
+from collections.abc import Sequence
+from contextlib import AbstractContextManager, nullcontext
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -22,6 +25,10 @@ from mailsim.cli.common import (
     start_up,
 )
 from mailsim.errors import ContractError, MailsimError, UsageError, param
+
+if TYPE_CHECKING:
+    from mailsim.episode import EpisodeResult
+    from mailsim.sim import World
 
 RENDER_SUFFIXES = (".png", ".gif", ".mp4")
 
@@ -55,10 +62,61 @@ def run(
     if replay_only and (render is None or render.suffix.lower() == ".png"):  # an option that would do nothing
         flag, value = replay_only[0]
         raise UsageError(f"{flag} {value:g}: only used with --render OUT.gif or OUT.mp4 (a replay)")
-    if controller.startswith("ros:") and not any(s.startswith("ros.python=") for s in sets or ()):
-        from mailsim.ros.bridge import start_early  # (``mailsim ros --python`` starts its nodes itself)
+    with _nodes_started_early(controller, sets or ()):
+        world, result, seed, drawn = _episode(
+            map_path, deliver, seed, start, noise, sets, max_time, controller, planner, render
+        )  # fmt: skip
+    from mailsim.cli.logs import event_line, summary_lines
 
-        start_early(controller.removeprefix("ros:"))
+    if drawn:  # before the episode's log, as if printed when it began
+        _drawn_seed(seed)
+    if not quiet:
+        err(f"mailsim: {map_path} deliver {' '.join(map(str, result.targets))} from {result.start_at:g}, seed {seed}")
+        for event in result.events:
+            line = event_line(event)
+            if line:
+                err(line)
+    if json_out:
+        print_json(result.to_json())
+    else:
+        print("\n".join(summary_lines(result)), flush=True)
+    if render is not None:  # after the log and JSON, so a failure here loses neither
+        from mailsim.render import replay, summary
+
+        if render.suffix.lower() == ".png":
+            summary.render_png(result, world, render)
+            err(f"mailsim: wrote {render}")
+        else:
+            fps, speedup = fps or 10.0, speedup or 20.0
+            frames = replay.render_gif(result, world, render, fps=fps, speedup=speedup)
+            err(f"mailsim: wrote {render} ({frames} frames at {fps:g} fps, {speedup:g}x)")
+    return 0 if result.success else 1
+
+
+def _nodes_started_early(controller: str, sets: Sequence[str]) -> AbstractContextManager[object]:
+    """For a ``ros:`` controller, its nodes' processes started now, under mailsim's own interpreter unless a
+    setting names another (``mailsim ros --python`` starts its nodes itself); see
+    :func:`~mailsim.ros.bridge.started_early`."""
+    if not controller.startswith("ros:") or any(s.partition("=")[0].strip() == "ros.python" for s in sets):
+        return nullcontext()
+    from mailsim.ros.bridge import started_early
+
+    return started_early(controller.removeprefix("ros:"))
+
+
+def _episode(
+    map_path: Path,
+    deliver: list[str],
+    seed: int | None,
+    start: str | None,
+    noise: str | None,
+    sets: list[str] | None,
+    max_time: float | None,
+    controller: str,
+    planner: str | None,
+    render: Path | None,
+) -> "tuple[World, EpisodeResult, int, bool]":  # a string: those modules load in here
+    """The command's episode: its world, result and seed, and whether the seed was drawn (then printed)."""
     if render is not None:  # refused before the episode runs, not after
         from mailsim.files import check_output
         from mailsim.render import replay  # drawing code loads only when a picture is asked for
@@ -68,7 +126,6 @@ def run(
     # The simulator's modules (numpy, pymunk) are imported here, after the nodes' processes have started:
     # the two starts then take one core each.
     with start_up():
-        from mailsim.cli.logs import event_line, summary_lines
         from mailsim.control.registry import ControllerSpec, check_planner
         from mailsim.episode import check_targets, run_episode
         from mailsim.layers import layered_settings, planner_setting
@@ -103,29 +160,7 @@ def run(
         if drawn and not bad_input:
             _drawn_seed(seed)
         raise
-    if drawn:  # before the episode's log, as if printed when it began
-        _drawn_seed(seed)
-    if not quiet:
-        err(f"mailsim: {map_path} deliver {' '.join(map(str, result.targets))} from {result.start_at:g}, seed {seed}")
-        for event in result.events:
-            line = event_line(event)
-            if line:
-                err(line)
-    if json_out:
-        print_json(result.to_json())
-    else:
-        print("\n".join(summary_lines(result)), flush=True)
-    if render is not None:  # after the log and JSON, so a failure here loses neither
-        from mailsim.render import replay, summary
-
-        if render.suffix.lower() == ".png":
-            summary.render_png(result, world, render)
-            err(f"mailsim: wrote {render}")
-        else:
-            fps, speedup = fps or 10.0, speedup or 20.0
-            frames = replay.render_gif(result, world, render, fps=fps, speedup=speedup)
-            err(f"mailsim: wrote {render} ({frames} frames at {fps:g} fps, {speedup:g}x)")
-    return 0 if result.success else 1
+    return world, result, seed, drawn
 
 
 def _drawn_seed(seed: int) -> None:

@@ -33,10 +33,10 @@ from mailsim.control.base import Controller, ControllerContext, Recorder
 from mailsim.errors import ControllerCrash, ControllerError
 from mailsim.messages import Action, CameraReading, Delivery
 from mailsim.ros.manoeuvre import ManoeuvreDetector
-from mailsim.ros.process import NodeProcess, Reply, start_ahead
+from mailsim.ros.process import NodeProcess, Reply, started_ahead
 from mailsim.ros.topics import CMD_VEL, OFFERED, TWISTS, camera_message, camera_types, velocity
 
-__all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_node_spec", "scheme", "start_early"]
+__all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_node_spec", "scheme", "started_early"]
 
 EPS = 1e-9
 CTRL_C = b"\x03"
@@ -89,24 +89,28 @@ def interpreter(python: str) -> str:
     return os.path.abspath(python) if os.sep in python else python
 
 
-def start_early(argument: str, python: str = "current") -> None:
+def started_early(argument: str, python: str = "current") -> contextlib.AbstractContextManager[None]:
     """Start the processes of the nodes ``argument`` names (a ``ros:`` controller's argument) under ``python``
-    now, for their episode to take: a process started early is the same process, given the same start,
+    now, for the block's episode to take: a process started early is the same process, given the same start,
     as one started when the episode begins (see :class:`~mailsim.ros.process.NodeProcess`). Its start,
     mostly importing numpy, then takes the other core while mailsim imports its own modules and loads the
-    map. A file that is not a node mailsim can run is left for the controller's own checks to refuse.
+    map. One that the episode did not take (its config named another interpreter, or the command failed
+    first) is ended with the block. A file that is not a node mailsim can run is left for the controller's
+    own checks to refuse.
     """
     # The episode imports threadpoolctl before its nodes start, and importing it sets KMP_DUPLICATE_LIB_OK:
     # imported now, the processes started now get the environment those would have.
     with contextlib.suppress(ImportError):
         import threadpoolctl  # noqa: F401
     files, _args = parse_node_spec(argument)
+    nodes = []
     for given in files:
         try:
             check_node_file(Path(given))
         except ControllerError:
             continue
-        start_ahead(Path(given).resolve(), interpreter(python))
+        nodes.append((Path(given).resolve(), interpreter(python)))
+    return started_ahead(nodes)
 
 
 def scheme(argument: str) -> Callable[[], Controller]:

@@ -20,13 +20,16 @@ import select
 import subprocess
 import sys
 import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from mailsim.errors import ControllerError
 from mailsim.ros.sim import PATH as SIM_PATH
 
-__all__ = ["NodeProcess", "Reply", "start_ahead"]
+__all__ = ["NodeProcess", "Reply", "started_ahead"]
 
 _encode = json.JSONEncoder(separators=(",", ":"), check_circular=False).encode
 """``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
@@ -158,10 +161,21 @@ class NodeProcess:
                 os.close(fd)
 
 
-def start_ahead(path: Path, python: str) -> None:
-    """Start a process for the node file ``path`` under ``python`` now, for the next :class:`NodeProcess` of
-    them to take."""
-    _SPARES.prepare(_Launch.of(path, python))
+@contextmanager
+def started_ahead(nodes: Sequence[tuple[Path, str]]) -> Iterator[None]:
+    """Start a process for each node file ``path`` under ``python`` of ``nodes`` now, for the block's first
+    :class:`NodeProcess` of them to take; the block's end ends those that none took."""
+    early = []
+    for path, python in nodes:
+        launch = _Launch.of(path, python)
+        _SPARES.prepare(launch)
+        early.append((launch, _SPARES.waiting.get(launch)))
+    try:
+        yield
+    finally:
+        for launch, started in early:
+            if started is not None and _SPARES.waiting.get(launch) is started:  # not taken (another interpreter)
+                _discard(_SPARES.waiting.pop(launch))
 
 
 Started = tuple[subprocess.Popen[bytes], int, int, int]
@@ -209,9 +223,15 @@ class _Launch:
                 pass_fds=(to_child, from_child),
                 start_new_session=True,
             )
-        except BaseException:
+        except BaseException as exc:
             for fd in (w, r, master):
                 os.close(fd)
+            if isinstance(exc, OSError):  # a file the system cannot run at all (no #! line, another machine's)
+                raise ControllerError(
+                    f"cannot run it: {exc.strerror or exc}; expected a Python interpreter",
+                    param="ros.python",
+                    value=self.python,
+                ) from None
             raise
         finally:
             for fd in (to_child, from_child, slave):
@@ -244,10 +264,13 @@ class _Spares:
 
     def take(self, launch: _Launch) -> Started | None:
         started = self.waiting.pop(launch, None)
-        if started is not None and started[0].poll() is not None:  # it has gone meanwhile
+        if started is None:
+            return None
+        code = started[0].poll()
+        if code is not None and code <= 0:  # ended from outside meanwhile: start another
             _discard(started)
             return None
-        return started
+        return started  # waiting, or failed to start by itself (an interpreter that cannot run it): said once
 
     def prepare(self, launch: _Launch) -> None:
         if launch not in self.waiting:
