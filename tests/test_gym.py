@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -276,6 +277,25 @@ def test_the_surrogate_passes_the_checker_and_is_deterministic() -> None:
     assert not data_equivalence(a, c, exact=True)
     # the same seed draws the same targets as the full simulation's episode
     assert a[0][1]["targets"] == MailDeliveryEnv(targets=3, max_time=1.0).reset(seed=7)[1]["targets"]
+
+
+def test_the_surrogate_refuses_a_map_its_table_was_not_recorded_on(tmp_path: Path) -> None:
+    from support import ROOT
+
+    from mailsim.gym.surrogate import bundled_transitions
+
+    copy = tmp_path / "mine.yaml"  # the same layout under another name: the table holds for it
+    copy.write_text((ROOT / "maps" / "galbraith.yaml").read_text(encoding="utf-8"), encoding="utf-8")
+    gym.make("mailsim/MailDeliverySurrogate-v0", map=str(copy)).close()
+    table = bundled_transitions()
+    table.map = str(tmp_path / "gone.yaml")  # a saved table knows its layout even when its map file has gone
+    assert table.layout is None  # the shipped table is found by its map's name
+    assert table.made_on() is None
+    table.layout = bundled_transitions().made_on()
+    for other in ("lab-2022", "galbraith-2020-starter"):  # 11 offices and 4 colours too, laid out otherwise
+        for outcomes in (None, table):
+            with pytest.raises(UsageError, match="laid out or coloured otherwise: record a table on it"):
+                gym.make("mailsim/MailDeliverySurrogate-v0", map=other, outcomes=outcomes)
 
 
 def test_the_surrogate_replays_what_the_full_simulation_does_now() -> None:

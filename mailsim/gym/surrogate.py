@@ -21,6 +21,7 @@ fidelity figures in docs/gym.md measure. The table for Galbraith at ``default`` 
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -32,7 +33,7 @@ import gymnasium as gym
 import numpy as np
 
 from mailsim.episode import Episode, draw_targets
-from mailsim.errors import UsageError
+from mailsim.errors import MailsimError, UsageError
 from mailsim.frozen import frozen
 from mailsim.gym.agent import AgentAction
 from mailsim.gym.delivery import MailDeliveryEnv
@@ -41,6 +42,7 @@ from mailsim.messages import Direction, Outcome
 from mailsim.plan import PlanningContext, Situation
 from mailsim.rng import SeedLike, stream
 from mailsim.task import RandomTargets
+from mailsim.world.mapspec import MapSpec, load_map
 
 __all__ = [
     "OFF_OFFICE",
@@ -91,10 +93,22 @@ class Transitions:
     """seconds of one physics step"""
     n_offices: int
     n_colours: int
+    layout: str | None = None
+    """:func:`layout` of the map the outcomes were recorded on (None in a table saved without it: then the
+    layout of :attr:`map`, if that names a map that can be loaded)"""
     starts: list[Transition] = field(default_factory=list)
     moves: dict[Key, list[Transition]] = field(default_factory=dict)
     source: dict[str, Any] = field(default_factory=dict)
     """how the table was made: episodes, seed, sampling mix"""
+
+    def made_on(self) -> str | None:
+        """The :func:`layout` of the map the outcomes were recorded on, or None when it cannot be known."""
+        if self.layout is not None:
+            return self.layout
+        try:
+            return layout(load_map(self.map))
+        except MailsimError:  # a map file that has moved or gone: only its office and colour counts are known
+            return None
 
     def add(self, key: Key, outcome: Transition) -> None:
         self.moves.setdefault(key, []).append(outcome)
@@ -145,6 +159,7 @@ class Transitions:
             "dt": self.dt,
             "n_offices": self.n_offices,
             "n_colours": self.n_colours,
+            "layout": self.layout,
             "source": self.source,
             "starts": [[o.steps, o.office, o.colour] for o in self.starts],
             "moves_columns": ["office", "direction", "action", "steps", "next_office", "colour"],
@@ -154,6 +169,7 @@ class Transitions:
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> Transitions:
         table = cls(data["map"], data["noise"], float(data["dt"]), int(data["n_offices"]), int(data["n_colours"]))
+        table.layout = data.get("layout")
         table.source = dict(data.get("source", {}))
         table.starts = [Transition(int(s), int(o), int(c)) for s, o, c in data["starts"]]
         for office, direction, action, steps, nxt, colour in data["moves"]:
@@ -166,6 +182,14 @@ class Transitions:
     @classmethod
     def load(cls, path: str | Path) -> Transitions:
         return cls.from_json(json.loads(Path(path).read_text(encoding="utf-8")))
+
+
+def layout(spec: MapSpec) -> str:
+    """A digest of what of a map a table's outcomes depend on: its loop, its patches and their colours, not its
+    name or file. Two maps with the same number of offices and colours can still lay them out differently."""
+    parts = (spec.path, spec.doors, spec.line_width, spec.corner_radius, spec.line_colour, spec.floor,
+             tuple(spec.palette.items()), spec.offices)  # fmt: skip
+    return hashlib.sha256(repr(parts).encode("utf-8")).hexdigest()[:20]
 
 
 def bundled_transitions() -> Transitions:
@@ -186,7 +210,7 @@ def sample_transitions(
     """
     env = MailDeliveryEnv(map, targets=1, noise=noise)
     rng = stream(seed, "surrogate")
-    table = Transitions(str(map), noise, env._config.sim.dt, env.n_offices, env.n_colours)
+    table = Transitions(str(map), noise, env._config.sim.dt, env.n_offices, env.n_colours, layout(env.world.spec))
     table.source = {"episodes": episodes, "seed": int(seed) if isinstance(seed, int) else None, "mix": list(_MIX)}
     dt = table.dt
 
@@ -253,13 +277,17 @@ class SurrogateDeliveryEnv(MailDeliveryEnv):
             raise ValueError("the surrogate draws no pictures: render_mode must be None")
         kwargs.setdefault("noise", self.outcomes.noise)
         super().__init__(map, targets, **kwargs)
-        if (self.n_offices, self.n_colours) != (self.outcomes.n_offices, self.outcomes.n_colours):
+        spec = self.world.spec
+        counts = (self.n_offices, self.n_colours) == (self.outcomes.n_offices, self.outcomes.n_colours)
+        made_on = self.outcomes.made_on()
+        if not counts or made_on not in (None, layout(spec)):
+            what = "other offices" if not counts else "its offices laid out or coloured otherwise"
             raise UsageError(
-                f"the outcomes table is for map {self.outcomes.map!r} ({self.outcomes.n_offices} offices); "
-                f"got map {map!r}",
+                f"the outcomes table is for map {self.outcomes.map!r} ({self.outcomes.n_offices} offices, "
+                f"{self.outcomes.n_colours} colours); map {map!r} has {what}: record a table on it with "
+                "sample_transitions",
                 param="map",
             )
-        spec = self.world.spec
         self._office_colours = tuple(spec.office_colours)
         self._sur: _State | None = None
         self._context: PlanningContext | None = None
