@@ -278,6 +278,12 @@ class _Answer:
         ),
         (None, ContractError, r"planner _Answer: decide\(.*\) returned None; expected a Decision"),
         (Decision(DecisionKind.DELIVER), ContractError, "expected a Decision"),
+        (  # a target delivered already, or never one: it would be delivered at every office again
+            Decision.deliver(3),
+            ContractError,
+            r"planner _Answer: .* returned .*target=3\); "
+            r"expected a delivery for a pending target \(situation\.pending: 10\)",
+        ),
     ],
 )
 def test_a_planner_answer_the_seed_cannot_carry_out_is_refused(

@@ -254,6 +254,12 @@ class SeedController:
                 f"planner {planner}: decide(situation at t={self._t:.2f}) returned {decision!r}; expected a Decision: "
                 "Decision.deliver(target), Decision.drive_on() or Decision.turn_around() from mailsim.messages"
             )
+        if decision.target is not None and decision.target not in self.pending:  # it would deliver again and again
+            pending = ", ".join(map(str, sorted(self.pending)))
+            raise ContractError(
+                f"planner {planner}: decide(situation at t={self._t:.2f}) returned {decision!r}; expected a "
+                f"delivery for a pending target (situation.pending: {pending})"
+            )
         return decision
 
     def _turned(self, reading: CameraReading, t: float) -> Action:
