@@ -32,11 +32,23 @@ def check_output(path: Path, suffixes: Sequence[str], what: str = "") -> str:
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise OutputError(f"{name}: folder {str(folder)!r} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise OutputError(f"{name}: folder {str(folder)!r} is not writable")
     if path.is_dir():
         raise OutputError(f"{name}: is a directory")
+    _probe(folder, path, name)
     return suffix
+
+
+def _probe(folder: Path, path: Path, name: str) -> None:
+    """Refuse a ``folder`` that a file cannot be made in, by making one (and removing it): the permission bits
+    do not tell for root, nor for a read-only file system."""
+    import tempfile  # here, not at the top: most runs write no file
+
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", dir=folder)
+    except OSError as exc:
+        raise OutputError(f"{name}: folder {str(folder)!r} is not writable ({exc.strerror or exc})") from None
+    os.close(fd)
+    os.unlink(probe)
 
 
 def save_atomic(path: Path, write: Callable[[Path], object], what: str = "") -> None:

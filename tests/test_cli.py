@@ -395,6 +395,37 @@ def test_render_refuses_a_bad_path_before_the_run(cli: Cli, tmp_path: Path, name
     assert result.err == f"mailsim: error: {message.format(p=out, d=out.parent)}\n"
 
 
+def test_a_folder_no_file_can_be_made_in_is_refused_before_the_run(
+    cli: Cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import errno
+    import tempfile
+
+    locked = tmp_path / "locked"  # as on a read-only file system, where the permission bits say writable
+    locked.mkdir()
+    make = tempfile.mkstemp
+
+    def mkstemp(*args: Any, dir: Any = None, **kwargs: Any) -> tuple[int, str]:
+        if dir is not None and Path(dir) == locked:
+            raise OSError(errno.EROFS, "Read-only file system")
+        return make(*args, dir=dir, **kwargs)
+
+    monkeypatch.setattr(tempfile, "mkstemp", mkstemp)
+    out = locked / "demo.png"
+    result = cli(*DEMO, "--seed", "1", "--json", "--render", out)
+    assert (result.code, result.out) == (2, "")  # no episode, no JSON
+    assert (
+        result.err
+        == f"mailsim: error: --render {out}: folder {str(locked)!r} is not writable (Read-only file system)\n"
+    )
+    table = tmp_path / "table.csv"
+    sweep = cli("sweep", *DEMO[1:], "--episodes", "1", "--max-time", "1", "--out", table, "--plot", out, "-q")
+    assert sweep.code == 2
+    assert sweep.err.endswith("is not writable (Read-only file system)\n")
+    assert not table.exists()
+    assert list(locked.iterdir()) == []
+
+
 def test_a_failure_while_drawing_leaves_the_log_and_json(
     cli: Cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
