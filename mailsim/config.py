@@ -300,7 +300,7 @@ class ControllerConfig:
     planner: str = _key(
         "loop",
         Name(),
-        "what to do at each measured office: loop (the report's rule), nearest, expected, or module:Class",
+        "what to do at each measured office: loop (the report's rule), likely, expected, or module:Class",
     )
 
 

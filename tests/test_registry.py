@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -13,6 +14,8 @@ from mailsim.cli.common import cli_message
 from mailsim.control import registry
 from mailsim.control.seed import SeedController
 from mailsim.errors import ControllerError
+
+Cli = Callable[..., CliResult]
 
 
 def test_the_seed_controller_is_built_in() -> None:
@@ -174,3 +177,43 @@ def test_a_name_declared_as_an_entry_point_reaches_the_command_line(
     result = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", "plugged")
     assert result.code == 1
     assert "episode ended: missed" in result.err
+
+
+PLANNERS = """\
+class NoContext:
+    def decide(self, situation): ...
+
+
+class NoDecide:
+    def __init__(self, ctx): ...
+
+
+def two_arguments(ctx, extra): ...
+"""
+
+
+@pytest.mark.parametrize(
+    ("name", "message"),
+    [
+        ("NoContext", "cannot be made from the planning context (too many positional arguments)"),
+        ("NoDecide", "NoDecide has no decide(situation); expected a planner class, made as NoDecide(ctx)"),
+        ("two_arguments", "cannot be made from the planning context (missing a required argument: 'extra')"),
+    ],
+)
+def test_a_planner_class_that_cannot_plan_is_refused_as_it_is_loaded(tmp_path: Path, name: str, message: str) -> None:
+    path = tmp_path / "planners.py"
+    path.write_text(PLANNERS, encoding="utf-8")
+    with pytest.raises(ControllerError) as caught:
+        registry.load_planner(f"{path}:{name}")
+    assert str(caught.value).startswith(f"planner {path}:{name}: {message}")
+
+
+def test_a_shipped_planner_named_by_its_module_is_made_as_its_name_makes_it(cli: Cli) -> None:
+    from mailsim.plan.loop import LoopPlanner
+
+    assert registry.load_planner("mailsim.plan.loop:LoopPlanner") == LoopPlanner.from_context
+    by_name = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--json", "--planner", "loop")
+    by_module = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--json", "--planner",
+                    "mailsim.plan.loop:LoopPlanner")  # fmt: skip
+    assert by_module.code == by_name.code == 0, by_module.err
+    assert json.loads(by_module.out)["deliveries"] == json.loads(by_name.out)["deliveries"]

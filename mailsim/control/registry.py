@@ -236,7 +236,29 @@ def load_planner(spec: str) -> Callable[[PlanningContext], Planner]:
     if ":" not in spec:
         hint = did_you_mean(spec, PLANNERS) or f" Known: {', '.join(PLANNERS)}; or give module:Class."
         raise ControllerError(f"unknown planner {spec!r}.{hint}", param="planner", value=spec)
-    return _import(spec, spec, param="planner")  # type: ignore[return-value]
+    made = _import(spec, spec, param="planner")
+    if isinstance(made, type):
+        if not callable(getattr(made, "decide", None)):
+            raise ControllerError(
+                f"{made.__name__} has no decide(situation); expected a planner class, made as {made.__name__}(ctx)",
+                param="planner",
+                value=spec,
+            )
+        # one made from settings of its own (LoopPlanner(confidence)) has from_context, as the shipped ones do
+        made = getattr(made, "from_context", made)
+    import inspect  # here: only a planner of a user's needs it
+
+    try:
+        inspect.signature(made).bind(None)
+    except TypeError as exc:
+        raise ControllerError(
+            f"cannot be made from the planning context ({exc}); expected a class made as Class(ctx)",
+            param="planner",
+            value=spec,
+        ) from None
+    except ValueError:  # a builtin without a signature: left to the call itself
+        pass
+    return made  # type: ignore[return-value]
 
 
 def check_planner(config: Config, settings: Sequence[Setting]) -> None:
