@@ -8,8 +8,9 @@ knows nothing of how the robot is driven: the :class:`~mailsim.episode.Episode` 
 from __future__ import annotations
 
 import math
+import numbers
 import operator
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
 from mailsim.errors import UsageError
@@ -19,7 +20,16 @@ from mailsim.messages import Delivery, Outcome
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["OUTCOMES", "DeliveryRecord", "DeliveryTask", "RandomTargets", "Targets", "check_targets", "parse_targets"]
+__all__ = [
+    "OUTCOMES",
+    "DeliveryRecord",
+    "DeliveryTask",
+    "RandomTargets",
+    "Targets",
+    "check_targets",
+    "parse_targets",
+    "targets_of",
+]
 
 OUTCOMES = tuple(str(o) for o in Outcome)
 """How an episode can end, as the strings of :class:`~mailsim.messages.Outcome`."""
@@ -104,6 +114,29 @@ def parse_targets(values: Sequence[str]) -> tuple[int, ...] | RandomTargets:
         except ValueError:
             raise UsageError("expected office ids (e.g. 7 9 0) or random:K", param="targets", value=value) from None
     return tuple(ids)
+
+
+def targets_of(value: object) -> tuple[int, ...] | RandomTargets:
+    """What a library caller gave as targets: a number of them to draw (an ``int`` of any kind: numpy's too), a
+    ``random:K`` or ``"7 9 0"`` text, a :class:`RandomTargets`, or office ids.
+
+    Raises:
+        UsageError: (``param="targets"``) a count below 1, or a value that is none of these.
+
+    >>> targets_of(2), targets_of("7 9"), targets_of([7, 9])
+    (RandomTargets(count=2), (7, 9), (7, 9))
+    """
+    if isinstance(value, RandomTargets):
+        value = value.count
+    if isinstance(value, numbers.Integral):
+        if value < 1:
+            raise UsageError("expected a number of targets >= 1", param="targets", value=value)
+        return RandomTargets(int(value))
+    if isinstance(value, str):
+        return parse_targets(value.split())
+    if isinstance(value, Iterable):
+        return tuple(value)
+    raise UsageError("expected office ids, a number of targets to draw or random:K", param="targets", value=value)
 
 
 def check_targets(targets: Sequence[int], n_offices: int, source: str) -> tuple[int, ...]:

@@ -332,3 +332,38 @@ def test_the_surrogate_replays_what_the_full_simulation_does_now() -> None:
     filtered = BayesLocalizer(config.localizer, spec.office_colours, len(spec.colour_names))
     expected = filtered.step("forward", int(np.flatnonzero(obs["colour"])[0]))
     assert np.array_equal(obs["belief"], expected.astype(np.float32))
+
+
+def test_an_environment_s_own_start_and_time_limit_give_way_to_the_settings() -> None:
+    def start_at(**kwargs: Any) -> float:
+        env = MailDeliveryEnv(**kwargs)
+        env.reset(seed=1)
+        return float(env.episode.sim.start_at)
+
+    drawn = start_at()
+    assert drawn == start_at(start="random")
+    assert drawn not in (0.5, 3.0)
+    assert start_at(settings=["start.at=3"]) == 3.0  # as --set start.at=3 does
+    assert start_at(settings="start.at=3") == 3.0  # one setting given alone, not its characters
+    assert start_at(start=2, settings=["start.at=3"]) == 2.0  # as --start 2 does
+    assert start_at(start=None) == 0.5  # the map's own start
+    line = gym.make("mailsim/LineFollow-v0", settings=["sim.max_time=5"]).unwrapped
+    assert line._config.sim.max_time == 5.0
+    assert gym.make("mailsim/LineFollow-v0").unwrapped._config.sim.max_time == 60.0
+
+
+@pytest.mark.parametrize("name", ["mailsim/MailDelivery-v0", "mailsim/MailDeliverySurrogate-v0"])
+def test_targets_are_taken_as_a_caller_gives_them_and_a_count_below_one_is_refused(name: str) -> None:
+    def targets(value: object) -> tuple[int, ...]:
+        env = gym.make(name, targets=value)
+        return tuple(env.reset(seed=1)[1]["targets"])
+
+    two = targets(2)
+    assert len(two) == 2
+    assert targets(np.int64(2)) == targets("random:2") == two
+    assert targets("7 9") == targets([7, 9]) == (7, 9)
+    for count in (0, -1):
+        with pytest.raises(UsageError, match=f"targets {count}: expected a number of targets >= 1"):
+            gym.make(name, targets=count)
+    with pytest.raises(UsageError, match="targets 0: expected a number of targets >= 1"):
+        gym.make(name).reset(seed=1, options={"targets": 0})

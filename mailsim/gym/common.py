@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 from PIL import ImageDraw
 
-from mailsim.config import Config
-from mailsim.errors import UsageError
+from mailsim.config import Config, Setting
+from mailsim.errors import UsageError, param
 from mailsim.frozen import frozen
 from mailsim.layers import layered_settings
 from mailsim.render.mapimage import MapView, font
@@ -62,6 +62,9 @@ class Setup:
     start: float | str | None = "random"
     max_time: float | None = None
     """simulated seconds before an episode is truncated (``sim.max_time``)"""
+    defaults: tuple[tuple[str, Any], ...] = (("start", "random"),)
+    """the environment's own values of ``start`` (and ``max_time``): as these, they give way to ``start.at``
+    (``sim.max_time``) set by ``noise`` or ``settings``, as the map's defaults do"""
 
     def with_options(self, options: Mapping[str, Any] | None, allowed: Sequence[str]) -> Setup:
         """This setup with the fields ``options`` names replaced, for one episode.
@@ -76,7 +79,7 @@ class Setup:
                 raise UsageError(f"unknown option {key!r}; expected one of {', '.join(allowed)}", param="options")
         changes = dict(options)
         if "settings" in changes:
-            changes["settings"] = tuple(changes["settings"])
+            changes["settings"] = settings_of(changes["settings"])
         return replace(self, **changes)
 
     def resolve(self) -> tuple[World, Config]:
@@ -86,8 +89,23 @@ class Setup:
             MapError, ConfigError, UsageError: as ``mailsim run`` would for the same flags.
         """
         w = world(self.map)
-        layers = layered_settings(noise=self.noise, settings=self.settings, start=self.start, max_time=self.max_time)
+        own = {name: value for name, value in self.defaults if getattr(self, name) == value}  # left as they were
+        fallbacks = [Setting(key, own[name], param(name), key) for name, key in OWN_KEYS if name in own]
+        start = None if "start" in own else self.start
+        max_time = None if "max_time" in own else self.max_time
+        layers = layered_settings(
+            noise=self.noise, settings=self.settings, start=start, max_time=max_time, fallbacks=fallbacks
+        )
         return w, w.config(layers)
+
+
+def settings_of(value: str | Sequence[str]) -> tuple[str, ...]:
+    """``KEY=VALUE`` texts as given: one text alone is one setting (not its characters)."""
+    return (value,) if isinstance(value, str) else tuple(value)
+
+
+OWN_KEYS = (("start", "start.at"), ("max_time", "sim.max_time"))
+"""The config key each of :class:`Setup`'s own fields sets."""
 
 
 class EpisodeSeeds:

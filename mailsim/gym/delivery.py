@@ -18,10 +18,10 @@ from gymnasium import spaces
 from mailsim.control.seed import SeedController
 from mailsim.episode import Episode, EpisodeResult
 from mailsim.gym.agent import AgentAction, AgentPlanner, AwaitingAction
-from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup
+from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup, settings_of
 from mailsim.messages import Direction
 from mailsim.plan import PlanningContext, Situation
-from mailsim.task import RandomTargets
+from mailsim.task import RandomTargets, targets_of
 
 __all__ = ["MailDeliveryEnv"]
 
@@ -81,10 +81,8 @@ class MailDeliveryEnv(gym.Env[Any, np.int64]):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or 'rgb_array'; got {render_mode!r}")
         self.render_mode = render_mode
-        self.setup = Setup(map, noise, tuple(settings), start, max_time)
-        self.targets: tuple[int, ...] | RandomTargets = (
-            RandomTargets(targets) if isinstance(targets, int) else tuple(targets)
-        )
+        self.setup = Setup(map, noise, settings_of(settings), start, max_time)
+        self.targets: tuple[int, ...] | RandomTargets = targets_of(targets)
         self.world, config = self.setup.resolve()
         spec = self.world.spec
         self.n_offices, self.n_colours = len(spec.offices), len(spec.colour_names)
@@ -119,9 +117,7 @@ class MailDeliveryEnv(gym.Env[Any, np.int64]):
         super().reset(seed=seed)
         self._close_episode()
         setup = self.setup.with_options({k: v for k, v in (options or {}).items() if k != "targets"}, OPTIONS)
-        targets = (options or {}).get("targets", self.targets)
-        if isinstance(targets, int):
-            targets = RandomTargets(targets)
+        targets = targets_of((options or {}).get("targets", self.targets))
         world, self._config = setup.resolve()
         self._planner = AgentPlanner()
         self._episode = Episode(

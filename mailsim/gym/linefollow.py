@@ -18,7 +18,7 @@ from gymnasium import spaces
 from mailsim.camera import CameraReading
 from mailsim.config import Config
 from mailsim.episode import Episode
-from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup
+from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup, settings_of
 from mailsim.messages import Action
 
 __all__ = ["LineFollowEnv"]
@@ -73,7 +73,9 @@ class LineFollowEnv(gym.Env[np.ndarray, np.ndarray]):
         if history < 1 or frame_skip < 1:
             raise ValueError(f"history and frame_skip must be >= 1; got {history} and {frame_skip}")
         self.render_mode = render_mode
-        self.setup = Setup(map, noise, tuple(settings), start, max_time)
+        self.setup = Setup(
+            map, noise, settings_of(settings), start, max_time, (("start", "random"), ("max_time", 60.0))
+        )
         self.history, self.frame_skip, self.lost_penalty = history, frame_skip, float(lost_penalty)
         low = np.tile(np.array([0, 0, 0, 0], np.float32), history)
         high = np.tile(np.array([255, 255, 255, LINE_MAX], np.float32), history)

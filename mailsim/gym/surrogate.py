@@ -41,7 +41,7 @@ from mailsim.localize import BayesLocalizer
 from mailsim.messages import Direction, Outcome
 from mailsim.plan import PlanningContext, Situation
 from mailsim.rng import SeedLike, stream
-from mailsim.task import RandomTargets
+from mailsim.task import targets_of
 from mailsim.world.mapspec import MapSpec, load_map
 
 __all__ = [
@@ -299,9 +299,7 @@ class SurrogateDeliveryEnv(MailDeliveryEnv):
         unknown = set(options) - {"targets", "max_time"}
         if unknown:
             raise UsageError(f"unknown option {sorted(unknown)[0]!r}; expected targets or max_time", param="options")
-        targets = options.get("targets", self.targets)
-        if isinstance(targets, int):
-            targets = RandomTargets(targets)
+        targets = targets_of(options.get("targets", self.targets))
         max_time = float(options.get("max_time", self._config.sim.max_time))
         episode_seed = self._seeds.next(seed)
         state = _State(
