@@ -381,8 +381,9 @@ SPEC_CHANGES: list[tuple[Options, str]] = [
     ({"--seed": ["2"]}, "seed was 1, now 2"),
     ({"--deliver": ["7", "9"]}, "deliver was [7,9,0], now [7,9]"),
     ({"--vary": ["camera.rgb_noise=2,4"]}, 'vary was {}, now {"camera.rgb_noise":[2.0,4.0]}'),
-    ({"--set": ["camera.line_noise=3"]}, 'settings was [["start.at","random"],["sim.max_time",5.0]], now [["start.at"'),
-    ({"--noise": ["harsh"]}, 'settings was [["start.at","random"],["sim.max_time",5.0]], now [["camera.rgb_nois'),
+    # of a list too long to show whole, the first entry that differs
+    ({"--set": ["camera.line_noise=3"]}, 'settings[1] was ["sim.max_time",5.0], now ["camera.line_noise",3.0]'),
+    ({"--noise": ["harsh"]}, 'settings[0] was ["start.at","random"], now ["camera.rgb_noise",3.0]'),
     ({"--max-time": ["6"]}, 'settings was [["start.at","random"],["sim.max_time",5.0]], now [["start.at"'),
     ({"--controller": ["mailsim.control.seed:SeedController"]}, 'controller.spec was "seed", now "mailsim.contr'),
 ]

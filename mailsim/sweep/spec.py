@@ -66,6 +66,16 @@ def check_same(stored: dict[str, Any], now: dict[str, Any], out: Path) -> None:
     ...
     mailsim.errors.OutputError: resume: t.csv was started by a different sweep: episodes was 8, now 4; \
 rerun with the options it was started with, or remove t.csv and t.csv.spec.json to start over
+
+    Of lists too long to show whole, the message shows the first entry that differs.
+
+    >>> long = [["camera.rgb_noise", 0.0], ["camera.line_noise", 0.0], ["controller.confidence", 0.9]]
+    >>> check_same({"settings": long}, {"settings": [*long[:2], ["controller.confidence", 0.95]]}, Path("t.csv"))
+    Traceback (most recent call last):
+    ...
+    mailsim.errors.OutputError: resume: t.csv was started by a different sweep: settings[2] was \
+["controller.confidence",0.9], now ["controller.confidence",0.95]; rerun with the options it was started with, \
+or remove t.csv and t.csv.spec.json to start over
     """
     before, after = stored.get("episodes"), now.get("episodes")
     if isinstance(before, int) and isinstance(after, int) and before < after:
@@ -88,9 +98,28 @@ def _first_difference(a: Any, b: Any, path: tuple[str, ...]) -> tuple[str, Any, 
             if found is not None:
                 return found
         return None
+    if isinstance(a, list) and isinstance(b, list) and a != b and _cut(a, b):  # too long to show: the entry
+        i = next(i for i in range(max(len(a), len(b))) if i >= min(len(a), len(b)) or a[i] != b[i])
+        at = ".".join(path) or "spec"
+        return f"{at}[{i}]", a[i] if i < len(a) else _NONE, b[i] if i < len(b) else _NONE
     if a != b:
         return ".".join(path) or "spec", a, b
     return None
+
+
+def _cut(*values: Any) -> bool:
+    """Whether :func:`_show` would cut one of ``values`` short."""
+    return any(_show(v).endswith("...") for v in values)
+
+
+class _None:
+    """An entry one list has and the other lacks."""
+
+    def __repr__(self) -> str:
+        return "nothing"
+
+
+_NONE = _None()
 
 
 def _show(value: Any) -> str:
@@ -99,6 +128,8 @@ def _show(value: Any) -> str:
     >>> _show("2fa2" * 20)
     '"2fa22fa22fa22fa22fa2..."'
     """
+    if value is _NONE:
+        return "nothing"
     text = json.dumps(value, separators=(",", ":"))
     if len(text) <= 60:
         return text
