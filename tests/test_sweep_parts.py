@@ -65,8 +65,11 @@ def test_vary_values_are_typed_by_the_config_module() -> None:
         ),
         (
             ["camera.rgb_noise=1,,2"],
-            "--vary camera.rgb_noise=1,,2: cannot read '1,,2' as a comma-separated list of values, "
-            "e.g. camera.rgb_noise=2,4",
+            "--vary camera.rgb_noise=1,,2: a value between commas is empty, e.g. camera.rgb_noise=2,4",
+        ),
+        (  # YAML's flow lists drop a trailing comma: a typo for 1,2 would run one cell
+            ["camera.rgb_noise=1,"],
+            "--vary camera.rgb_noise=1,: a value between commas is empty, e.g. camera.rgb_noise=2,4",
         ),
         (["camera.rgb_noise"], "--vary camera.rgb_noise: expected KEY=V1,V2,..., e.g. camera.rgb_noise=2,4,8"),
         (["camera.rgb_noise=1,2,1.0"], "--vary camera.rgb_noise: value 1.0 is listed twice"),

@@ -91,6 +91,9 @@ def _parse_axis(text: str) -> Axis:
     example = f"e.g. {key}={_example(info.default)}"
     if not raw.strip():
         raise ConfigError(f"{param('vary')} {text}: expected at least one value after '=', {example}")
+    compact = raw.replace(" ", "")
+    if compact.startswith(",") or compact.endswith(",") or ",," in compact:  # YAML would drop it silently
+        raise ConfigError(f"{param('vary')} {text}: a value between commas is empty, {example}")
     items = parse_value(f"[{raw}]")
     if not isinstance(items, list):
         raise ConfigError(f"{param('vary')} {text}: cannot read {raw!r} as a comma-separated list of values, {example}")
