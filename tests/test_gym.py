@@ -367,3 +367,20 @@ def test_targets_are_taken_as_a_caller_gives_them_and_a_count_below_one_is_refus
             gym.make(name, targets=count)
     with pytest.raises(UsageError, match="targets 0: expected a number of targets >= 1"):
         gym.make(name).reset(seed=1, options={"targets": 0})
+
+
+def test_the_surrogate_checks_its_time_limit_option_as_the_full_environment_does() -> None:
+    from mailsim.errors import ConfigError
+
+    env = gym.make("mailsim/MailDeliverySurrogate-v0")
+    for bad in (-5, None, "x"):
+        with pytest.raises(ConfigError, match="max_time: expected a number > 0"):
+            env.reset(seed=1, options={"max_time": bad})
+    env = gym.make("mailsim/MailDeliverySurrogate-v0")  # (the checker's wrapper minds a reset that raised)
+    _, info = env.reset(seed=1, options={"max_time": 30})
+    while True:
+        _, _, terminated, truncated, info = env.step(0)
+        if terminated or truncated:
+            break
+    assert truncated
+    assert 30.0 <= info["t"] < 60.0  # the limit is the option's, not the config's 900 s

@@ -32,6 +32,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from mailsim.config import check_value, lookup
 from mailsim.episode import Episode, draw_targets
 from mailsim.errors import MailsimError, UsageError
 from mailsim.frozen import frozen
@@ -300,7 +301,9 @@ class SurrogateDeliveryEnv(MailDeliveryEnv):
         if unknown:
             raise UsageError(f"unknown option {sorted(unknown)[0]!r}; expected targets or max_time", param="options")
         targets = targets_of(options.get("targets", self.targets))
-        max_time = float(options.get("max_time", self._config.sim.max_time))
+        max_time = self._config.sim.max_time
+        if "max_time" in options:  # checked as the full environment's is, by the key's own rule
+            max_time = float(check_value(lookup("sim.max_time", "max_time"), options["max_time"], "max_time"))
         episode_seed = self._seeds.next(seed)
         state = _State(
             rng=stream(episode_seed, "surrogate"),
