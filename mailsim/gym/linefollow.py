@@ -46,8 +46,8 @@ class LineFollowEnv(gym.Env[np.ndarray, np.ndarray]):
     Observation: ``Box(float32, (4 * history,))``, each reading ``(r, g, b, line_idx)`` with r, g, b in
     0-255 and line_idx in 0-640. Action: ``Box(-1, 1, (2,), float32)``, (v, w) as fractions of the
     Waffle Pi's limits (``robot.max_speed`` 0.26 m/s, ``robot.max_turn`` 1.82 rad/s); values outside are
-    clipped. Reward: the step's progress along the line in the direction of travel, in units of the
-    distance at top speed (so at most about 1 a step), minus ``lost_penalty`` when the line is lost.
+    clipped. Reward: the step's progress along the line in the map's direction of travel (its office order),
+    in units of the distance at top speed (so at most about 1 a step), minus ``lost_penalty`` when the line is lost.
     Terminated when the robot leaves the map; truncated at ``sim.max_time``. ``info`` holds ground truth
     for evaluation: ``s`` (arc length along the line, m), ``offset`` (signed distance from it, m, left
     positive), ``true_office``, ``t``, ``seed``, ``episode_index``.
