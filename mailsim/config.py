@@ -81,13 +81,14 @@ class Number:
 
 @frozen
 class Position:
-    """A place along the loop in office units (``3.5`` is midway between office 3 and 4) or ``random``."""
+    """A place along the loop in office units (``3.5`` is midway between office 3 and 4), ``random`` (anywhere),
+    or ``between`` (anywhere the camera sees no office patch: between the patches)."""
 
-    expect = "a position >= 0 in office units or 'random'"
+    expect = "a position >= 0 in office units, 'random' or 'between'"
 
     def parse(self, raw: Any) -> float | str:
-        if raw == "random":
-            return "random"
+        if raw in ("random", "between"):
+            return str(raw)
         value = Number(lo=0.0).parse(raw)
         assert value is not None
         return value
@@ -239,7 +240,10 @@ class StartConfig:
     """Where the robot starts."""
 
     at: float | str = _key(
-        0.5, Position(), "position along the loop in office units (3.5 = midway between office 3 and 4), or 'random'"
+        0.5,
+        Position(),
+        "position along the loop in office units (3.5 = midway between office 3 and 4); 'random' anywhere; "
+        "'between' anywhere the camera sees no office patch",
     )
     offset: float = _key(0.0, Number(), "lateral offset from the line, positive to the robot's left", "m")
     heading: float = _key(

@@ -29,16 +29,31 @@ from mailsim.world.raster import Floor, rasterise
 __all__ = ["Lockstep", "Simulation", "World"]
 
 
-def _start_position(at: float | str, n_offices: int, u: float) -> float:
-    """The start position in office units: ``at`` itself, or ``u * n_offices`` for ``'random'``.
+def _start_position(at: float | str, spec: MapSpec, reach: float, u: float) -> float:
+    """The start position in office units: ``at`` itself; ``u * n_offices`` for ``'random'``; for ``'between'``,
+    the point ``u`` of the way through the places where the camera (within ``reach`` of the axle) sees no
+    office patch, laid end to end.
 
     :meth:`MapSpec.config` has checked ``at`` where it was set; this guards configs built by hand.
     """
+    n_offices = len(spec.offices)
     if at == "random":
         return u * n_offices
+    if at == "between":
+        gaps = spec.gaps(reach)
+        if not gaps:
+            raise UsageError(f"start.at: between: {spec.shown} has no place where the camera sees no office patch")
+        left = u * sum(hi - lo for lo, hi in gaps)
+        for lo, hi in gaps:
+            if left < hi - lo:
+                return spec.units_at(lo + left)
+            left -= hi - lo
+        return spec.units_at(gaps[-1][1])
     value = float(at)
     if not 0 <= value < n_offices:
-        raise UsageError(f"start.at: expected a position in [0, {n_offices}) office units or 'random'; got {value:g}")
+        raise UsageError(
+            f"start.at: expected a position in [0, {n_offices}) office units, 'random' or 'between'; got {value:g}"
+        )
     return value
 
 
@@ -233,7 +248,7 @@ class Simulation:
 
     def _start_pose(self, u: float, offset: float, heading: float) -> tuple[float, Pose]:
         spec = self.world.spec
-        at = _start_position(self.config.start.at, len(spec.offices), u)
+        at = _start_position(self.config.start.at, spec, self.config.camera.reach, u)
         x, y, h = spec.loop.at(spec.position_s(at))
         return at, Pose(x - offset * math.sin(h), y + offset * math.cos(h), h + heading)
 

@@ -276,11 +276,13 @@ def test_bad_maps_get_one_clear_line_and_exit_2(cli: Cli, tmp_path: Path, case: 
         ),
         (
             ("--deliver", "7", "--start", "11"),
-            "mailsim: error: --start: start.at: expected a position in [0, 11) office units of {m} or 'random'; got 11",
+            "mailsim: error: --start: start.at: expected a position in [0, 11) office units of {m}, "
+            "'random' or 'between'; got 11",
         ),
         (
             ("--deliver", "7", "--start", "middle"),
-            "mailsim: error: --start: start.at: expected a position >= 0 in office units or 'random'; got 'middle'",
+            "mailsim: error: --start: start.at: expected a position >= 0 in office units, 'random' or 'between'; "
+            "got 'middle'",
         ),
         (
             ("--deliver", "7", "--noise", "hrash"),
@@ -491,8 +493,8 @@ def test_a_map_default_start_outside_the_map_is_refused_with_its_line(cli: Cli, 
     result = cli("maps", "check", path)
     assert result.code == 2
     assert result.err == (
-        f"mailsim: error: {path}:16: defaults.start.at: expected a position in [0, 4) office units of {path} "
-        "or 'random'; got 4\n"
+        f"mailsim: error: {path}:16: defaults.start.at: expected a position in [0, 4) office units of {path}, "
+        "'random' or 'between'; got 4\n"
     )
 
 

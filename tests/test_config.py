@@ -131,7 +131,10 @@ def test_later_settings_win_and_others_are_kept() -> None:
             "--set: localizer.forward: expected three probabilities (previous, same, next) "
             "that sum to 1, e.g. 0,0.05,0.95; got '0.5,0.5,0.5'",
         ),
-        ("start.at=middle", "--set: start.at: expected a position >= 0 in office units or 'random'; got 'middle'"),
+        (
+            "start.at=middle",
+            "--set: start.at: expected a position >= 0 in office units, 'random' or 'between'; got 'middle'",
+        ),
         ("robot.max_speed=null", "--set: robot.max_speed: expected a number > 0; got null"),
         ("camera.rgb_noise", "--set camera.rgb_noise: expected KEY=VALUE, e.g. camera.rgb_noise=5"),
     ],

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from pathlib import Path
 
@@ -9,7 +10,7 @@ import pytest
 from support import SMALL_MAP
 
 from mailsim.config import apply_settings, parse_setting
-from mailsim.errors import ConfigError
+from mailsim.errors import ConfigError, UsageError
 from mailsim.robot import Command
 from mailsim.sim import Simulation, World
 
@@ -46,3 +47,37 @@ def test_driving_past_the_floor_marks_the_simulation_off_the_map(galbraith: Worl
     assert sim.off_map
     assert reading.rgb == (255.0, 255.0, 255.0)
     assert reading.line_idx == 0
+
+
+def test_a_start_between_the_patches_has_no_patch_in_the_camera_s_view(galbraith: World) -> None:
+    from mailsim.layers import layered_settings
+
+    def first_views(at: str) -> list[tuple[float, tuple[float, float, float]]]:
+        config = galbraith.config(layered_settings(noise="none", start=at))
+        views = []
+        for seed in range(60):
+            sim = Simulation(galbraith, config)
+            reading = sim.reset(seed)
+            views.append((sim.start_at, reading.rgb))
+        return views
+
+    between, anywhere = first_views("between"), first_views("random")
+    assert all(min(rgb) > 210 for _, rgb in between)  # floor and line only: no office's colour
+    assert any(min(rgb) <= 210 for _, rgb in anywhere)  # where a random start can begin
+    starts = [at for at, _ in between]
+    assert len(set(starts)) == 60  # drawn, one per seed
+    assert starts == [at for at, _ in first_views("between")]  # and the same for the same seeds
+    spec, length = galbraith.spec, galbraith.spec.loop.length
+    gaps = spec.gaps(galbraith.config().camera.reach)
+    for at in starts:  # each within a gap between two patches (the last one wraps past the loop's end)
+        s = spec.position_s(at)
+        assert any(lo <= t <= hi for lo, hi in gaps for t in (s, s + length))
+    assert len({math.floor(at) for at in starts}) >= 5  # gaps all round the loop
+
+
+def test_a_map_with_no_place_between_its_patches_refuses_a_start_between_them(galbraith: World) -> None:
+    from mailsim.sim import _start_position
+
+    assert galbraith.spec.gaps(5.0) == []  # every place within 5 m of a patch
+    with pytest.raises(UsageError, match="between: galbraith has no place where the camera sees no office patch"):
+        _start_position("between", galbraith.spec, 5.0, 0.5)

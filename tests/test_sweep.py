@@ -503,7 +503,8 @@ BAD_INPUT: list[tuple[Options, str]] = [
     ),
     (
         {"--vary": ["start.at=1,11"]},
-        "mailsim: error: --vary: start.at: expected a position in [0, 11) office units of {map} or 'random'; got 11",
+        "mailsim: error: --vary: start.at: expected a position in [0, 11) office units of {map}, 'random' or "
+        "'between'; got 11",
     ),
     (
         {"--vary": ["camera.rgb_noise=2,4"], "--set": ["camera.rgb_noise=3"]},

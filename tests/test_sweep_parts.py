@@ -79,7 +79,7 @@ def test_vary_values_are_typed_by_the_config_module() -> None:
         ),
         (
             ["start.at=0.5,elsewhere"],
-            "--vary start.at: expected a position >= 0 in office units or 'random'; got 'elsewhere'",
+            "--vary start.at: expected a position >= 0 in office units, 'random' or 'between'; got 'elsewhere'",
         ),
     ],
 )

@@ -52,7 +52,8 @@ StartOption = Annotated[
     typer.Option(
         "--start",
         metavar="SPEC",
-        help="Start position in office units (3.5 = midway between office 3 and 4) or 'random'.",
+        help="Start position in office units (3.5 = midway between office 3 and 4), 'random' (anywhere) or "
+        "'between' (anywhere the camera sees no office patch).",
     ),
 ]
 RenderOption = Annotated[

@@ -123,10 +123,16 @@ class MapSpec:
         layered = [*self.defaults, *settings]
         config = apply_settings(Config(), layered)
         at, n = config.start.at, len(self.offices)
-        if at != "random" and not 0 <= float(at) < n:
+        if at not in ("random", "between") and not 0 <= float(at) < n:
             origin = next((s.origin for s in reversed(layered) if s.key == "start.at"), "start.at")
-            expected = f"a position in [0, {n}) office units of {self.shown} or 'random'"
+            expected = f"a position in [0, {n}) office units of {self.shown}, 'random' or 'between'"
             raise ConfigError(f"{origin}: expected {expected}; got {float(at):g}")
+        if at == "between" and not self.gaps(config.camera.reach):
+            origin = next((s.origin for s in reversed(layered) if s.key == "start.at"), "start.at")
+            raise ConfigError(
+                f"{origin}: between: {self.shown} has no place where the camera sees no office patch; "
+                "expected a position in office units or 'random'"
+            )
         room = self.room_within(self.floor_bounds(self.resolution)) - self.resolution
         if config.camera.reach >= room:
             keys = ("camera.ahead", "camera.width", "camera.length")
@@ -157,6 +163,31 @@ class MapSpec:
         asks for it."""
         source = Path(self.source)
         return source.stem if bundled_maps().get(source.stem) == source else self.source
+
+    def gaps(self, reach: float) -> list[tuple[float, float]]:
+        """Arc-length spans where an axle is at least ``reach`` (m) from every office patch, either way along
+        the line: the camera, within ``reach`` of the axle, sees no patch there. In loop order; each
+        ``(start, end)`` with ``start < end``, the last one's end past the loop's length if it wraps."""
+        length = self.loop.length
+        blocked = sorted((lo - reach, hi + reach) for lo, hi in (o.span for o in self.offices))
+        spans: list[tuple[float, float]] = []
+        for (_, hi), (lo, _) in zip(blocked, [*blocked[1:], (blocked[0][0] + length, 0.0)], strict=True):
+            if lo > hi:
+                spans.append((hi, lo))
+        return spans
+
+    def units_at(self, s: float) -> float:
+        """The position in office units of arc length ``s``: the inverse of :meth:`position_s`."""
+        n, length = len(self.offices), self.loop.length
+        s %= length
+        for k in range(n):
+            s0, s1 = self.offices[k].s, self.offices[(k + 1) % n].s
+            if s1 <= s0:
+                s1 += length
+            for t in (s, s + length):
+                if s0 <= t < s1:
+                    return (k + (t - s0) / (s1 - s0)) % n
+        return 0.0
 
     def position_s(self, at: float) -> float:
         """Arc length of position ``at`` in office units: office k's centre is ``k``; wraps."""
