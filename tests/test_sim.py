@@ -81,3 +81,22 @@ def test_a_map_with_no_place_between_its_patches_refuses_a_start_between_them(ga
     assert galbraith.spec.gaps(5.0) == []  # every place within 5 m of a patch
     with pytest.raises(UsageError, match="between: galbraith has no place where the camera sees no office patch"):
         _start_position("between", galbraith.spec, 5.0, 0.5)
+
+
+DENSE_OFFICES = ["[0.5, 0]", "[1.2, 0]", "[1.9, 0]", "[2.6, 0]", "[3, 0.7]", "[3, 1.4]", "[2.4, 2]", "[1.7, 2]"]
+DENSE_OFFICES += ["[1.0, 2]", "[0.3, 2]", "[0, 1.2]", "[0, 0.5]"]
+
+
+def test_a_start_between_patches_on_a_map_without_room_between_them_is_refused_with_where_it_was_set(
+    write_map: Callable[..., Path],
+) -> None:
+    offices = "".join(f"  - {{colour: {('red', 'blue')[i % 2]}, at: {at}}}\n" for i, at in enumerate(DENSE_OFFICES))
+    path = write_map(SMALL_MAP.split("offices:")[0] + "offices:\n" + offices, "dense.yaml")
+    world = World.load(path)
+    world.config([parse_setting("start.at=between")])  # 11 mm at one corner: room enough
+    with pytest.raises(ConfigError) as caught:  # a camera that sees farther: none
+        world.config([parse_setting("camera.ahead=0.2"), parse_setting("start.at=between")])
+    assert str(caught.value) == (
+        f"settings: start.at: between: {path} has no place where the camera sees no office patch; "
+        "expected a position in office units or 'random'"
+    )
