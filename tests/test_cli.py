@@ -636,6 +636,20 @@ def test_the_corner_radius_where_maps_check_starts_to_warn_is_the_documented_one
     assert radius in (ROOT / "docs" / "maps.md").read_text(encoding="utf-8")
 
 
+def test_maps_check_warns_of_palette_colours_the_camera_cannot_tell_apart(
+    cli: Cli, write_map: Callable[..., Path]
+) -> None:
+    path = write_map(SMALL_MAP.replace("blue: [0, 0, 255]", "blue: [254, 1, 0]"), "close.yaml")  # beside red
+    result = cli("maps", "check", path)
+    assert result.code == 0  # a warning: the map is valid
+    [warning] = result.err.splitlines()
+    assert warning.startswith(f"mailsim: warning: {path}: palette colours red [255, 0, 0] and blue [254, 1, 0] are ")
+    assert warning.endswith(
+        "of the time under the map's camera noise: the localizer cannot tell them apart; move them apart in RGB"
+    )
+    assert cli("maps", "check", write_map(SMALL_MAP, "apart.yaml")).err == ""  # red and blue: never
+
+
 # --- an environment that lacks one of mailsim's dependencies --------------------------------------------
 
 

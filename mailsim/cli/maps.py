@@ -1,5 +1,6 @@
 """``mailsim maps check|list|new`` and ``mailsim render``: validating, listing, generating and drawing maps."""
 
+import itertools
 import os
 from pathlib import Path
 from typing import Annotated, Any
@@ -10,6 +11,7 @@ from mailsim.cli.common import JsonOption, MapOption, cli_message, err, print_js
 from mailsim.cli.complete import complete_map
 from mailsim.errors import MailsimError, OutputError
 from mailsim.files import check_output, save_atomic
+from mailsim.plan.colours import confusions
 from mailsim.sim import World
 from mailsim.world.bundled import bundled_maps
 from mailsim.world.generate import SHAPES, generate_map
@@ -42,7 +44,18 @@ def check(
             bad += 1
             continue
         spec = world.spec
-        threshold = world.config().controller.office_threshold
+        config = world.config()
+        threshold = config.controller.office_threshold
+        names = list(spec.palette)
+        misread = confusions(list(spec.palette.values()), config.camera)
+        for t, c in itertools.combinations(range(len(names)), 2):
+            p = max(misread[c, t], misread[t, c])
+            if p >= CONFUSED:
+                err(
+                    f"mailsim: warning: {path}: palette colours {names[t]} {list(spec.palette[names[t]])} and "
+                    f"{names[c]} {list(spec.palette[names[c]])} are read for each other {p:.1%} of the time under the "
+                    "map's camera noise: the localizer cannot tell them apart; move them apart in RGB"
+                )
         for x, y, darkest in world.phantom_offices():
             err(
                 f"mailsim: warning: {path}: at [{x:.2f}, {y:.2f}] the line reads {darkest:.0f} in one channel, "
@@ -54,6 +67,11 @@ def check(
             f"{len(spec.palette)} colours, doors {spec.doors}"
         )
     return 2 if bad else 0
+
+
+CONFUSED = 0.01
+"""How often two palette colours may be read for each other, under a map's own camera noise, before
+``maps check`` warns: the seed's palette is far from it."""
 
 
 def map_summary(spec: MapSpec, file: Path) -> dict[str, Any]:
