@@ -448,16 +448,22 @@ def test_deliver_with_an_equals_sign(cli: Cli) -> None:
     assert data["targets"] == [7, 9]
 
 
-def test_a_crash_keeps_its_traceback_and_exits_3(cli: Cli, tmp_path: Path) -> None:
+def _crashy(tmp_path: Path, message: str) -> Path:
+    """A module whose ``Crashy`` is the seed controller raising ``ValueError(message)`` (an expression) after 1 s."""
     module = tmp_path / "crashy.py"
     module.write_text(
         "from mailsim import SeedController\n"
         "class Crashy(SeedController):\n"
         "    def act(self, reading, t):\n"
         "        if t > 1:\n"
-        "            raise ValueError('oops')\n"
+        f"            raise ValueError({message})\n"
         "        return super().act(reading, t)\n"
     )
+    return module
+
+
+def test_a_crash_keeps_its_traceback_and_exits_3(cli: Cli, tmp_path: Path) -> None:
+    module = _crashy(tmp_path, "'oops'")
     result = cli(*DEMO, "--seed", "1", "-q", "--controller", f"{module}:Crashy")
     assert result.code == 3
     assert "Traceback (most recent call last)" in result.err
@@ -466,15 +472,7 @@ def test_a_crash_keeps_its_traceback_and_exits_3(cli: Cli, tmp_path: Path) -> No
 
 
 def test_a_crash_without_a_seed_names_the_drawn_seed_that_repeats_it(cli: Cli, tmp_path: Path) -> None:
-    module = tmp_path / "noisy_crash.py"
-    module.write_text(
-        "from mailsim import SeedController\n"
-        "class Crashy(SeedController):\n"
-        "    def act(self, reading, t):\n"
-        "        if t > 1:\n"
-        "            raise ValueError(f'at {reading}')  # the camera's noise: the seed's\n"
-        "        return super().act(reading, t)\n"
-    )
+    module = _crashy(tmp_path, "f'at {reading}'")  # the camera's noise: the seed's
     args = [*DEMO, "-q", "--controller", f"{module}:Crashy"]
     first = cli(*args)
     assert first.code == 3

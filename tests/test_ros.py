@@ -380,6 +380,7 @@ import rospy
 import service  # the node's own module beside it, not a ROS one
 from rospy.exceptions import ROSInterruptException
 from rospy.timer import Rate
+from rospy.core import is_shutdown_requested
 from geometry_msgs.msg import Point32, Polygon, PoseWithCovarianceStamped, TransformStamped
 rospy.init_node("shapes")
 got = []
@@ -388,19 +389,21 @@ rospy.Publisher("outline", Polygon, queue_size=1).publish(Polygon([Point32(1, 2,
 rospy.Publisher("pose", PoseWithCovarianceStamped, queue_size=1).publish(PoseWithCovarianceStamped())
 Rate(10).sleep()
 pose = PoseWithCovarianceStamped()
-rospy.loginfo("%s %s %s %s %s", got[0].points[0], len(pose.pose.covariance), TransformStamped().child_frame_id == "",
+rospy.loginfo("%s %s %s %s %s %s", got[0].points[0], len(pose.pose.covariance), TransformStamped().child_frame_id == "",
               ROSInterruptException is rospy.ROSInterruptException,  # as import rospy makes rospy.core:
-              (rospy.core.is_initialized(), rospy.rostime.get_time(), rospy.resolve_name("~x")))
+              (rospy.core.is_initialized(), rospy.rostime.get_time(), rospy.resolve_name("~x")),
+              (rospy.remap_name("outline"), rospy.remap_name("/outline"), is_shutdown_requested()))
 """
 
 
 def test_rospy_s_own_modules_and_the_rest_of_geometry_msgs(cli: Callable[..., CliResult], tmp_path: Path) -> None:
     node = _node(tmp_path, "shapes.py", GEOMETRY_NODE)
     _node(tmp_path, "service.py", "NAME = 'service'\n")
-    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "0.5", "--json")
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "0.5", "--json"]
+    result = cli("ros", node, *args, "--", "outline:=shape")  # both ends of the topic remapped alike
     [line] = [t for t in _log_texts(json.loads(result.out)) if "True" in t]
     # the polygon crossed a topic as genpy would carry it; a covariance is 36 zeros by default
-    assert line.endswith("]: x: 1\ny: 2\nz: 3 36 True True (True, 0.1, '/shapes/x')")
+    assert line.endswith("]: x: 1\ny: 2\nz: 3 36 True True (True, 0.1, '/shapes/x') ('/shape', '/outline', False)")
 
 
 DRIVER_TYPO = """\

@@ -6,7 +6,6 @@ this command runs: the nodes and their arguments become that controller's name.
 
 import shlex
 from collections.abc import Sequence
-from contextlib import nullcontext
 from pathlib import Path
 from typing import Annotated
 
@@ -26,7 +25,7 @@ from mailsim.cli.common import (
     StartOption,
 )
 from mailsim.config import check_value, lookup
-from mailsim.ros.bridge import node_spec, started_early
+from mailsim.ros.bridge import node_spec
 
 NODE_ARGS = "--node-args"
 """The hidden option that carries what followed ``--`` (see :func:`split_node_args`)."""
@@ -80,23 +79,19 @@ def ros(
     # as a YAML single-quoted string, so that the path is the value whatever it holds (" #", "yes", ": ")
     quoted = None if python is None else "'" + python.replace("'", "''") + "'"
     settings = [*(sets or ()), *([f"ros.python={quoted}"] if quoted is not None else [])]
-    spec = node_spec([str(n) for n in nodes], shlex.split(node_args))
-    # without --python, run starts them itself, under mailsim's own interpreter
-    early = started_early(spec.removeprefix("ros:"), python) if python is not None else nullcontext()
-    with early:
-        return run_cmd.run(
-            map_path,
-            deliver,
-            seed=seed,
-            start=start,
-            noise=noise,
-            sets=settings,
-            json_out=json_out,
-            max_time=max_time,
-            controller=spec,
-            render=render,
-            quiet=quiet,
-        )
+    return run_cmd.run(
+        map_path,
+        deliver,
+        seed=seed,
+        start=start,
+        noise=noise,
+        sets=settings,
+        json_out=json_out,
+        max_time=max_time,
+        controller=node_spec([str(n) for n in nodes], shlex.split(node_args)),
+        render=render,
+        quiet=quiet,
+    )
 
 
 def register(app: typer.Typer) -> None:

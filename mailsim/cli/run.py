@@ -94,14 +94,22 @@ def run(
 
 
 def _nodes_started_early(controller: str, sets: Sequence[str]) -> AbstractContextManager[object]:
-    """For a ``ros:`` controller, its nodes' processes started now, under mailsim's own interpreter unless a
-    setting names another (``mailsim ros --python`` starts its nodes itself); see
-    :func:`~mailsim.ros.bridge.started_early`."""
-    if not controller.startswith("ros:") or any(s.partition("=")[0].strip() == "ros.python" for s in sets):
+    """For a ``ros:`` controller, its nodes' processes started now (see :func:`~mailsim.ros.bridge.started_early`),
+    under the interpreter the last ``ros.python`` setting names, or mailsim's own. A value that setting cannot
+    take is left for the config to refuse, with its own message, and nothing is started."""
+    if not controller.startswith("ros:"):
         return nullcontext()
+    from mailsim.config import check_value, lookup, parse_setting
     from mailsim.ros.bridge import started_early
 
-    return started_early(controller.removeprefix("ros:"))
+    python = "current"
+    for text in sets:
+        if text.partition("=")[0].strip() == "ros.python":
+            try:
+                python = check_value(lookup("ros.python", "ros.python"), parse_setting(text).value, "ros.python")
+            except MailsimError:
+                return nullcontext()
+    return started_early(controller.removeprefix("ros:"), python)
 
 
 def _episode(

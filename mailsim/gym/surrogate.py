@@ -37,13 +37,14 @@ from mailsim.episode import Episode, draw_targets
 from mailsim.errors import MailsimError, UsageError
 from mailsim.frozen import frozen
 from mailsim.gym.agent import AgentAction
+from mailsim.gym.common import world
 from mailsim.gym.delivery import MailDeliveryEnv
 from mailsim.localize import BayesLocalizer
 from mailsim.messages import Direction, Outcome
 from mailsim.plan import PlanningContext, Situation
 from mailsim.rng import SeedLike, stream
 from mailsim.task import targets_of
-from mailsim.world.mapspec import MapSpec, load_map
+from mailsim.world.mapspec import MapSpec
 
 __all__ = [
     "OFF_OFFICE",
@@ -107,7 +108,7 @@ class Transitions:
         if self.layout is not None:
             return self.layout
         try:
-            return layout(load_map(self.map))
+            return layout(world(self.map).spec)  # (the environments' own loader: loaded once a process)
         except MailsimError:  # a map file that has moved or gone: only its office and colour counts are known
             return None
 

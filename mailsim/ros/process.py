@@ -165,17 +165,12 @@ class NodeProcess:
 def started_ahead(nodes: Sequence[tuple[Path, str]]) -> Iterator[None]:
     """Start a process for each node file ``path`` under ``python`` of ``nodes`` now, for the block's first
     :class:`NodeProcess` of them to take; the block's end ends those that none took."""
-    early = []
-    for path, python in nodes:
-        launch = _Launch.of(path, python)
-        _SPARES.prepare(launch)
-        early.append((launch, _SPARES.waiting.get(launch)))
+    early = [(launch, _SPARES.prepare(launch)) for launch in (_Launch.of(path, python) for path, python in nodes)]
     try:
         yield
     finally:
         for launch, started in early:
-            if started is not None and _SPARES.waiting.get(launch) is started:  # not taken (another interpreter)
-                _discard(_SPARES.waiting.pop(launch))
+            _SPARES.end(launch, started)
 
 
 Started = tuple[subprocess.Popen[bytes], int, int, int]
@@ -272,7 +267,8 @@ class _Spares:
             return None
         return started  # waiting, or failed to start by itself (an interpreter that cannot run it): said once
 
-    def prepare(self, launch: _Launch) -> None:
+    def prepare(self, launch: _Launch) -> Started:
+        """The process waiting for ``launch``'s next start: started now if none waits."""
         if launch not in self.waiting:
             if not self.at_exit:
                 atexit.register(self.close)
@@ -280,6 +276,12 @@ class _Spares:
             while len(self.waiting) >= self.LIMIT:
                 _discard(self.waiting.pop(next(iter(self.waiting))))
             self.waiting[launch] = launch.start(warm=True)
+        return self.waiting[launch]
+
+    def end(self, launch: _Launch, started: Started) -> None:
+        """End ``started`` if it still waits for ``launch`` (no episode took it)."""
+        if self.waiting.get(launch) is started:
+            _discard(self.waiting.pop(launch))
 
     def close(self) -> None:
         """End every process still waiting (at exit)."""

@@ -112,14 +112,8 @@ def _cut(*values: Any) -> bool:
     return any(_show(v).endswith("...") for v in values)
 
 
-class _None:
-    """An entry one list has and the other lacks."""
-
-    def __repr__(self) -> str:
-        return "nothing"
-
-
-_NONE = _None()
+_NONE = object()
+"""An entry one list has and the other lacks (shown as ``nothing``)."""
 
 
 def _show(value: Any) -> str:

@@ -92,6 +92,8 @@ class Node:
         self.shutdown_reason = None
         self.hooks = []
         self.remaps = {}
+        self.mappings = {}
+        """the ``name:=value`` arguments as written (rospy's ``remap_name`` looks names up in them)"""
         self.params = {}
         self.subs = {}
         self.latched = {}
@@ -103,8 +105,9 @@ class Node:
 
     # --- names ------------------------------------------------------------------------------------
 
-    def resolve(self, name):
-        """A graph name made global: ``~x`` is private to the node, ``x`` relative to ``/``; remapped."""
+    def resolve(self, name, remap=True):
+        """A graph name made global: ``~x`` is private to the node, ``x`` relative to ``/``; remapped
+        (unless not ``remap``)."""
         name = str(name)
         if name.startswith("~"):
             full = f"{self.name or '/unnamed'}/{name[1:]}"
@@ -112,7 +115,7 @@ class Node:
             full = name
         else:
             full = self.namespace.rstrip("/") + "/" + name
-        return self.remaps.get(full, full)
+        return self.remaps.get(full, full) if remap else full
 
     # --- topics -----------------------------------------------------------------------------------
 

@@ -128,6 +128,7 @@ def init_node(name, argv=None, anonymous=False, log_level=None, disable_rostime=
             NODE.params[NODE.name + "/" + key[1:]] = _param_value(value)
     for key, value in mappings:  # remappings, resolved now that the name is known
         if not key.startswith("_"):
+            NODE.mappings[key] = value
             NODE.remaps[NODE.resolve(key)] = NODE.resolve(value)
     NODE.record("init", NODE.name)
 
@@ -176,8 +177,11 @@ def resolve_name(name, caller_id=None):
 
 
 def remap_name(name, caller_id=None, resolved=True):
-    """What ``name`` is remapped to (by ``name:=value`` arguments), or ``name``."""
-    return NODE.remaps.get(NODE.resolve(name), name)
+    """What ``name``, as written, is remapped to by a ``name:=value`` argument (resolved), or ``name`` itself:
+    rospy looks the name up as written, so ``remap_name("/chatter")`` is not remapped by ``chatter:=x``."""
+    if name in NODE.mappings:
+        return NODE.resolve(NODE.mappings[name], remap=False)
+    return name
 
 
 def is_initialized():
@@ -195,8 +199,8 @@ def is_shutdown():
     return NODE.shutdown
 
 
-def is_shutdown_requested():
-    return NODE.shutdown
+is_shutdown_requested = is_shutdown
+"""rospy's name for :func:`is_shutdown` in its ``core``"""
 
 
 def signal_shutdown(reason):
@@ -507,14 +511,16 @@ _INSTEAD = {
 
 
 _MODULES = ("client", "core", "exceptions", "names", "rostime", "timer", "topics")
-"""rospy's own modules, which ``import rospy`` makes attributes of it (``rospy.core.is_shutdown()``)."""
+"""rospy's own modules, where it keeps the names it exports (``from rospy.timer import Rate``,
+``rospy.core.is_shutdown()``): here each is this module itself, whose names they all are."""
+
+for _name in _MODULES:
+    sys.modules[f"{__name__}.{_name}"] = sys.modules[__name__]
 
 
 def __getattr__(name):
     if name.startswith("__"):
         raise AttributeError(name)
     if name not in _MODULES:
-        _unsupported(f"rospy.{name}", _INSTEAD.get(name))
-    import importlib
-
-    return importlib.import_module(f"rospy.{name}")
+        _unsupported(f"rospy.{name}", _INSTEAD.get(name))  # raises
+    return sys.modules[__name__]
