@@ -12,10 +12,11 @@ over it.
 from __future__ import annotations
 
 import math
+import numbers
 import operator
 import time
 from collections import deque
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import TracebackType
 from typing import Any, NamedTuple, NoReturn
 
@@ -176,15 +177,24 @@ def draw_targets(world: World, targets: Targets, seed: SeedLike) -> tuple[int, .
 class _Log:
     """The episode's :class:`~mailsim.control.base.Recorder`: events with ground truth added."""
 
-    def __init__(self, sim: Simulation, controller_name: str = "") -> None:
+    def __init__(
+        self, sim: Simulation, controller_name: str = "", on_event: Callable[[Event], None] | None = None
+    ) -> None:
         self.sim = sim
         self.events: list[Event] = []
         self.controller_name = controller_name
+        self._on_event = on_event
         self._colour_of = [o.colour for o in sim.world.spec.offices]
         self._names = sim.world.spec.colour_names
 
+    def add(self, event: Event) -> None:
+        """Record ``event`` and pass it on as it happens."""
+        self.events.append(event)
+        if self._on_event is not None:
+            self._on_event(event)
+
     def detected(self, t: float) -> None:
-        self.events.append(Event(t, EventKind.DETECTED, {"true_office": self.sim.camera_office()}))
+        self.add(Event(t, EventKind.DETECTED, {"true_office": self.sim.camera_office()}))
 
     def _broken(self, call: str, what: str, expected: str) -> NoReturn:
         raise ContractError(f"controller {self.controller_name!r}: recorder.{call} {what}; expected {expected}")
@@ -207,7 +217,7 @@ class _Log:
         true = self.sim.camera_office()
         true_colour = self._colour_of[true] if true is not None else None
         office, confidence = most_likely(belief)
-        self.events.append(
+        self.add(
             Event(
                 t,
                 EventKind.MEASURED,
@@ -225,13 +235,28 @@ class _Log:
         )
 
     def state(self, t: float, name: str) -> None:
-        self.events.append(Event(t, EventKind.STATE, {"state": name}))
+        self.add(Event(t, EventKind.STATE, {"state": name}))
 
     def turned(self, t: float, direction: Direction) -> None:
-        self.events.append(Event(t, EventKind.TURNED, {"direction": str(direction)}))
+        self.add(Event(t, EventKind.TURNED, {"direction": str(direction)}))
 
     def log(self, t: float, node: str, level: str, text: str) -> None:
-        self.events.append(Event(t, EventKind.LOG, {"node": node, "level": level, "text": text}))
+        self.add(Event(t, EventKind.LOG, {"node": node, "level": level, "text": text}))
+
+
+def _office_id(value: object, n: int) -> bool:
+    """Whether ``value`` is an office id of a map with ``n`` offices (an int or numpy's, not a bool)."""
+    try:
+        return not isinstance(value, bool) and 0 <= operator.index(value) < n  # type: ignore[arg-type]
+    except TypeError:
+        return False
+
+
+def _probability(value: object) -> bool:
+    """Whether ``value`` is a probability (a normalised belief's largest entry may round a hair past 1)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        return False
+    return 0.0 <= float(value) <= 1.0 + 1e-9
 
 
 def _is_index(colour: object, names: Sequence[str]) -> bool:
@@ -299,6 +324,8 @@ class Episode:
         controller_name: how the result names the controller.
         record_trajectory: keep every pose for pictures (off in sweeps).
         lockstep: step this episode together with others on the same world (see :func:`step_together`).
+        on_event: called with each event as it is recorded, from the controller's first report on (a live
+            log: the CLI prints each line as it happens, so a crash leaves the log up to it).
 
     Raises:
         UsageError: a target the map lacks; ConfigError: a config the map cannot carry (a camera that
@@ -319,6 +346,7 @@ class Episode:
         controller_name: str = "seed",
         record_trajectory: bool = True,
         lockstep: Lockstep | None = None,
+        on_event: Callable[[Event], None] | None = None,
     ) -> None:
         self.task = task = DeliveryTask(draw_targets(world, targets, seed), config.sim.max_time, config.sim.dt)
         self._max_steps = task.max_steps
@@ -326,7 +354,7 @@ class Episode:
         self.world, self.config, self.seed, self.controller_name = world, config, seed, controller_name
         self.sim = sim = Simulation(world, config) if lockstep is None else lockstep.simulation(config)
         self.reading = sim.reset(seed)
-        self._log = _Log(sim, controller_name)
+        self._log = _Log(sim, controller_name, on_event)
         self.context = controller_context(sim, self.task.targets, self._log)
         self._poses: list[Pose] | None = [sim.pose] if record_trajectory else None
         self._recent: deque[Pose] = deque([sim.pose], maxlen=RECENT_STEPS)
@@ -354,6 +382,21 @@ class Episode:
     def t(self) -> float:
         """Simulated time of the next step, seconds."""
         return self.sim.t
+
+    def play(self) -> EpisodeResult:
+        """Ask the controller for an action at every step until the episode is over; close it; the result.
+
+        Raises:
+            RuntimeError: the episode has no controller (its actions come from outside: :meth:`step` it).
+        """
+        controller = self.controller
+        if controller is None:
+            raise RuntimeError("this episode's actions come from outside: step() it")
+        act, step = controller.act, self.step
+        while not self.done:
+            step(act(self.reading, self.t))
+        self.close()  # before scoring, so that what the controller reports as it closes is in the result
+        return self.result()
 
     def step(self, action: Action) -> Step:
         """Apply ``action`` at time :attr:`t`: score its delivery, then drive one step unless it says done.
@@ -391,7 +434,7 @@ class Episode:
         self.reading = reading
         self._recent.append(pose)
         if reading.line_idx == 0:
-            self._dark(abs(action.v) * sim.dt)
+            self._dark(abs(sim.robot.v) * sim.dt)  # the speed driven: the command within the robot's limits
         elif self._dark_m:
             self._line_found()
         if self._poses is not None:
@@ -415,7 +458,7 @@ class Episode:
                 EventKind.LINE_LOST,
                 {"since": round(self._line_seen_t, 6), "distance_m": round(self._dark_m, 3), "found_at": None},
             )
-            self._log.events.append(self._lost)
+            self._log.add(self._lost)
 
     def _line_found(self) -> None:
         self._dark_m = 0.0
@@ -457,6 +500,14 @@ class Episode:
                 f"delivered for office {claim.target!r}",
                 f"an office id of {self.world.spec.name}, 0-{n - 1}, or None for the nearest pending target",
             )
+        if not (claim.believed is None or _office_id(claim.believed, n)):
+            self._broken(
+                f"delivered believing office {claim.believed!r}",
+                f"the office id it believes it is at, 0-{n - 1}, or None",
+            )
+        confidence = claim.confidence
+        if not (confidence is None or _probability(confidence)):
+            self._broken(f"delivered with confidence {confidence!r}", "a probability, 0-1, or None")
         sim, task = self.sim, self.task
         t = sim.t
         if claim.at is None and claim.target is not None:
@@ -469,7 +520,7 @@ class Episode:
             candidates = task.pending() or task.targets
             nearest = min(candidates, key=lambda i: (_loop_gap(s, spec.offices[i].s, spec.loop.length), i))
             record = task.score(claim, self.world.footprint_office(pose), t, target=nearest)
-        self._log.events.append(Event(t, EventKind.DELIVERED, record.fields()))
+        self._log.add(Event(t, EventKind.DELIVERED, record.fields()))
         return task.reward(record)
 
     def result(self) -> EpisodeResult:
@@ -484,7 +535,7 @@ class Episode:
             raise RuntimeError("the episode is still running; step it until done")
         sim, task = self.sim, self.task
         outcome = task.outcome(finished=self._finished, off_map=sim.off_map)
-        self._log.events.append(Event(sim.t, EventKind.END, {"outcome": str(outcome)}))
+        self._log.add(Event(sim.t, EventKind.END, {"outcome": str(outcome)}))
         poses = self._poses if self._poses is not None else []
         self._result = EpisodeResult(
             seed=self.seed if isinstance(self.seed, int) else None,
@@ -539,6 +590,7 @@ def run_episode(
     *,
     controller_name: str = "seed",
     record_trajectory: bool = True,
+    on_event: Callable[[Event], None] | None = None,
 ) -> EpisodeResult:
     """Run one episode of ``controller`` delivering to ``targets`` on ``world``.
 
@@ -550,6 +602,7 @@ def run_episode(
         controller: reset at the start, asked to act at every step, closed at the end.
         controller_name: how the result names the controller.
         record_trajectory: keep every pose (for pictures).
+        on_event: called with each event as it is recorded (see :class:`Episode`).
 
     BLAS runs on one thread during the episode (see :func:`~mailsim.camera.single_threaded_blas`).
 
@@ -575,25 +628,41 @@ def run_episode(
             controller,
             controller_name=controller_name,
             record_trajectory=record_trajectory,
+            on_event=on_event,
         ) as episode,
     ):
-        act, step = controller.act, episode.step
-        while not episode.done:
-            step(act(episode.reading, episode.t))
-        episode.close()  # before scoring, so that what the controller reports as it closes is in the result
-        return episode.result()
+        return episode.play()
 
 
-def step_together(lockstep: Lockstep, episodes: Sequence[Episode], actions: Sequence[Action]) -> list[Step]:
+def step_together(
+    lockstep: Lockstep,
+    episodes: Sequence[Episode],
+    actions: Sequence[Action],
+    failed: Callable[[int, Exception], None] | None = None,
+) -> list[Step | None]:
     """Apply each action to its episode, as :meth:`Episode.step` does, moving them all in one ``lockstep``.
 
     Every episode must have been made with ``lockstep`` and not be over; those that end in this step
     leave the lockstep's space. Each gets the step it would have got alone, to the bit.
+
+    An action its episode refuses (a :class:`~mailsim.errors.ContractError`: not an Action, not finite, a
+    delivery for no office) raises, unless ``failed`` is given: it is then told the episode's index and the
+    exception, the episode leaves the space and its step is None, and the others move on.
     """
     steps: list[Step | None] = []
     moving: list[tuple[Episode, Action, float]] = []
-    for episode, action in zip(episodes, actions, strict=True):
-        reward, ended = episode._begin(action)
+    refused: list[int] = []
+    for k, (episode, action) in enumerate(zip(episodes, actions, strict=True)):
+        try:
+            reward, ended = episode._begin(action)
+        except Exception as exc:
+            if failed is None:
+                raise
+            failed(k, exc)
+            episode.sim.release()
+            refused.append(k)
+            steps.append(None)
+            continue
         steps.append(ended)
         if ended is None:
             moving.append((episode, action, reward))
@@ -601,9 +670,9 @@ def step_together(lockstep: Lockstep, episodes: Sequence[Episode], actions: Sequ
             episode.sim.release()
     readings = lockstep.step([e.sim for e, _, _ in moving], [a for _, a, _ in moving])
     moved = iter(zip(moving, readings, strict=True))
-    out = []
-    for step in steps:
-        if step is None:
+    out: list[Step | None] = []
+    for k, step in enumerate(steps):
+        if step is None and not (refused and k in refused):
             (episode, action, reward), reading = next(moved)
             step = episode._moved(reading, reward, action)
             if episode.done:

@@ -448,14 +448,15 @@ def test_deliver_with_an_equals_sign(cli: Cli) -> None:
     assert data["targets"] == [7, 9]
 
 
-def _crashy(tmp_path: Path, message: str) -> Path:
-    """A module whose ``Crashy`` is the seed controller raising ``ValueError(message)`` (an expression) after 1 s."""
+def _crashy(tmp_path: Path, message: str, after: float = 1) -> Path:
+    """A module whose ``Crashy`` is the seed controller raising ``ValueError(message)`` (an expression) after
+    ``after`` seconds."""
     module = tmp_path / "crashy.py"
     module.write_text(
         "from mailsim import SeedController\n"
         "class Crashy(SeedController):\n"
         "    def act(self, reading, t):\n"
-        "        if t > 1:\n"
+        f"        if t > {after}:\n"
         f"            raise ValueError({message})\n"
         "        return super().act(reading, t)\n"
     )
@@ -484,6 +485,100 @@ def test_a_crash_without_a_seed_names_the_drawn_seed_that_repeats_it(cli: Cli, t
     assert again.err.splitlines()[-2] == crash  # the same episode, to the same crash
     assert "mailsim: seed" not in again.err
     assert cli(*args, "--seed", str(int(seed) + 1)).err.splitlines()[-2] != crash
+
+
+def test_a_crash_leaves_the_log_up_to_it(cli: Cli, tmp_path: Path) -> None:
+    module = _crashy(tmp_path, "'late'", after=20)  # after its first colour
+    result = cli(*DEMO, "--seed", "1", "--controller", f"{module}:Crashy")
+    assert result.code == 3
+    before, _, after = result.err.partition("Traceback (most recent call last)")
+    assert before.startswith(f"mailsim: {GALBRAITH} deliver 7 9 0 from 0.5, seed 1\n")
+    assert "measured orange" in before
+    assert "ValueError: late" in after
+
+
+CONTROLLERS = """\
+import sys
+from mailsim.messages import Action, Delivery
+class Exits:
+    def reset(self, ctx): pass
+    def act(self, reading, t):
+        if t > 1:
+            sys.exit(0)
+        return Action(0.1, 0.0)
+class Prints:
+    def reset(self, ctx): print("reset")
+    def act(self, reading, t):
+        print("act", t)
+        return Action(0.1, 0.0, done=t > 0.05)
+class Believes:
+    def reset(self, ctx): pass
+    def act(self, reading, t):
+        return Action(0.0, 0.0, deliver=Delivery(7, "seven", 0.5), done=True)
+class Unsure:
+    def reset(self, ctx): pass
+    def act(self, reading, t):
+        return Action(0.0, 0.0, deliver=Delivery(7, 7, float("nan")), done=True)
+class Races:
+    def reset(self, ctx): pass
+    def act(self, reading, t):
+        return Action(1e9, 0.0, done=t > 20)
+"""
+
+
+@pytest.fixture
+def controllers(tmp_path: Path) -> Path:
+    module = tmp_path / "ctl.py"
+    module.write_text(CONTROLLERS, encoding="utf-8")
+    return module
+
+
+def test_a_controller_that_calls_exit_is_a_crash_not_a_success(cli: Cli, controllers: Path) -> None:
+    result = cli(
+        "run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--json", "--controller", f"{controllers}:Exits"
+    )
+    assert result.code == 3
+    assert result.out == ""
+    assert "SystemExit: 0" in result.err
+    assert result.err.splitlines()[-2:] == [
+        f"mailsim: the controller '{controllers}:Exits' called exit()",
+        "mailsim: error: the controller crashed (exit status 3)",
+    ]
+
+
+def test_what_a_controller_prints_goes_to_stderr_with_json(cli: Cli, controllers: Path) -> None:
+    result = cli(
+        "run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--json", "--controller", f"{controllers}:Prints"
+    )
+    assert json.loads(result.out)["controller"] == f"{controllers}:Prints"  # stdout is the one object
+    assert result.err.startswith("reset\n")  # the controller's reset, as the episode begins
+    assert "\nact 0.0\nact 0.02\n" in result.err
+
+
+@pytest.mark.parametrize(
+    ("name", "said"),
+    [
+        ("Believes", "delivered believing office 'seven'; expected the office id it believes it is at, 0-10, or None"),
+        ("Unsure", "delivered with confidence nan; expected a probability, 0-1, or None"),
+    ],
+)
+def test_a_delivery_s_belief_and_confidence_are_checked(cli: Cli, controllers: Path, name: str, said: str) -> None:
+    result = cli(
+        "run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--json", "--controller", f"{controllers}:{name}"
+    )
+    assert result.code == 3
+    assert result.out == ""
+    assert result.err.splitlines()[-1] == (
+        f"mailsim: error: controller '{controllers}:{name}': act(reading, t=0.00) {said} (exit status 3)"
+    )
+
+
+def test_the_line_lost_counts_the_distance_driven_not_the_speed_asked(cli: Cli, controllers: Path) -> None:
+    result = cli(
+        "run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--json", "--controller", f"{controllers}:Races"
+    )
+    [lost] = [e for e in json.loads(result.out)["events"] if e["kind"] == "line_lost"]
+    assert 0 < lost["distance_m"] <= 0.26 * lost["t"]  # robot.max_speed, not the 1e9 m/s asked
 
 
 def test_a_map_default_start_outside_the_map_is_refused_with_its_line(cli: Cli, write_map: Callable[..., Path]) -> None:

@@ -482,6 +482,45 @@ def test_a_crashing_controller_makes_error_rows_and_the_sweep_goes_on(cli: Cli, 
     assert f"mailsim: warning: {len(errors)} episodes crashed" in result.err
 
 
+CONTRACT_BREAKER = """\
+from mailsim.control.seed import SeedController
+
+
+class Breaks(SeedController):
+    \"\"\"The seed controller, except that about half its episodes return a tuple after a second.\"\"\"
+
+    def reset(self, ctx):
+        super().reset(ctx)
+        self.breaks = ctx.rng.random() < 0.5
+        print("episode begins")
+
+    def act(self, reading, t):
+        if self.breaks and t >= 1.0:
+            return (0.1, 0.0)
+        return super().act(reading, t)
+"""
+
+
+@pytest.mark.parametrize(("workers", "batch"), [("1", "1"), ("1", "3"), ("2", "1")])
+def test_an_action_that_breaks_the_contract_is_an_error_row(cli: Cli, tmp_path: Path, workers: str, batch: str) -> None:
+    module = tmp_path / "breaks.py"
+    module.write_text(CONTRACT_BREAKER, encoding="utf-8")
+    out = tmp_path / "t.csv"
+    result = cli(
+        "sweep", *DEMO, *QUICK, "--episodes", "6", "--seed", "5", "--controller", f"{module}:Breaks",
+        "--workers", workers, "--batch", batch, "--out", out, "--json", "-q",
+    )  # fmt: skip
+    assert result.code == 0, result.err
+    assert json.loads(result.out)["complete"] is True  # what the controller printed went to stderr
+    if workers == "1":  # (a pool's workers write to the process's own stderr, not this test's)
+        assert "episode begins" in result.err
+    rows = read_table(out)
+    errors = [r for r in rows if r["error"]]
+    assert len(rows) == 6
+    assert 0 < len(errors) < 6
+    assert {r["error"].split(": act(")[0] for r in errors} == {f"ContractError: controller '{module}:Breaks'"}
+
+
 # --- bad input --------------------------------------------------------------------------------------------
 
 BAD_INPUT: list[tuple[Options, str]] = [

@@ -198,16 +198,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line on ``argv`` (default: ``sys.argv[1:]``) and return the exit status."""
     raw = list(sys.argv[1:] if argv is None else argv)
     only = _command_named(raw)
-    if only == "ros":  # what follows '--' is the node's own argv, kept whole
-        from mailsim.cli.ros import split_node_args
+    try:  # Ctrl-C while the command line is read and built: the same one line as later
+        if only == "ros":  # what follows '--' is the node's own argv, kept whole
+            from mailsim.cli.ros import split_node_args
 
-        raw = split_node_args(raw)
-    args = expand_multi(raw)
-    if only == "localize":  # its observations may start with '-': they go after every option
-        from mailsim.cli.localize import observations_last
+            raw = split_node_args(raw)
+        args = expand_multi(raw)
+        if only == "localize":  # its observations may start with '-': they go after every option
+            from mailsim.cli.localize import observations_last
 
-        args = observations_last(args)
-    command = _startup_command(only, as_program=argv is None)
+            args = observations_last(args)
+        command = _startup_command(only, as_program=argv is None)
+    except KeyboardInterrupt as exc:
+        return _interrupted(exc)
     try:
         with sigterm_as_interrupt() as terminated:
             status = command.main(args=args, prog_name="mailsim", standalone_mode=False)

@@ -1,7 +1,9 @@
 """``mailsim run``: one episode of the mail-delivery robot, logged and scored."""
 
+import sys
+import traceback
 from collections.abc import Sequence
-from contextlib import AbstractContextManager, nullcontext
+from contextlib import AbstractContextManager, nullcontext, redirect_stdout
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -24,10 +26,13 @@ from mailsim.cli.common import (
     print_json,
     start_up,
 )
-from mailsim.errors import ContractError, MailsimError, UsageError, param
+from mailsim.errors import ContractError, ControllerCrash, MailsimError, UsageError, param
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from mailsim.episode import EpisodeResult
+    from mailsim.messages import Event
     from mailsim.sim import World
 
 RENDER_SUFFIXES = (".png", ".gif", ".mp4")
@@ -62,20 +67,13 @@ def run(
     if replay_only and (render is None or render.suffix.lower() == ".png"):  # an option that would do nothing
         flag, value = replay_only[0]
         raise UsageError(f"{flag} {value:g}: only used with --render OUT.gif or OUT.mp4 (a replay)")
-    with _nodes_started_early(controller, sets or ()):
-        world, result, seed, drawn = _episode(
-            map_path, deliver, seed, start, noise, sets, max_time, controller, planner, render
+    # With --json, stdout holds the one object: what a controller prints goes to stderr with the log.
+    with _nodes_started_early(controller, sets or ()), redirect_stdout(sys.stderr) if json_out else nullcontext():
+        world, result = _episode(
+            map_path, deliver, seed, start, noise, sets, max_time, controller, planner, render, quiet
         )  # fmt: skip
-    from mailsim.cli.logs import event_line, summary_lines
+    from mailsim.cli.logs import summary_lines
 
-    if drawn:  # before the episode's log, as if printed when it began
-        _drawn_seed(seed)
-    if not quiet:
-        err(f"mailsim: {map_path} deliver {' '.join(map(str, result.targets))} from {result.start_at:g}, seed {seed}")
-        for event in result.events:
-            line = event_line(event)
-            if line:
-                err(line)
     if json_out:
         print_json(result.to_json())
     else:
@@ -123,8 +121,9 @@ def _episode(
     controller: str,
     planner: str | None,
     render: Path | None,
-) -> "tuple[World, EpisodeResult, int, bool]":  # a string: those modules load in here
-    """The command's episode: its world, result and seed, and whether the seed was drawn (then printed)."""
+    quiet: bool,
+) -> "tuple[World, EpisodeResult]":  # a string: those modules load in here
+    """The command's episode, its log printed as it happens (unless ``quiet``): its world and result."""
     if render is not None:  # refused before the episode runs, not after
         from mailsim.files import check_output
         from mailsim.render import replay  # drawing code loads only when a picture is asked for
@@ -134,8 +133,10 @@ def _episode(
     # The simulator's modules (numpy, pymunk) are imported here, after the nodes' processes have started:
     # the two starts then take one core each.
     with start_up():
+        from mailsim.camera import single_threaded_blas
+        from mailsim.cli.logs import event_line
         from mailsim.control.registry import ControllerSpec, check_planner
-        from mailsim.episode import check_targets, run_episode
+        from mailsim.episode import Episode, check_targets
         from mailsim.layers import layered_settings, planner_setting
         from mailsim.rng import fresh_seed
         from mailsim.sim import World
@@ -156,23 +157,69 @@ def _episode(
     drawn = seed is None
     if seed is None:
         seed = fresh_seed()
+    log = _LiveLog(event_line, quiet)
     try:
-        result = run_episode(
-            world, config, targets, seed, robot_controller, controller_name=controller,
-            record_trajectory=render is not None,
-        )  # fmt: skip
+        with (
+            single_threaded_blas(),
+            Episode(
+                world, config, targets, seed, robot_controller, controller_name=controller,
+                record_trajectory=render is not None, on_event=log,
+            ) as episode,
+        ):  # fmt: skip
+            targets_now = " ".join(map(str, episode.task.targets))
+            log.begin(
+                [_drawn_seed(seed)] * drawn
+                + [f"mailsim: {map_path} deliver {targets_now} from {episode.sim.start_at:g}, seed {seed}"]
+                * (not quiet)
+            )
+            result = episode.play()
+    except SystemExit as exc:  # the controller's own exit(): a crash of its code, not this command's status
+        if not log.begun:
+            log.begin([_drawn_seed(seed)] * drawn)
+        report = "".join(traceback.format_exception(exc)).rstrip("\n")
+        raise ControllerCrash(f"{report}\nmailsim: the controller {controller!r} called exit()") from None
     except BaseException as exc:
         # Bad input found as the episode began (exit 2: a ROS node mailsim cannot run) is its one line
         # alone; after anything else (a crash, a broken contract, Ctrl-C) say how to repeat the episode.
         bad_input = isinstance(exc, MailsimError) and not isinstance(exc, ContractError)
-        if drawn and not bad_input:
-            _drawn_seed(seed)
+        if not bad_input and not log.begun:  # it failed as it began: what it logged, then the failure
+            log.begin([_drawn_seed(seed)] * drawn)
         raise
-    return world, result, seed, drawn
+    return world, result
 
 
-def _drawn_seed(seed: int) -> None:
-    err(f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)")
+def _drawn_seed(seed: int) -> str:
+    return f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)"
+
+
+class _LiveLog:
+    """The episode's log lines on stderr as its events happen, so that a crash leaves the log up to it.
+
+    Lines of events recorded before :meth:`begin` (a node logging as it starts) wait for the header.
+    """
+
+    def __init__(self, line_of: "Callable[[Event], str | None]", quiet: bool) -> None:
+        self._line_of, self._quiet = line_of, quiet
+        self._waiting: list[str] = []
+        self.begun = False
+
+    def __call__(self, event: "Event") -> None:
+        if self._quiet:
+            return
+        line = self._line_of(event)
+        if line is None:
+            return
+        if self.begun:
+            err(line)
+        else:
+            self._waiting.append(line)
+
+    def begin(self, header: Sequence[str]) -> None:
+        """Print the ``header`` lines, then the lines waiting for them; later lines print as they come."""
+        for line in [*header, *self._waiting]:
+            err(line)
+        self._waiting.clear()
+        self.begun = True
 
 
 def register(app: typer.Typer) -> None:

@@ -1,6 +1,8 @@
 """``mailsim sweep``: many seeded episodes over a grid of settings, as a table, a summary and a plot."""
 
 import enum
+import sys
+from contextlib import nullcontext, redirect_stdout
 from pathlib import Path
 from typing import Annotated
 
@@ -120,7 +122,9 @@ def sweep(
     """
     bar = _ProgressBar(out, enabled=not quiet)
     try:
-        with sigterm_as_interrupt() as stopped_by:  # the workers ended, the table left ready for --resume
+        # With --json, stdout holds the one object: what a controller prints goes to stderr.
+        quiet_stdout = redirect_stdout(sys.stderr) if json_out else nullcontext()
+        with sigterm_as_interrupt() as stopped_by, quiet_stdout:  # the table left ready for --resume
             result = run_sweep(
                 map_path=map_path,
                 targets=parse_targets(deliver),

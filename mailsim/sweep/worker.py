@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import os
 import signal
+import sys
 import threading
 import time
 from collections.abc import Iterable, Iterator, Sequence
@@ -246,12 +247,11 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
         try:
             while not episode.done:
                 try:
-                    action = act(episode.reading, episode.t)
+                    step(act(episode.reading, episode.t))  # the step refuses an action that breaks the contract
                 except (Exception, SystemExit) as exc:
                     fail(slot.task, exc, episode._wall0)
                     end(slot)
                     return
-                step(action)
         except BaseException:  # as the lock-step loop's own ``finally`` would for a slot in it
             end(slot)
             raise
@@ -283,12 +283,16 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
                     group[1].append(action)
                 running = []
                 for dt, (slots, actions) in acting.items():
-                    step_together(locksteps[dt], [s.episode for s in slots], actions)
-                    for slot in slots:
-                        if slot.episode.done:
+                    refused: dict[int, Exception] = {}  # actions their episodes refused: error rows
+                    step_together(locksteps[dt], [s.episode for s in slots], actions, refused.__setitem__)
+                    running += [s for k, s in enumerate(slots) if k not in refused and not s.episode.done]
+                    for k in refused:
+                        end(slots[k])
+                    for k, slot in enumerate(slots):
+                        if k in refused:
+                            fail(slot.task, refused[k], slot.episode._wall0)
+                        elif slot.episode.done:
                             finish(slot)
-                        else:
-                            running.append(slot)
         finally:
             for slot in running:
                 end(slot)
@@ -299,6 +303,7 @@ def init_worker(job: Job) -> None:
     parent, and exit when the parent is gone (a pool worker would otherwise wait for work forever after the
     parent is killed with ``kill -9``)."""
     global _job
+    sys.stdout = sys.stderr  # what a controller prints is a log line, not the sweep's output (its table, its JSON)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
