@@ -250,8 +250,10 @@ def test_a_callback_that_raises_is_logged_and_a_silent_topic_named(
     assert logs[0]["text"].startswith("[ERROR] [1600000000.000000, 0.000000]: bad callback: <function on_line>\n")
     assert "RuntimeError: first frame" in logs[0]["text"]
     assert logs[1]["text"] == "[INFO] [1600000000.260000, 0.260000]: still going"
-    assert logs[-1]["node"] == "mailsim"
-    assert "cb subscribes to camera_rbg, which nothing published" in logs[-1]["text"]
+    assert logs[-2]["node"] == logs[-1]["node"] == "mailsim"
+    assert "cb subscribes to camera_rbg, which nothing published" in logs[-2]["text"]
+    assert "(remap it: camera_rbg:=camera_rgb, after -- on the command line)" in logs[-2]["text"]
+    assert logs[-1]["text"].startswith("no node published on cmd_vel, so the robot never moved")
 
 
 RANDOM_NODE = """\
@@ -428,6 +430,80 @@ def test_velocities_on_a_topic_nobody_reads_are_named_at_the_end(cli: Callable[.
         "driver publishes cmd_vl as geometry_msgs/Twist, which nothing subscribes to; mailsim drives the robot "
         "from cmd_vel (remap the name with cmd_vl:=cmd_vel)"
     ]
+
+
+def test_a_busy_node_s_log_up_to_the_stop_is_printed(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    source = "import rospy\nrospy.init_node('busy')\nrospy.loginfo('waiting')\nprint('hello')\nwhile True:\n    pass\n"
+    node = _node(tmp_path, "busy.py", source)
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--set", "ros.wall_guard=1")
+    assert result.code == 3
+    lines = result.err.splitlines()
+    assert lines[:2] == ["[INFO] [1600000000.000000, 0.000000]: waiting", "hello"]
+    assert lines[-2].startswith("mailsim: stopped node busy: thread 'MainThread' ran 1 s without waiting")
+
+
+def test_a_node_that_crashes_later_leaves_its_log_up_to_the_crash(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    source = (
+        "import rospy\nrospy.init_node('late')\nrospy.sleep(2)\nrospy.loginfo('about to fail')\n"
+        "raise ValueError('late')\n"
+    )
+    result = cli("ros", _node(tmp_path, "late.py", source), "--map", "galbraith", "--deliver", "7", "--seed", "1")
+    assert result.code == 3
+    lines = result.err.splitlines()
+    assert lines[0] == "mailsim: galbraith deliver 7 from 0.5, seed 1"
+    assert lines[1] == "[INFO] [1600000002.000000, 2.000000]: about to fail"
+    assert lines[2] == "Traceback (most recent call last):"
+
+
+@pytest.mark.parametrize(
+    ("publish", "problem"),
+    [
+        ("t = Twist()\nt.linear = 0.1\npub.publish(t)", "field linear must be a geometry_msgs/Vector3, got float 0.1"),
+        ("pub.publish(0.1, 0.0)", "field linear must be a geometry_msgs/Vector3, got float 0.1"),
+        ("t = Twist()\nt.linear.x = '0.1'\npub.publish(t)", "field linear.x must be a float, got str '0.1'"),
+    ],
+)
+def test_a_twist_genpy_could_not_serialise_raises_in_the_node_s_publish(
+    publish: str, problem: str, cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    source = (
+        "import rospy\nfrom geometry_msgs.msg import Twist\nrospy.init_node('drive')\n"
+        f"pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)\n{publish}\n"
+    )
+    node = _node(tmp_path, "drive.py", source)
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "2")
+    assert result.code == 3
+    assert f"rospy.ROSSerializationException: geometry_msgs/Twist on /cmd_vel: {problem}" in result.err
+    assert f'File "{node}", line' in result.err
+    assert "mailsim/ros/" not in result.err.replace("mailsim/ros/sim/rospy", "")  # the node's error, not mailsim's
+
+
+def test_a_node_in_a_folder_with_a_space_runs_and_its_name_replays(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    folder = tmp_path / "ROS project"
+    folder.mkdir()
+    node = _node(folder, "stand.py", "import rospy\nrospy.init_node('stand')\nrospy.spin()\n")
+    first = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "1", "--json")
+    assert first.code == 1, first.err
+    name = json.loads(first.out)["controller"]
+    assert name == f"ros:'{node}'"
+    again = cli("run", "--controller", name, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "1")
+    assert again.code == 1, again.err
+
+
+def test_a_resumed_sweep_refuses_a_node_file_that_changed(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "stand.py", "import rospy\nrospy.init_node('stand')\nrospy.spin()\n")
+    out = tmp_path / "sweep.csv"
+    args = ["sweep", "--map", "galbraith", "--deliver", "7", "--seed", "3", "--max-time", "1", "--workers", "1"]
+    args += ["--controller", f"ros:{node}", "--out", out, "-q"]
+    assert cli(*args, "--episodes", "1").code == 0
+    node.write_text(node.read_text(encoding="utf-8") + "# edited\n", encoding="utf-8")
+    result = cli(*args, "--episodes", "2", "--resume")
+    assert result.code == 2
+    assert "was started by a different sweep: controller.sha256 was " in result.err
 
 
 def test_a_sweep_refuses_a_node_mailsim_cannot_run_leaving_no_table(

@@ -25,6 +25,7 @@ from mailsim.cli.common import (
     StartOption,
 )
 from mailsim.config import check_value, lookup
+from mailsim.errors import UsageError
 from mailsim.ros.bridge import node_spec
 
 NODE_ARGS = "--node-args"
@@ -74,6 +75,11 @@ def ros(
 ) -> int:
     """Run ROS node files against the simulator; everything after -- is the nodes' own arguments
     (name:=value remappings, _param:=value parameters). Exit 0 if every delivery was right, else 1."""
+    for node in nodes:
+        if ":=" in node.name and not node.exists():  # a node's own argument, given before the '--'
+            raise UsageError(
+                f"{node}: no such node file; the nodes' own arguments go after --: mailsim ros NODE.py ... -- {node}"
+            )
     if python is not None:  # checked here too, so that the message names the option given
         check_value(lookup("ros.python", "--python"), python, "--python: ros.python")
     # as a YAML single-quoted string, so that the path is the value whatever it holds (" #", "yes", ": ")

@@ -111,8 +111,22 @@ class ControllerSpec:
         return ControllerSpec(f"{path}:{self.attr}", "file", path, self.attr)
 
     def sha256(self) -> str | None:
-        """The hash of a controller file's bytes (None for other kinds): a sweep's spec records it."""
-        return hashlib.sha256(Path(self.module).read_bytes()).hexdigest() if self.kind == "file" else None
+        """The hash of the files the controller runs, which a sweep's spec records (so that a resumed sweep
+        refuses a changed file): a controller file's bytes; for a scheme whose maker has a ``sources``
+        attribute (``sources(argument)``: the files, as ``ros:`` lists its nodes), theirs, one file's hash as
+        it is, several hashed together. None for a registered name, a module or a scheme without sources.
+        """
+        if self.kind == "file":
+            paths = [self.module]
+        elif self.kind == "scheme":
+            sources = getattr(_SCHEMES[self.module], "sources", None)
+            paths = [str(p) for p in sources(self.attr)] if callable(sources) else []
+        else:
+            return None
+        digests = [hashlib.sha256(Path(p).read_bytes()).hexdigest() for p in paths]
+        if len(digests) <= 1:
+            return digests[0] if digests else None
+        return hashlib.sha256(",".join(digests).encode()).hexdigest()
 
     def load(self) -> Factory:
         """The factory this spec names.

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import ast
 import contextlib
+import difflib
 import math
 import os
 import shlex
@@ -43,12 +44,21 @@ CTRL_C = b"\x03"
 
 
 def node_spec(files: Sequence[str], args: Sequence[str] = ()) -> str:
-    """The controller name of ``files`` run together with ``args``: ``ros:a.py,b.py ARGS...``.
+    """The controller name of ``files`` run together with ``args``: ``ros:a.py,b.py ARGS...``, the files
+    quoted as a shell would need them (a folder with a space in its name).
 
     >>> node_spec(["nodes/drive.py"], ["camera_rgb:=colour", "_speed:=0.1"])
     'ros:nodes/drive.py camera_rgb:=colour _speed:=0.1'
+    >>> node_spec(["ROS project/drive.py"])
+    "ros:'ROS project/drive.py'"
+
+    Raises:
+        ControllerError: a file name with a comma, which separates the files.
     """
-    return "ros:" + ",".join(files) + ("" if not args else " " + shlex.join(args))
+    for file in files:
+        if "," in file:
+            raise ControllerError(f"{file}: a node file's path cannot hold a comma (it separates node files)")
+    return "ros:" + shlex.quote(",".join(files)) + ("" if not args else " " + shlex.join(args))
 
 
 def parse_node_spec(argument: str) -> tuple[list[str], list[str]]:
@@ -56,10 +66,17 @@ def parse_node_spec(argument: str) -> tuple[list[str], list[str]]:
 
     >>> parse_node_spec("a.py,b.py _rate:=5 name:=other")
     (['a.py', 'b.py'], ['_rate:=5', 'name:=other'])
+
+    Raises:
+        ControllerError: unbalanced quotes.
     """
-    head, _, rest = argument.strip().partition(" ")
-    files = [f for f in head.split(",") if f]
-    return files, shlex.split(rest)
+    try:
+        words = shlex.split(argument)
+    except ValueError as exc:  # "No closing quotation"
+        raise ControllerError(f"{exc}", param="controller", value=f"ros:{argument}") from None
+    if not words:
+        return [], []
+    return [f for f in words[0].split(",") if f], words[1:]
 
 
 def check_node_file(path: Path) -> None:
@@ -124,6 +141,14 @@ def scheme(argument: str) -> Callable[[], Controller]:
     return lambda: RosNodes(paths, args)
 
 
+def _sources(argument: str) -> list[str]:
+    """The node files a ``ros:`` argument runs, whose bytes a sweep's spec records."""
+    return parse_node_spec(argument)[0]
+
+
+scheme.sources = _sources  # type: ignore[attr-defined]
+
+
 class RosNodes:
     """The nodes in ``paths``, run with ``args``, as one controller (see the module's description).
 
@@ -158,6 +183,8 @@ class RosNodes:
         self.seq = 0
         self.v = self.w = 0.0
         self.last_cmd = 0.0
+        self.driven = False
+        """some node published on cmd_vel"""
         self.warned: set[str] = set()
         self.detector = ManoeuvreDetector(
             stand_speed=cfg.stand_speed, min_turn=cfg.deliver_turn, back_within=cfg.back_within
@@ -289,6 +316,8 @@ class RosNodes:
         if reply.state == "unsupported":
             where = failure.get("where")
             raise ControllerError(f"{where or self.paths[i]}: {text}")
+        if reply.state in ("crashed", "busy"):
+            self._flush(math.inf)  # what the node logged up to its failure: the lines that explain it
         if reply.state == "crashed":
             raise ControllerCrash(text.rstrip("\n"))
         if reply.state == "busy":
@@ -331,7 +360,7 @@ class RosNodes:
             kind = record[0]
             if kind == "pub" and record[2] == CMD_VEL and record[3] in TWISTS:
                 self.v, self.w, others = velocity(record[4])
-                self.last_cmd = stamp
+                self.last_cmd, self.driven = stamp, True
                 if others and "others" not in self.warned:
                     self.warned.add("others")
                     self._remark(stamp, "WARN", "cmd_vel: only linear.x and angular.z drive the robot; others ignored")
@@ -347,18 +376,32 @@ class RosNodes:
         for i, subs in enumerate(self.subs):
             silent = sorted(topic for topic in subs if topic not in self.published)
             if silent:
-                offered = ", ".join(topic.lstrip("/") for topic in OFFERED)
-                names = ", ".join(topic.lstrip("/") for topic in silent)
+                offered = [topic.lstrip("/") for topic in OFFERED]
+                names = [topic.lstrip("/") for topic in silent]
+                fixes = [
+                    f"{name}:={close[0]}" for name in names if (close := difflib.get_close_matches(name, offered, 1))
+                ]
+                hint = f"remap it: {' '.join(fixes)}" if fixes else "remap a name with name:=camera_rgb"
                 self._remark(
                     t,
                     "WARN",
-                    f"{self.names[i]} subscribes to {names}, which nothing published; mailsim publishes {offered} "
-                    "(remap a name with name:=camera_rgb)",
+                    f"{self.names[i]} subscribes to {', '.join(names)}, which nothing published; mailsim publishes "
+                    f"{', '.join(offered)} ({hint}, after -- on the command line)",
                 )
 
     def _warn_undriven(self, t: float) -> None:
-        """A velocity published on a topic no node reads, while none is on ``cmd_vel``: a typo, likely."""
-        if CMD_VEL in self.published:
+        """Nothing published on ``cmd_vel``: a velocity on a topic no node reads (a typo, likely), or none."""
+        if self.driven:
+            return
+        if any(state in ("crashed", "busy") for state in self.state):
+            return  # its failure says why
+        if CMD_VEL in self.published or not any(self.twists):
+            self._remark(
+                t,
+                "WARN",
+                "no node published on cmd_vel, so the robot never moved; mailsim drives it from cmd_vel "
+                f"({' or '.join(sorted(TWISTS))})",
+            )
             return
         for i, twists in enumerate(self.twists):
             for topic, type_name in sorted(twists.items()):

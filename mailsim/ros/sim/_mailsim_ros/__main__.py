@@ -314,9 +314,10 @@ class Runtime:
             held += 0.25
             if held >= self.guard:
                 text = f"thread {task.name!r} ran {self.guard:g} s without waiting, at {_where(task)}"
+                out, NODE.out = NODE.out, []  # what it logged before it held on: the lines that explain it
                 with self.lock:
                     self.busy = True
-                    self.channel.write({"t": SCHED.now, "next": None, "out": [], "state": "busy",
+                    self.channel.write({"t": SCHED.now, "next": None, "out": out, "state": "busy",
                                         "failure": {"kind": "busy", "text": text}, "code": None})  # fmt: skip
                 return
 
@@ -364,6 +365,7 @@ def main():
         os._exit(0)
     POLL_STEP[0] = float(start["poll_step"])
     seed = int(start["seed"])
+    NODE.pid = 1000 + seed % 30000  # a process id for anonymous names: the same run to run, one per node
     NODE_FILES.add(path)
     runtime = Runtime(channel, float(start["guard"]))
     sys.argv = [path, *start["args"]]

@@ -121,6 +121,51 @@ def message(type_name, fields, module):
     return cls
 
 
+def wrong_field(msg, path=""):
+    """The first field of ``msg`` whose value genpy could not serialise as the field's type, in words
+    (``"field linear must be a geometry_msgs/Vector3, got float 0.1"``); None when every field can be."""
+    for name, slot_type in zip(msg.__slots__, msg._slot_types):
+        problem = _wrong(getattr(msg, name), slot_type, path + name)
+        if problem is not None:
+            return problem
+    return None
+
+
+def _wrong(value, slot_type, where):
+    if slot_type in FLOAT:  # struct's "d" and "f": a number, or anything with __float__ (numpy's scalars)
+        ok = not isinstance(value, (str, bytes)) and hasattr(value, "__float__")
+        return None if ok else _got(where, "a float", value)
+    if slot_type in INTEGER or slot_type == "bool":  # struct's integer codes: anything with __index__
+        return None if hasattr(value, "__index__") else _got(where, "an integer", value)
+    if slot_type == "string":
+        return None if isinstance(value, (str, bytes)) else _got(where, "a str", value)
+    if slot_type in ("time", "duration"):
+        kind = Time if slot_type == "time" else Duration
+        return None if isinstance(value, kind) else _got(where, f"a rospy.{kind.__name__}", value)
+    if slot_type.endswith("]"):
+        element = slot_type[: slot_type.index("[")]
+        if isinstance(value, (bytes, bytearray)) and element in ("uint8", "char", "byte"):
+            return None
+        if not hasattr(value, "__len__") or isinstance(value, (str, dict)):
+            return _got(where, f"a list of {element}", value)
+        for k, item in enumerate(value):
+            problem = _wrong(item, element, f"{where}[{k}]")
+            if problem is not None:
+                return problem
+        return None
+    cls = TYPES.get(slot_type)
+    if cls is None:
+        return None
+    if not isinstance(value, cls):
+        return _got(where, f"a {slot_type}", value)
+    return wrong_field(value, where + ".")
+
+
+def _got(where, expected, value):
+    shown = repr(value)
+    return f"field {where} must be {expected}, got {type(value).__name__} {shown[:60]}"
+
+
 _PLAIN = frozenset({str, int, float, bool, type(None)})
 """Types that are their own wire form (exactly these: a subclass, such as numpy's float64, is converted)."""
 

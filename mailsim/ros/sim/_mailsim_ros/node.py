@@ -87,6 +87,8 @@ class Node:
         self.name = None
         self.namespace = "/"
         self.initialized = False
+        self.pid = 1
+        """what an anonymous name's suffix takes for the node's process id: one per node, from its seed"""
         self.disable_signals = True
         self.shutdown = False
         self.shutdown_reason = None

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import sys
 
+from _mailsim_ros.message import wrong_field as _wrong_field
 from _mailsim_ros.node import LEVELS, NODE, describe, format_exc
 from _mailsim_ros.rostime import Duration as _Duration
 from _mailsim_ros.rostime import Time as _Time
@@ -112,7 +113,7 @@ def init_node(name, argv=None, anonymous=False, log_level=None, disable_rostime=
         raise ValueError("namespaces are not allowed in node names")
     base = "/" + str(name).strip("/")
     if anonymous:
-        base += "_1_1600000000000"  # rospy adds _<pid>_<ms>; a fixed suffix keeps runs identical
+        base += f"_{NODE.pid}_1600000000000"  # rospy adds _<pid>_<ms>: here a pid of the node's own seed
     NODE.name = base
     NODE.initialized = True
     NODE.disable_signals = bool(disable_signals)
@@ -357,6 +358,9 @@ class Publisher:
                 msg = self.data_class(*args, **kwds)
             except (TypeError, AttributeError) as exc:
                 raise ROSSerializationException(str(exc)) from None
+        problem = _wrong_field(msg)
+        if problem is not None:  # genpy fails to serialise it, and rospy says so from publish()
+            raise ROSSerializationException(f"{self.type} on {self.resolved_name}: {problem}")
         NODE.publish(self.resolved_name, self.data_class, msg, self.latch)
 
     def get_num_connections(self):
