@@ -426,6 +426,18 @@ def test_resume_refuses_a_changed_map(cli: Cli, tmp_path: Path) -> None:
     assert "was started by a different sweep: map.sha256 was " in result.err
 
 
+def test_resume_refuses_a_changed_planner_file(cli: Cli, tmp_path: Path) -> None:
+    planner = tmp_path / "closest.py"
+    planner.write_text((Path(__file__).parent.parent / "examples" / "closest_target.py").read_text(encoding="utf-8"))
+    args = ["--map", GALBRAITH, "--deliver", "7", "--seed", "1", *QUICK, "--workers", "1", "--out", tmp_path / "t.csv"]
+    args += ["--vary", f"controller.planner=loop,{planner}:ClosestTarget"]
+    assert cli("sweep", *args, "--episodes", "1", "-q").code == 0
+    planner.write_text(planner.read_text(encoding="utf-8") + "# edited\n", encoding="utf-8")
+    result = cli("sweep", *args, "--episodes", "2", "--resume", "-q")
+    assert result.code == 2
+    assert f"was started by a different sweep: planners.{planner}:ClosestTarget was " in result.err
+
+
 def test_resume_of_a_drawn_seed_uses_the_recorded_one(cli: Cli, tmp_path: Path) -> None:
     out = tmp_path / "t.jsonl"
     args = [*DEMO, *QUICK, "--episodes", "2", "--out", out, "--workers", "1"]

@@ -183,6 +183,9 @@ def prepare(
         "settings": [[s.key, json_value(_checked(s))] for s in base],
         "controller": {"spec": controller, "sha256": spec.sha256()},
     }
+    planner_files = _planner_files(configs)
+    if planner_files:  # so that a resumed sweep refuses an edited planner file, as it does a controller file
+        spec_base["planners"] = planner_files
     deliver = [str(checked)] if isinstance(checked, RandomTargets) else [str(t) for t in checked]
     run_args = ["--map", str(map_path), "--deliver", *deliver]
     if noise:
@@ -210,6 +213,18 @@ def prepare(
         spec_base=spec_base,
         run_args=tuple(run_args),
     )
+
+
+def _planner_files(configs: Sequence[Config]) -> dict[str, str]:
+    """The hash of each planner file the cells run (``path/to/file.py:Class``), by the planner as given."""
+    hashes: dict[str, str] = {}
+    for config in configs:
+        planner = config.controller.planner
+        if ":" in planner and planner not in hashes:
+            digest = ControllerSpec.parse(planner).sha256()
+            if digest is not None:
+                hashes[planner] = digest
+    return hashes
 
 
 def _cell_config(world: World, base: list[Setting], grid: Grid, cell: int) -> Config:
