@@ -76,6 +76,11 @@ def test_entry_point_group(monkeypatch: pytest.MonkeyPatch) -> None:
         ),
         ("missing.py:X", "--controller missing.py:X: no such file 'missing.py'"),
         (":X", "--controller :X: expected a name or module:Class"),
+        (
+            "examples/bang_bang.py",
+            "--controller examples/bang_bang.py: a controller file needs the class or function that makes the "
+            "controller: examples/bang_bang.py:make",
+        ),
     ],
 )
 def test_errors_say_what_was_wrong(spec: str, message: str) -> None:

@@ -197,8 +197,37 @@ def _load_name(spec: str) -> Factory:
                     param="controller",
                     value=spec,
                 ) from None
+    if spec.endswith(".py"):  # a file without its class
+        names = _factories_in(Path(spec))
+        which = f"{spec}:{names[0]}" if len(names) == 1 else f"{spec}:Name"
+        found = f" (it defines {', '.join(names)})" if len(names) > 1 else ""
+        raise ControllerError(
+            f"a controller file needs the class or function that makes the controller: {which}{found}",
+            param="controller",
+            value=spec,
+        )
     hint = did_you_mean(spec, available()) or f" Known: {', '.join(sorted(available()))}; or give module:Class."
     raise ControllerError(f"unknown controller {spec!r}.{hint}", param="controller", value=spec)
+
+
+def _factories_in(path: Path) -> list[str]:
+    """What the Python file ``path`` defines that may make a controller: its public top-level classes that
+    define ``act`` or derive from a ``...Controller``, and its public functions."""
+    import ast  # here: only a mistyped controller needs it
+
+    try:
+        tree = ast.parse(path.read_bytes())
+    except (OSError, SyntaxError, ValueError):
+        return []
+    names = []
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            names.append(node.name)
+        elif isinstance(node, ast.ClassDef):
+            acts = any(isinstance(f, ast.FunctionDef) and f.name == "act" for f in node.body)
+            if acts or any(ast.unparse(base).endswith("Controller") for base in node.bases):
+                names.append(node.name)
+    return [name for name in names if not name.startswith("_")]
 
 
 def _import(target: str, spec: str, param: str = "controller") -> Factory:
