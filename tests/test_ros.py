@@ -506,6 +506,35 @@ def test_a_resumed_sweep_refuses_a_node_file_that_changed(cli: Callable[..., Cli
     assert "was started by a different sweep: controller.sha256 was " in result.err
 
 
+@pytest.mark.parametrize(
+    ("source", "error"),
+    [
+        ("rospy.logingo('x')", "AttributeError: module 'rospy' has no attribute 'logingo'. Did you mean: 'loginfo'?"),
+        (
+            "from std_msgs.msg import Strng",
+            "ImportError: cannot import name 'Strng' from 'std_msgs.msg'. Did you mean: 'String'?",
+        ),
+    ],
+)
+def test_a_typo_of_a_simulated_name_is_python_s_own_error(
+    source: str, error: str, cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    node = _node(tmp_path, "typo.py", f"import rospy\nrospy.init_node('typo')\n{source}\n")
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "1")
+    assert result.code == 3
+    assert error in result.err.splitlines()
+
+
+def test_a_node_that_exits_with_a_status_is_said_to(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(
+        tmp_path, "quits.py", "import rospy, sys\nrospy.init_node('quits')\nrospy.sleep(1)\nsys.exit('bad config')\n"
+    )
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1")
+    assert result.code == 1
+    lines = result.err.splitlines()
+    assert lines[1:3] == ["bad config", "[    1.00 s] mailsim: quits exited with status 1"]
+
+
 def test_a_sweep_refuses_a_node_mailsim_cannot_run_leaving_no_table(
     cli: Callable[..., CliResult], tmp_path: Path
 ) -> None:

@@ -324,6 +324,8 @@ class RosNodes:
             raise ControllerCrash(f"mailsim: stopped node {self.names[i]}: {text}")
         if reply.state == "exited":
             self._flush(self.t)
+            if reply.code:  # sys.exit(1), sys.exit("message"): the node said it failed
+                self._remark(reply.t, "WARN", f"{self.names[i]} exited with status {reply.code}")
 
     def _set_state(self, i: int, state: str) -> None:
         self.state[i] = state

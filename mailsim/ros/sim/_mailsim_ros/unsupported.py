@@ -42,6 +42,23 @@ def unsupported(what, instead=None):
     raise Unsupported(f"{what} is not simulated by mailsim ({instead or 'mailsim simulates ' + SIMULATED})")
 
 
+def _typo_of(name, names):
+    """The one of ``names`` that ``name`` is likely a typo of, or None."""
+    import difflib  # here: only a node that reaches for a missing name needs it
+
+    close = difflib.get_close_matches(name, [n for n in names if not n.startswith("_")], 1, 0.8)
+    return close[0] if close else None
+
+
+def missing(module, name, names, instead=None):
+    """Stop the node at ``module.name``, a name the simulated ``module`` (whose names are ``names``) lacks:
+    a typo of one of them is Python's own AttributeError, with its suggestion; anything else is not simulated."""
+    typo = _typo_of(name, names) if instead is None else None
+    if typo is not None:
+        raise AttributeError(f"module {module!r} has no attribute {name!r}. Did you mean: {typo!r}?")
+    unsupported(f"{module}.{name}", instead)
+
+
 SIM_PACKAGES = ("rospy", "std_msgs", "geometry_msgs", "roslib", "_mailsim_ros")
 
 MODULE_INSTEAD = {
@@ -60,6 +77,10 @@ class _Finder:
         top = fullname.split(".")[0]
         if top in SIM_PACKAGES:
             if path is not None and _PathFinder.find_spec(fullname, path) is None:  # std_msgs.srv, rospy.impl
+                parent, _, last = fullname.rpartition(".")
+                typo = _typo_of(last, vars(sys.modules[parent])) if parent in sys.modules else None
+                if typo is not None:  # from std_msgs.msg import Strng
+                    raise ImportError(f"cannot import name {last!r} from {parent!r}. Did you mean: {typo!r}?")
                 unsupported(f"import {fullname}", MODULE_INSTEAD.get(fullname.split(".")[1]))
             return
         if top in INSTEAD or top in ROS_PACKAGES or top.endswith(("_msgs", "_srvs")):

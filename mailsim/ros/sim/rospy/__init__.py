@@ -12,7 +12,7 @@ from _mailsim_ros.node import LEVELS, NODE, describe, format_exc
 from _mailsim_ros.rostime import Duration as _Duration
 from _mailsim_ros.rostime import Time as _Time
 from _mailsim_ros.sched import EPS, SCHED
-from _mailsim_ros.unsupported import unsupported as _unsupported
+from _mailsim_ros.unsupported import missing as _not_here
 
 __all__ = [
     "DEBUG",
@@ -526,5 +526,5 @@ def __getattr__(name):
     if name.startswith("__"):
         raise AttributeError(name)
     if name not in _MODULES:
-        _unsupported(f"rospy.{name}", _INSTEAD.get(name))  # raises
+        _not_here("rospy", name, globals(), _INSTEAD.get(name))  # raises
     return sys.modules[__name__]

@@ -3,7 +3,7 @@ accelerations, wrenches and transforms, stamped and with covariance, polygons an
 
 import std_msgs.msg  # noqa: F401  (declares std_msgs/Header, which the stamped messages hold)
 from _mailsim_ros.message import message as _message
-from _mailsim_ros.unsupported import unsupported as _unsupported
+from _mailsim_ros.unsupported import missing as _missing
 
 _M = __name__
 _XYZ = [("x", "float64"), ("y", "float64"), ("z", "float64")]
@@ -62,4 +62,4 @@ AccelWithCovarianceStamped = _stamped("AccelWithCovarianceStamped", "accel", "Ac
 def __getattr__(name):
     if name.startswith("__"):
         raise AttributeError(name)
-    _unsupported(f"geometry_msgs.msg.{name}")
+    _missing("geometry_msgs.msg", name, globals())

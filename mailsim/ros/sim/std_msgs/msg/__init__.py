@@ -1,7 +1,7 @@
 """std_msgs.msg: the scalars, String, Bool, Empty, Header, ColorRGBA, Time, Duration and the multi-arrays."""
 
 from _mailsim_ros.message import message as _message
-from _mailsim_ros.unsupported import unsupported as _unsupported
+from _mailsim_ros.unsupported import missing as _missing
 
 _M = __name__
 
@@ -52,4 +52,4 @@ Float64MultiArray = _array("Float64MultiArray", "float64")
 def __getattr__(name):
     if name.startswith("__"):
         raise AttributeError(name)
-    _unsupported(f"std_msgs.msg.{name}")
+    _missing("std_msgs.msg", name, globals())
