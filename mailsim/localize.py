@@ -8,6 +8,7 @@ arrays; :class:`BayesLocalizer` keeps a belief between calls for a controller.
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Sequence
 from typing import Literal, Protocol
 
@@ -20,6 +21,7 @@ __all__ = ["MOVES", "BayesLocalizer", "Localizer", "Move", "likelihood", "most_l
 Move = Literal["forward", "stay", "back"]
 MOVES: dict[str, Move] = {"+": "forward", "=": "stay", "-": "back"}
 """Prefixes of ``mailsim localize`` observations and the move each stands for."""
+_MOVE_NAMES = tuple(MOVES.values())
 
 
 def predict(belief: np.ndarray, probs: Sequence[float]) -> np.ndarray:
@@ -85,7 +87,23 @@ class BayesLocalizer:
         self.belief = np.full(n, 1.0 / n)
 
     def step(self, move: Move, colour: int) -> np.ndarray:
-        """Predict by ``move``, then update by the measured ``colour`` (a palette index)."""
+        """Predict by ``move``, then update by the measured ``colour`` (a palette index).
+
+        Raises:
+            ValueError: a move that is not ``forward``, ``stay`` or ``back``, or a colour that is not an index of
+                the map's palette (a colour's name, say: ``ctx.colour_names.index(name)`` is its index).
+        """
+        if move not in _MOVE_NAMES:
+            raise ValueError(f"BayesLocalizer.step: move {move!r}; expected one of {', '.join(_MOVE_NAMES)}")
+        try:
+            index = -1 if isinstance(colour, bool) else operator.index(colour)
+        except TypeError:
+            index = -1
+        if not 0 <= index < self.n_colours:
+            raise ValueError(
+                f"BayesLocalizer.step: colour {colour!r}; expected a palette index, 0-{self.n_colours - 1} "
+                "(ctx.colour_names.index(name) is a colour name's)"
+            )
         probs = getattr(self.cfg, move)
         weights = likelihood(self.office_colours, colour, self.cfg.p_correct, self.n_colours)
         self.belief = update(predict(self.belief, probs), weights)

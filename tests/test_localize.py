@@ -111,3 +111,21 @@ def test_backward_move_shifts_belief_back() -> None:
     office, p = most_likely(loc.step("back", COLOR_MAPS[4]))
     assert office == 4
     assert p > 0.9
+
+
+@pytest.mark.parametrize(
+    ("move", "colour", "message"),
+    [
+        ("forwards", 1, "move 'forwards'; expected one of forward, stay, back"),
+        ("p_correct", 1, "move 'p_correct'; expected one of forward, stay, back"),
+        ("forward", "orange", "colour 'orange'; expected a palette index, 0-3"),
+        ("forward", 4, "colour 4; expected a palette index, 0-3"),
+        ("forward", -1, "colour -1; expected a palette index, 0-3"),
+        ("forward", 1.5, "colour 1.5; expected a palette index, 0-3"),
+    ],
+)
+def test_a_move_or_colour_the_filter_cannot_use_is_refused(move: str, colour: object, message: str) -> None:
+    loc = BayesLocalizer(LocalizerConfig(), COLOR_MAPS, 4)
+    with pytest.raises(ValueError, match=message):
+        loc.step(move, colour)  # type: ignore[arg-type]
+    assert loc.step("forward", np.int64(1)).sum() == pytest.approx(1.0)  # numpy's integers are indices
