@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 
 from mailsim.config import Setting, parse_setting
-from mailsim.errors import param
+from mailsim.errors import ConfigError, param
 from mailsim.presets import noise_settings
 
 __all__ = ["layered_settings", "planner_setting"]
@@ -50,7 +50,8 @@ def layered_settings(
         The noise settings, the fallbacks that apply, ``settings``, then ``start`` and ``max_time``.
 
     Raises:
-        ConfigError: an unknown preset, an unreadable noise file, or a setting that is not ``KEY=VALUE``.
+        ConfigError: an unknown preset, an unreadable noise file, a setting that is not ``KEY=VALUE``, or
+            ``start`` or ``max_time`` given as a setting too.
     """
     head = noise_settings(noise) if noise else []
     user = [s if isinstance(s, Setting) else parse_setting(s) for s in settings]
@@ -59,5 +60,9 @@ def layered_settings(
         tail.append(Setting("start.at", start, param("start"), "start.at"))
     if max_time is not None:
         tail.append(Setting("sim.max_time", max_time, param("max_time"), "sim.max_time"))
+    for flag in tail:  # the flag would win unseen over the --set: say which to keep
+        also = next((s for s in user if s.key == flag.key), None)
+        if also is not None:
+            raise ConfigError(f"{flag.where}: {flag.key} is also set by {also.where} {also.key}; give it in one place")
     keys = {s.key for s in (*head, *user, *tail)} | set(given)
     return [*head, *(s for s in fallbacks if s.key not in keys), *user, *tail]

@@ -487,6 +487,25 @@ def test_a_crash_without_a_seed_names_the_drawn_seed_that_repeats_it(cli: Cli, t
     assert cli(*args, "--seed", str(int(seed) + 1)).err.splitlines()[-2] != crash
 
 
+@pytest.mark.parametrize(
+    ("flags", "message"),
+    [
+        (
+            ["--start", "5", "--set", "start.at=3"],
+            "--start: start.at is also set by --set start.at; give it in one place",
+        ),
+        (
+            ["--max-time", "5", "--set", "sim.max_time=1"],
+            "--max-time: sim.max_time is also set by --set sim.max_time; give it in one place",
+        ),
+    ],
+)
+def test_a_key_given_by_its_flag_and_by_set_is_refused(cli: Cli, flags: list[str], message: str) -> None:
+    result = cli("run", "--map", GALBRAITH, "--deliver", "7", *flags)
+    assert result.code == 2
+    assert result.err == f"mailsim: error: {message}\n"
+
+
 def test_a_crash_leaves_the_log_up_to_it(cli: Cli, tmp_path: Path) -> None:
     module = _crashy(tmp_path, "'late'", after=20)  # after its first colour
     result = cli(*DEMO, "--seed", "1", "--controller", f"{module}:Crashy")

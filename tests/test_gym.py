@@ -15,7 +15,7 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402 - only once gymn
 from mailsim.control.registry import load_planner  # noqa: E402
 from mailsim.control.seed import SeedController  # noqa: E402
 from mailsim.episode import run_episode  # noqa: E402
-from mailsim.errors import UsageError  # noqa: E402
+from mailsim.errors import ConfigError, UsageError  # noqa: E402
 from mailsim.gym import AgentAction, MailDeliveryEnv, SurrogateDeliveryEnv, bundled_transitions  # noqa: E402
 from mailsim.gym.common import world  # noqa: E402
 from mailsim.layers import layered_settings  # noqa: E402
@@ -345,7 +345,8 @@ def test_an_environment_s_own_start_and_time_limit_give_way_to_the_settings() ->
     assert drawn not in (0.5, 3.0)
     assert start_at(settings=["start.at=3"]) == 3.0  # as --set start.at=3 does
     assert start_at(settings="start.at=3") == 3.0  # one setting given alone, not its characters
-    assert start_at(start=2, settings=["start.at=3"]) == 2.0  # as --start 2 does
+    with pytest.raises(ConfigError, match=r"start: start\.at is also set by settings start\.at; give it in one place"):
+        start_at(start=2, settings=["start.at=3"])  # as --start 2 --set start.at=3 is
     assert start_at(start=None) == 0.5  # the map's own start
     line = gym.make("mailsim/LineFollow-v0", settings=["sim.max_time=5"]).unwrapped
     assert line._config.sim.max_time == 5.0
