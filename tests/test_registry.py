@@ -115,6 +115,10 @@ def test_make_controller_checks_what_the_factory_made(tmp_path: Path) -> None:
     with pytest.raises(ControllerError) as info:
         registry.make_controller(registry.load_controller(f"{path}:Boom"), "odd")
     assert cli_message(info.value) == f"--controller odd: making the controller failed at {path}:3: RuntimeError: boom"
+    path.write_text("class Needs:\n    def __init__(self, x):\n        pass\n")
+    with pytest.raises(ControllerError) as info:  # failed as it was called: where the class is, not mailsim
+        registry.make_controller(registry.load_controller(f"{path}:Needs"), "odd")
+    assert cli_message(info.value).startswith(f"--controller odd: making the controller failed at {path}:1: TypeError")
     with pytest.raises(ControllerError) as info:
         registry.make_controller(registry.load_controller("os:getcwd"), "os:getcwd")
     assert cli_message(info.value) == (

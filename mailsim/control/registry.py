@@ -322,7 +322,9 @@ def make_controller(factory: Factory, spec: str) -> Controller:
         controller = factory()
     except Exception as exc:
         raise ControllerError(
-            f"making the controller failed at {_where(exc)}: {_describe(exc)}", param="controller", value=spec
+            f"making the controller failed at {_user_frame(exc) or _defined_at(factory)}: {_describe(exc)}",
+            param="controller",
+            value=spec,
         ) from None
     if not (callable(getattr(controller, "reset", None)) and callable(getattr(controller, "act", None))):
         raise ControllerError(
@@ -353,6 +355,17 @@ def _user_frame(exc: BaseException) -> str | None:
             found = f"{name}:{tb.tb_lineno}"
         tb = tb.tb_next
     return found
+
+
+def _defined_at(factory: object) -> str:
+    """``file:line`` where ``factory`` is defined: where a call that failed as it was made (arguments it
+    lacks) points the user."""
+    import inspect  # here: only a controller that could not be made needs it
+
+    try:
+        return f"{inspect.getsourcefile(factory)}:{inspect.getsourcelines(factory)[1]}"  # type: ignore[arg-type]
+    except (TypeError, OSError):
+        return "?"
 
 
 def _describe(exc: BaseException) -> str:
