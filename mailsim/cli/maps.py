@@ -135,10 +135,11 @@ def new(
     force: Annotated[bool, typer.Option("--force", help="Replace FILE.yaml if it exists.")] = False,
 ) -> int:
     """Generate a map: offices spaced for the report's timings, coloured from the seed; exit 2 on bad input."""
+    # the parameters first: an existing file is worth a --force only for a map that can be made
+    text = generate_map(offices=offices, colours=colours, seed=seed, size=size, shape=shape, doors=doors, name=out.stem)
     check_output(out, (".yaml", ".yml"), "--out")
     if not force and os.path.lexists(out):
         raise OutputError(f"--out {out}: the file exists; pass --force to replace it")
-    text = generate_map(offices=offices, colours=colours, seed=seed, size=size, shape=shape, doors=doors, name=out.stem)
     save_atomic(out, lambda tmp: tmp.write_text(text, encoding="utf-8"), "--out")
     print(f"wrote {out}: {offices} offices, {colours} colours, seed {seed}; run it with --map {out}")
     return 0
