@@ -426,6 +426,18 @@ def test_resume_refuses_a_changed_map(cli: Cli, tmp_path: Path) -> None:
     assert "was started by a different sweep: map.sha256 was " in result.err
 
 
+def test_resume_refuses_a_row_whose_seed_is_not_the_sweep_s(cli: Cli, tmp_path: Path) -> None:
+    out = tmp_path / "t.csv"
+    args = ["--map", GALBRAITH, "--deliver", "7", "--seed", "1", *QUICK, "--workers", "1", "--out", out, "-q"]
+    assert cli("sweep", *args, "--episodes", "2").code == 0
+    rows = read_table(out)
+    text = out.read_text(encoding="utf-8")
+    out.write_text(text.replace(str(rows[1]["seed"]), "123"), encoding="utf-8")
+    result = cli("sweep", *args, "--episodes", "3", "--resume")
+    assert result.code == 2
+    assert f"row (cell 0, episode 1) has seed 123, not this sweep's {rows[1]['seed']}" in result.err
+
+
 def test_resume_refuses_a_changed_planner_file(cli: Cli, tmp_path: Path) -> None:
     planner = tmp_path / "closest.py"
     planner.write_text((Path(__file__).parent.parent / "examples" / "closest_target.py").read_text(encoding="utf-8"))

@@ -242,7 +242,7 @@ def test_rows_round_trip_through_the_stream_file(tmp_path: Path, suffix: str) ->
     with table.writer() as writer:
         for row in rows:
             writer.write(row)
-    assert sorted(table.scan()) == [(0, 0), (0, 1)]
+    assert sorted(key[:2] for key in table.scan()) == [(0, 0), (0, 1)]
     assert table.finalize() == 2
     back = list(table.rows())
     assert [r["episode"] for r in back] == [0, 1]
@@ -263,7 +263,7 @@ def test_scan_drops_a_line_cut_short_by_a_kill(tmp_path: Path, suffix: str) -> N
     whole = table.out.read_bytes()
     with table.out.open("ab") as f:
         f.write(table.fmt.encode(_row(grid, 0, 2)).encode()[:17])
-    assert sorted(table.scan()) == [(0, 0), (0, 1)]
+    assert sorted(key[:2] for key in table.scan()) == [(0, 0), (0, 1)]
     assert table.out.read_bytes() == whole  # the cut line is gone: appending starts on a fresh line
 
 
@@ -307,7 +307,7 @@ def test_parquet_table(tmp_path: Path) -> None:
     assert not table.stream.exists()
     rows = list(table.rows())
     assert [(r["cell"], r["start.at"]) for r in rows] == [(0, "random"), (1, "1.0")]
-    assert sorted(table.scan()) == [(0, 0), (1, 0)]
+    assert sorted(key[:2] for key in table.scan()) == [(0, 0), (1, 0)]
     assert not table.stream.exists()  # scanning a finished table leaves it as it is
     with table.writer() as writer:  # resuming it: the rows go back into a stream, the new one after them
         writer.write(_row(grid, 2, 0))

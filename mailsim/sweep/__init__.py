@@ -241,10 +241,15 @@ def run_sweep(
 
     done = np.zeros((plan.cells, plan.episodes), dtype=bool)
     if existing:
-        for cell, episode in table.scan():
+        for cell, episode, row_seed in table.scan():
             if not (0 <= cell < plan.cells and 0 <= episode < plan.episodes):
                 raise OutputError(
                     f"{param('resume')}: {table.out}: row (cell {cell}, episode {episode}) is not in this sweep"
+                )
+            if row_seed != episode_seed(seed, cell, episode):  # a row of another sweep, pasted in or edited
+                raise OutputError(
+                    f"{param('resume')}: {table.out}: row (cell {cell}, episode {episode}) has seed {row_seed}, "
+                    f"not this sweep's {episode_seed(seed, cell, episode)}"
                 )
             done[cell, episode] = True
     resumed = int(done.sum())

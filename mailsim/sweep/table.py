@@ -206,8 +206,8 @@ class TableFile:
             self._unpack_parquet()
         return RowWriter(self.stream, self.fmt)
 
-    def scan(self) -> Iterator[tuple[int, int]]:
-        """(cell, episode) of every row on disk, for ``--resume``.
+    def scan(self) -> Iterator[tuple[int, int, int]]:
+        """(cell, episode, seed) of every row on disk, for ``--resume``.
 
         A last line without its newline was cut short by a kill: it is truncated away, and its
         episode runs again.
@@ -215,7 +215,7 @@ class TableFile:
         if self.parquet and not self.stream.exists():
             if self.out.exists():
                 for row in _read_parquet(self.out):
-                    yield int(row["cell"]), int(row["episode"])
+                    yield int(row["cell"]), int(row["episode"]), int(row["seed"])
             return
         fmt = self.fmt
         header = fmt.header()
@@ -236,7 +236,7 @@ class TableFile:
                     continue
                 try:
                     row = fmt.decode(line)
-                    key = int(row["cell"]), int(row["episode"])
+                    key = int(row["cell"]), int(row["episode"]), int(row["seed"])
                 except (ValueError, TypeError, KeyError) as exc:
                     raise OutputError(
                         f"{param('resume')}: {self.stream}:{number}: not a row of this sweep's table: {exc}"
