@@ -525,6 +525,14 @@ def test_a_typo_of_a_simulated_name_is_python_s_own_error(
     assert error in result.err.splitlines()
 
 
+def test_private_parameters_are_read_as_yaml_as_rospy_reads_them(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    source = "import rospy\nrospy.init_node('p')\nfor k in 'abcd':\n    print(k, repr(rospy.get_param('~' + k)))\n"
+    node = _node(tmp_path, "params.py", source)
+    args = ["--", "_a:=[1, 2]", "_b:=0.5", "_c:=hello", "_d:=true"]
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "1", *args)
+    assert result.err.splitlines()[1:5] == ["a [1, 2]", "b 0.5", "c 'hello'", "d True"]
+
+
 def test_a_node_that_exits_with_a_status_is_said_to(cli: Callable[..., CliResult], tmp_path: Path) -> None:
     node = _node(
         tmp_path, "quits.py", "import rospy, sys\nrospy.init_node('quits')\nrospy.sleep(1)\nsys.exit('bad config')\n"

@@ -150,6 +150,17 @@ def _mappings(argv):
 
 
 def _param_value(text):
+    """A ``_param:=value`` argument's value, read as YAML as rospy reads it (``[1, 2]`` a list, ``yes`` True);
+    an interpreter without PyYAML reads numbers and true/false alone."""
+    try:
+        import yaml
+    except ImportError:
+        pass
+    else:
+        try:
+            return yaml.safe_load(text)
+        except yaml.YAMLError:
+            raise ROSInitException(f"invalid command-line parameters: {text!r} is not YAML") from None
     lowered = text.lower()
     if lowered in ("true", "false"):
         return lowered == "true"
