@@ -338,7 +338,7 @@ ERRORS = [
         "{colour: yellow, at: [1, 0]}\n  - {colour: blue, at: [2, 0]}",
         "{colour: blue, at: [2, 0]}\n  - {colour: yellow, at: [1, 0]}",
         MapError,
-        "{f}:13: offices[2].at: office 2 comes before office 1 along the line; "
+        "{f}:13: offices[2].at: office 2 comes before office 1 along the line (counting from office 0); "
         "expected offices listed in travel order (the direction of line.path)",
         id="offices-out-of-order",
     ),

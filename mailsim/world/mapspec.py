@@ -517,7 +517,7 @@ class _Validator:
             if ahead <= previous:
                 raise self.fail(
                     ("offices", i, "at"),
-                    f"office {i} comes before office {i - 1} along the line; "
+                    f"office {i} comes before office {i - 1} along the line (counting from office 0); "
                     "expected offices listed in travel order (the direction of line.path)",
                 )
             previous = ahead
