@@ -506,6 +506,17 @@ def test_a_key_given_by_its_flag_and_by_set_is_refused(cli: Cli, flags: list[str
     assert result.err == f"mailsim: error: {message}\n"
 
 
+@pytest.mark.parametrize(
+    ("controller", "warned"),
+    [("examples/eager_planner.py:EagerController", True), ("examples/bang_bang.py:make", False), ("seed", False)],
+)
+def test_a_planner_for_a_controller_that_does_not_read_it_is_warned_of(cli: Cli, controller: str, warned: bool) -> None:
+    result = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--max-time", "1", "--planner", "expected",
+                 "--controller", str(ROOT / controller) if controller != "seed" else controller, "-q")  # fmt: skip
+    assert ("does not read controller.planner" in result.err) is warned
+    assert result.code == 1
+
+
 def test_a_crash_leaves_the_log_up_to_it(cli: Cli, tmp_path: Path) -> None:
     module = _crashy(tmp_path, "'late'", after=20)  # after its first colour
     result = cli(*DEMO, "--seed", "1", "--controller", f"{module}:Crashy")

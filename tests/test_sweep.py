@@ -426,6 +426,22 @@ def test_resume_refuses_a_changed_map(cli: Cli, tmp_path: Path) -> None:
     assert "was started by a different sweep: map.sha256 was " in result.err
 
 
+def test_a_varied_planner_of_a_controller_that_does_not_read_it_is_warned_of(cli: Cli, tmp_path: Path) -> None:
+    module = tmp_path / "stands.py"
+    module.write_text(
+        "from mailsim.messages import Action\nclass Stands:\n    def reset(self, ctx): pass\n"
+        "    def act(self, reading, t): return Action(0.0, 0.0)\n",
+        encoding="utf-8",
+    )
+    args = ["--map", GALBRAITH, "--deliver", "7", "--episodes", "1", "--seed", "1", *QUICK, "--workers", "1"]
+    result = cli("sweep", *args, "--controller", f"{module}:Stands", "--vary", "controller.planner=loop,expected",
+                 "--out", tmp_path / "t.csv", "-q")  # fmt: skip
+    assert result.code == 0, result.err
+    assert f"mailsim: warning: controller '{module}:Stands' does not read controller.planner" in result.err
+    seed = cli("sweep", *args, "--vary", "controller.planner=loop,expected", "--out", tmp_path / "s.csv", "-q")
+    assert "does not read controller.planner" not in seed.err
+
+
 def test_resume_refuses_a_row_whose_seed_is_not_the_sweep_s(cli: Cli, tmp_path: Path) -> None:
     out = tmp_path / "t.csv"
     args = ["--map", GALBRAITH, "--deliver", "7", "--seed", "1", *QUICK, "--workers", "1", "--out", out, "-q"]

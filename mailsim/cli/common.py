@@ -194,6 +194,19 @@ def err(line: str) -> None:
     print(line, file=sys.stderr, flush=True)
 
 
+def warn_unread_planner(controller: object, name: str) -> None:
+    """Warn that a planner was chosen for ``controller`` (named ``name``) which does not read
+    ``controller.planner``: the choice would change nothing, and results labelled by it would say otherwise."""
+    from mailsim.control.seed import reads_planner
+
+    if not reads_planner(controller):
+        err(
+            f"mailsim: warning: controller {name!r} does not read controller.planner (the seed controller does, and "
+            "subclasses keeping its make_planner; a controller of your own says so with reads_planner = True): "
+            "the planner chosen changes nothing"
+        )
+
+
 def print_json(obj: Any, out: TextIO | None = None) -> None:
     """``obj`` as one JSON object on stdout (no NaN or Infinity: they are not JSON)."""
     import json  # here, not at the top: only --json needs it, and every command's start would pay for it

@@ -25,6 +25,7 @@ from mailsim.cli.common import (
     err,
     print_json,
     start_up,
+    warn_unread_planner,
 )
 from mailsim.errors import ContractError, ControllerCrash, MailsimError, UsageError, param
 
@@ -144,6 +145,8 @@ def _episode(
         from mailsim.task import parse_targets
 
     robot_controller = ControllerSpec.parse(controller).make()
+    if planner is not None or any(text.partition("=")[0].strip() == "controller.planner" for text in sets or ()):
+        warn_unread_planner(robot_controller, controller)
     world = World.load(map_path)
     targets = check_targets(world, parse_targets(deliver))
     settings = layered_settings(

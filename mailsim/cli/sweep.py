@@ -34,6 +34,7 @@ from mailsim.cli.common import (
     err,
     print_json,
     sigterm_as_interrupt,
+    warn_unread_planner,
 )
 from mailsim.errors import MailsimError
 from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, WorkerDied, run_sweep
@@ -120,6 +121,12 @@ def sweep(
     Exit 0 when the sweep completes, 2 on bad input, 3 when a worker process dies, 130 on Ctrl-C and 143
     on SIGTERM (then --resume finishes it).
     """
+    planned = [
+        planner,
+        *(t for t in [*(sets or ()), *(vary or ())] if t.partition("=")[0].strip() == "controller.planner"),
+    ]
+    if controller != "seed" and any(p is not None for p in planned):
+        _warn_unread_planner(controller)
     bar = _ProgressBar(out, enabled=not quiet)
     try:
         # With --json, stdout holds the one object: what a controller prints goes to stderr.
@@ -280,3 +287,15 @@ class _ProgressBar:
 
 def register(app: typer.Typer) -> None:
     app.command("sweep")(sweep)
+
+
+def _warn_unread_planner(controller: str) -> None:
+    """Warn when the sweep's controller does not read the planner it varies or sets (its cells would differ in
+    name only); a controller that cannot be made is left for the sweep to refuse, with its own message."""
+    from mailsim.control.registry import ControllerSpec
+
+    try:
+        made = ControllerSpec.parse(controller).make()
+    except MailsimError:
+        return
+    warn_unread_planner(made, controller)

@@ -41,7 +41,7 @@ from mailsim.localize import BayesLocalizer, Localizer, Move, most_likely
 from mailsim.messages import Action, CameraReading, Decision, DecisionKind, Delivery, Direction
 from mailsim.plan import Planner, Situation
 
-__all__ = ["Phase", "SeedController"]
+__all__ = ["Phase", "SeedController", "reads_planner"]
 
 _EPS = 1e-9  # durations are compared with this slack: 300 steps of 0.02 s are 6 s, not 5.999...
 
@@ -272,3 +272,12 @@ class SeedController:
         self.last_detection = t - self.cfg.detect_interval + self.cfg.roll_time
         self._enter(CROSSING, t)
         return self._follow(reading, t)
+
+
+def reads_planner(controller: object) -> bool:
+    """Whether ``controller`` takes its planner from ``controller.planner`` (``--planner``): the seed controller,
+    and any subclass that keeps its :meth:`SeedController.make_planner`; or a controller of one's own that says
+    so with ``reads_planner = True``."""
+    if getattr(controller, "reads_planner", False) is True:
+        return True
+    return isinstance(controller, SeedController) and type(controller).make_planner is SeedController.make_planner
