@@ -63,6 +63,7 @@ def test_a_controller_that_never_says_done_is_told_so_and_finishes_at_its_last_d
         "success: all 1 delivered at the right offices; the controller never said done, so the episode ran to "
         "sim.max_time; finished at its last delivery, 0.5 s; 5.0 s simulated"
     )
+    assert result.out.splitlines()[-1].endswith(" 250 steps")  # it measured no colour: no "0/0 colours measured"
 
 
 def test_deliver_sent_on_consecutive_steps_is_one_delivery_each_and_the_summary_says_so(cli: Cli, mine: Path) -> None:

@@ -109,7 +109,7 @@ def summary_lines(result: EpisodeResult) -> list[str]:
     rows.append("")
     rows.append(
         f"{verdict}{end_reason(result)}; {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.2f} s "
-        f"({result.real_time_factor:,.0f}x real time), {result.steps} steps, "
-        f"{result.measurements_correct}/{len(result.measurements)} colours measured right"
+        f"({result.real_time_factor:,.0f}x real time), {result.steps} steps"
+        + (f", {result.measurements_correct}/{n} colours measured right" if (n := len(result.measurements)) else "")
     )
     return rows
