@@ -372,8 +372,11 @@ def test_an_interpreter_that_fails_to_start_the_node_says_so_once(tmp_path: Path
     node = _node(tmp_path, "dice.py", RANDOM_NODE)
     args = ["ros", node, "--python", "/bin/sh", "--map", "galbraith", "--deliver", "7", "--max-time", "0.5"]
     proc = subprocess.run([sys.executable, "-m", "mailsim", *args], capture_output=True, text=True)
-    assert proc.returncode == 3
-    assert "the node's process ended unexpectedly" in proc.stderr
+    assert proc.returncode == 2  # bad input: an interpreter that does not run the node
+    assert proc.stderr.splitlines()[-1] == (
+        "mailsim: error: ros.python /bin/sh: the node's process ended before it began (exit status 2); "
+        "expected a Python 3.8 or newer interpreter, which imports mailsim's simulated rospy"
+    )
     assert proc.stderr.count("_mailsim_ros") == 1, proc.stderr  # sh's own complaint: one process, started early
 
 

@@ -80,7 +80,8 @@ class NodeProcess:
         *,
         ahead: bool = True,
     ) -> None:
-        self.path, self.guard = path, guard
+        self.path, self.guard, self.python = path, guard, python
+        self._answered = False
         launch = _Launch.of(path, python)
         started = (_SPARES.take(launch) if ahead else None) or launch.start(warm=False)
         self.proc, self._w, self._r, self._master = started
@@ -126,11 +127,25 @@ class NodeProcess:
         if self._ahead is not None:
             _SPARES.prepare(self._ahead)
             self._ahead = None
+        self._answered = True
         return Reply(data["t"], data["next"], data["out"], data["state"], data["failure"], data["code"])
 
     def _gone(self) -> Reply:
         code = self.proc.wait()
         self.alive = False
+        if not self._answered and os.path.realpath(self.python) != os.path.realpath(sys.executable):
+            # another interpreter that never got as far as the node: not one that runs mailsim's rospy
+            text = (
+                f"the node's process ended before it began (exit status {code}); expected a Python 3.8 or newer "
+                "interpreter, which imports mailsim's simulated rospy"
+            )
+            return Reply(
+                0.0,
+                None,
+                [],
+                "unsupported",
+                {"kind": "unsupported", "text": text, "where": f"ros.python {self.python}"},
+            )
         text = f"the node's process ended unexpectedly (exit status {code})"
         return Reply(0.0, None, [], "crashed", {"kind": "crashed", "text": text})
 
