@@ -102,6 +102,15 @@ def test_noise_file(cli: Cli, write_map: Callable[..., Path]) -> None:
     assert data["config"]["motion"]["speed_noise"] == 0.0
 
 
+def test_localize_refuses_a_key_it_does_not_use(cli: Cli) -> None:
+    result = cli("localize", "--map", GALBRAITH, "orange", "--set", "camera.rgb_noise=7")
+    assert (result.code, result.out) == (2, "")
+    assert result.err == (
+        "mailsim: error: --set: camera.rgb_noise: localize uses only the localizer.* keys (see 'mailsim config')\n"
+    )
+    assert cli("localize", "--map", GALBRAITH, "orange", "--set", "localizer.p_correct=0.9").code == 0
+
+
 def test_localize_reproduces_appendix_b(cli: Cli) -> None:
     obs = ("orange", "green", "yellow", "orange", "purple", "green", "purple")
     result = cli("localize", "--map", GALBRAITH, "--json", *obs)

@@ -6,7 +6,7 @@ import typer
 
 from mailsim.cli.common import JsonOption, MapOption, SetOption, print_json
 from mailsim.config import parse_setting
-from mailsim.errors import UsageError, did_you_mean
+from mailsim.errors import ConfigError, UsageError, did_you_mean
 from mailsim.localize import MOVES, BayesLocalizer, Move, most_likely
 from mailsim.world.mapspec import MapSpec, load_map
 
@@ -69,7 +69,11 @@ def localize(
 ) -> int:
     """Run the discrete Bayes filter on OBS and print the belief after each observation."""
     spec = load_map(map_path)
-    config = spec.config([parse_setting(s) for s in sets or ()])
+    settings = [parse_setting(s) for s in sets or ()]
+    config = spec.config(settings)  # unknown keys and bad values first, with their own messages
+    for setting in settings:  # any other key would be taken and change nothing
+        if not setting.key.startswith("localizer."):
+            raise ConfigError(f"{setting.origin}: localize uses only the localizer.* keys (see 'mailsim config')")
     parsed = [parse_observation(text, spec) for text in observations]
     localizer = BayesLocalizer(config.localizer, spec.office_colours, len(spec.colour_names))
     steps: list[dict[str, Any]] = []
