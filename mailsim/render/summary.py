@@ -171,6 +171,10 @@ class ConfidencePlot:
             x = self.point(d.t, 0)[0]
             draw.line([(x, top), (x, bottom)], fill=GOOD if d.correct else BAD, width=1)
         measured = result.measurements
+        if not measured:  # a controller that reports no belief (a ROS node, one of a user's own): no lines to draw
+            middle = ((left + right) / 2, (top + bottom) / 2)
+            draw.text(middle, "the controller reported no belief", fill=MUTED, font=font(13), anchor="mm")
+            return
         n = len(world.spec.offices)
         peak = [float(e.data["confidence"]) for e in measured]
         draw.line(self.steps(peak, measured, n), fill=INK, width=4)
