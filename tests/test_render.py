@@ -552,3 +552,19 @@ def test_sigterm_while_rendering_leaves_no_file_and_exits_143(tmp_path: Path) ->
         proc.kill()
     assert (proc.returncode, err.decode()) == (143, "mailsim: terminated\n")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_long_controller_name_is_cut_in_the_middle_to_fit_the_panel() -> None:
+    from PIL import ImageDraw
+
+    from mailsim.render.mapimage import font
+    from mailsim.render.summary import fitted
+
+    draw, face = ImageDraw.Draw(Image.new("RGB", (10, 10))), font(13)
+    line = "controller ros:/home/student/ROS project/catkin_ws/src/mail/scripts/node_2022.py"
+    cut = fitted(draw, line, face, 250)
+    assert draw.textlength(cut, font=face) <= 250 < draw.textlength(line, font=face)
+    assert cut.startswith("controller ros")
+    assert cut.endswith("node_2022.py")
+    assert "…" in cut
+    assert fitted(draw, "controller seed", face, 250) == "controller seed"

@@ -19,7 +19,7 @@ from mailsim.episode import EpisodeResult
 from mailsim.files import check_output, save_atomic
 from mailsim.frozen import frozen
 from mailsim.messages import Event, EventKind
-from mailsim.render.mapimage import XY, MapView, font
+from mailsim.render.mapimage import XY, Font, MapView, font
 from mailsim.render.marks import (
     BAD,
     BODY,
@@ -194,6 +194,17 @@ class ConfidencePlot:
         return steps
 
 
+def fitted(draw: ImageDraw.ImageDraw, line: str, face: Font, room: float) -> str:
+    """``line`` as drawn in ``face`` within ``room`` pixels: whole, or with its middle cut to an ellipsis (a long
+    controller name keeps its start, which says what kind it is, and its end, the file or class)."""
+    if draw.textlength(line, font=face) <= room:
+        return line
+    head, tail = line[: len(line) // 2], line[len(line) // 2 :]
+    while head and tail and draw.textlength(f"{head}…{tail}", font=face) > room:
+        head, tail = head[:-1], tail[1:]
+    return f"{head}…{tail}"
+
+
 def true_belief(event: Event) -> float:
     """The belief in the office truly under the camera after a measurement (0 between offices)."""
     true = event.data["true_office"]
@@ -250,8 +261,10 @@ class Summary:
         draw.text((x, top + 32), result.outcome.replace("_", " "), fill=GOOD if result.success else BAD, font=font(26))
         measured = result.measurements
         right_colours = result.measurements_correct
+        room = self.panel_box[2] - x - 10
         lines = [
-            f"{result.sim_time_s:.1f} s simulated, {result.steps} steps, controller {result.controller}",
+            f"{result.sim_time_s:.1f} s simulated, {result.steps} steps",
+            fitted(draw, f"controller {result.controller}", text, room),
             f"colours measured: {len(measured)}, {right_colours} right, {len(measured) - right_colours} wrong",
             f"deliveries: {result.correct} right, {result.wrong} wrong, {result.missed} missed",
         ]
