@@ -638,7 +638,7 @@ def step_together(
     lockstep: Lockstep,
     episodes: Sequence[Episode],
     actions: Sequence[Action],
-    failed: Callable[[int, Exception], None] | None = None,
+    failed: Callable[[int, ContractError], None] | None = None,
 ) -> list[Step | None]:
     """Apply each action to its episode, as :meth:`Episode.step` does, moving them all in one ``lockstep``.
 
@@ -655,7 +655,7 @@ def step_together(
     for k, (episode, action) in enumerate(zip(episodes, actions, strict=True)):
         try:
             reward, ended = episode._begin(action)
-        except Exception as exc:
+        except ContractError as exc:
             if failed is None:
                 raise
             failed(k, exc)

@@ -60,8 +60,10 @@ def layered_settings(
         tail.append(Setting("start.at", start, param("start"), "start.at"))
     if max_time is not None:
         tail.append(Setting("sim.max_time", max_time, param("max_time"), "sim.max_time"))
-    for flag in tail:  # the flag would win unseen over the --set: say which to keep
-        also = next((s for s in user if s.key == flag.key), None)
+    plain = param("settings")
+    flags = [*tail, *(s for s in user if s.where != plain)]  # --start, --max-time, --planner, --python
+    for flag in flags:  # the flag would win unseen over the --set: say which to keep
+        also = next((s for s in user if s.key == flag.key and s.where == plain), None)
         if also is not None:
             raise ConfigError(f"{flag.where}: {flag.key} is also set by {also.where} {also.key}; give it in one place")
     keys = {s.key for s in (*head, *user, *tail)} | set(given)

@@ -15,6 +15,7 @@ from typing import Literal, Protocol
 import numpy as np
 
 from mailsim.config import LocalizerConfig
+from mailsim.errors import ContractError
 
 __all__ = ["MOVES", "BayesLocalizer", "Localizer", "Move", "likelihood", "most_likely", "predict", "update"]
 
@@ -90,17 +91,17 @@ class BayesLocalizer:
         """Predict by ``move``, then update by the measured ``colour`` (a palette index).
 
         Raises:
-            ValueError: a move that is not ``forward``, ``stay`` or ``back``, or a colour that is not an index of
-                the map's palette (a colour's name, say: ``ctx.colour_names.index(name)`` is its index).
+            ContractError: a move that is not ``forward``, ``stay`` or ``back``, or a colour that is not an index
+                of the map's palette (a colour's name, say: ``ctx.colour_names.index(name)`` is its index).
         """
         if move not in _MOVE_NAMES:
-            raise ValueError(f"BayesLocalizer.step: move {move!r}; expected one of {', '.join(_MOVE_NAMES)}")
+            raise ContractError(f"BayesLocalizer.step: move {move!r}; expected one of {', '.join(_MOVE_NAMES)}")
         try:
             index = -1 if isinstance(colour, bool) else operator.index(colour)
         except TypeError:
             index = -1
         if not 0 <= index < self.n_colours:
-            raise ValueError(
+            raise ContractError(
                 f"BayesLocalizer.step: colour {colour!r}; expected a palette index, 0-{self.n_colours - 1} "
                 "(ctx.colour_names.index(name) is a colour name's)"
             )

@@ -507,6 +507,10 @@ def test_a_crash_without_a_seed_names_the_drawn_seed_that_repeats_it(cli: Cli, t
             ["--max-time", "5", "--set", "sim.max_time=1"],
             "--max-time: sim.max_time is also set by --set sim.max_time; give it in one place",
         ),
+        (
+            ["--planner", "loop", "--set", "controller.planner=expected"],
+            "--planner: controller.planner is also set by --set controller.planner; give it in one place",
+        ),
     ],
 )
 def test_a_key_given_by_its_flag_and_by_set_is_refused(cli: Cli, flags: list[str], message: str) -> None:
@@ -558,6 +562,13 @@ class Unsure:
     def reset(self, ctx): pass
     def act(self, reading, t):
         return Action(0.0, 0.0, deliver=Delivery(7, 7, float("nan")), done=True)
+class Unsaid:
+    def reset(self, ctx): pass
+    def act(self, reading, t):
+        return Action(0.0, 0.0, deliver=Delivery(7, 7, None), done=True)
+class ExitsAtOnce:
+    def __init__(self):
+        sys.exit(0)
 class Races:
     def reset(self, ctx): pass
     def act(self, reading, t):
@@ -583,6 +594,20 @@ def test_a_controller_that_calls_exit_is_a_crash_not_a_success(cli: Cli, control
         f"mailsim: the controller '{controllers}:Exits' called exit()",
         "mailsim: error: the controller crashed (exit status 3)",
     ]
+
+
+def test_a_controller_that_calls_exit_as_it_is_made_is_a_crash(cli: Cli, controllers: Path) -> None:
+    spec = f"{controllers}:ExitsAtOnce"
+    result = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--json", "--controller", spec)
+    assert result.code == 3
+    assert result.out == ""
+    assert f"mailsim: making the controller {spec!r} called exit()" in result.err
+
+
+def test_a_delivery_that_gives_no_confidence_is_logged_without_one(cli: Cli, controllers: Path) -> None:
+    result = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", f"{controllers}:Unsaid")
+    assert result.code == 1  # a wrong office, said as such
+    assert "delivering mail for office 7 (believed 7, p = ?)" in result.err
 
 
 def test_what_a_controller_prints_goes_to_stderr_with_json(cli: Cli, controllers: Path) -> None:

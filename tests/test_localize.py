@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mailsim.config import LocalizerConfig
+from mailsim.errors import ContractError
 from mailsim.localize import BayesLocalizer, likelihood, most_likely, predict, update
 
 # The seed's color_maps and the colour sequence of its Appendix B run (0 green, 1 orange, 2 purple,
@@ -126,6 +127,6 @@ def test_backward_move_shifts_belief_back() -> None:
 )
 def test_a_move_or_colour_the_filter_cannot_use_is_refused(move: str, colour: object, message: str) -> None:
     loc = BayesLocalizer(LocalizerConfig(), COLOR_MAPS, 4)
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises(ContractError, match=message):
         loc.step(move, colour)  # type: ignore[arg-type]
     assert loc.step("forward", np.int64(1)).sum() == pytest.approx(1.0)  # numpy's integers are indices

@@ -76,6 +76,7 @@ def test_entry_point_group(monkeypatch: pytest.MonkeyPatch) -> None:
         ),
         ("missing.py:X", "--controller missing.py:X: no such file 'missing.py'"),
         (":X", "--controller :X: expected a name or module:Class"),
+        ("nope.py", "--controller nope.py: no such file 'nope.py'"),
         (
             "examples/bang_bang.py",
             "--controller examples/bang_bang.py: a controller file needs the class or function that makes the "

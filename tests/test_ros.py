@@ -528,6 +528,24 @@ def test_a_typo_of_a_simulated_name_is_python_s_own_error(
     assert error in result.err.splitlines()
 
 
+def test_bad_input_found_late_in_an_episode_is_its_one_line(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    source = "import rospy\nrospy.init_node('late')\nrospy.sleep(2)\nrospy.loginfo('now')\nrospy.get_master()\n"
+    node = _node(tmp_path, "late.py", source)
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1")
+    assert result.code == 2
+    assert result.err == f"mailsim: error: {node}:5: rospy.get_master is not simulated by mailsim " + (
+        "(mailsim simulates rospy, std_msgs.msg, geometry_msgs.msg and roslib)\n"
+    )
+
+
+def test_python_given_by_its_flag_and_by_set_is_refused(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "stand.py", "import rospy\nrospy.init_node('stand')\nrospy.spin()\n")
+    args = ["--map", "galbraith", "--deliver", "7", "--python", sys.executable, "--set", f"ros.python={sys.executable}"]
+    result = cli("ros", node, *args)
+    assert result.code == 2
+    assert result.err == "mailsim: error: --python: ros.python is also set by --set ros.python; give it in one place\n"
+
+
 def test_private_parameters_are_read_as_yaml_as_rospy_reads_them(cli: Callable[..., CliResult], tmp_path: Path) -> None:
     source = "import rospy\nrospy.init_node('p')\nfor k in 'abcd':\n    print(k, repr(rospy.get_param('~' + k)))\n"
     node = _node(tmp_path, "params.py", source)

@@ -561,6 +561,21 @@ def test_an_action_that_breaks_the_contract_is_an_error_row(cli: Cli, tmp_path: 
     assert {r["error"].split(": act(")[0] for r in errors} == {f"ContractError: controller '{module}:Breaks'"}
 
 
+@pytest.mark.parametrize("backend", [["--workers", "2"], ["--backend", "dask", "--workers", "1"]], ids=["pool", "dask"])
+def test_what_a_worker_s_controller_prints_stays_off_the_json(tmp_path: Path, backend: list[str]) -> None:
+    if "dask" in backend:
+        pytest.importorskip("distributed")
+    module = tmp_path / "breaks.py"
+    module.write_text(CONTRACT_BREAKER, encoding="utf-8")
+    args = [*DEMO, *QUICK, "--episodes", "2", "--seed", "5", "--controller", f"{module}:Breaks", *backend]
+    args += ["--out", tmp_path / "t.csv", "--json", "-q"]
+    # a process of its own: a worker writes to the descriptors it inherited, which only a real process has
+    proc = subprocess.run([sys.executable, "-m", "mailsim", "sweep", *map(str, args)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["complete"] is True
+    assert "episode begins" in proc.stderr
+
+
 # --- bad input --------------------------------------------------------------------------------------------
 
 BAD_INPUT: list[tuple[Options, str]] = [

@@ -20,7 +20,8 @@ def event_line(event: Event) -> str | None:
     if event.kind == "delivered":
         if d["believed"] is None:
             return f"{stamp} delivery manoeuvre (turned {d.get('turn', '?')} and back): mail for office {d['target']}"
-        return f"{stamp} delivering mail for office {d['target']} (believed {d['believed']}, p = {d['confidence']:.3f})"
+        p = "?" if d["confidence"] is None else f"{d['confidence']:.3f}"
+        return f"{stamp} delivering mail for office {d['target']} (believed {d['believed']}, p = {p})"
     if event.kind == "log":
         return str(d["text"]) if d["node"] != "mailsim" else f"{stamp} mailsim: {d['text']}"
     if event.kind == "turned":

@@ -25,7 +25,7 @@ from mailsim.cli.common import (
     StartOption,
 )
 from mailsim.config import check_value, lookup
-from mailsim.errors import UsageError
+from mailsim.errors import ConfigError, UsageError
 from mailsim.ros.bridge import node_spec
 
 NODE_ARGS = "--node-args"
@@ -82,6 +82,8 @@ def ros(
             )
     if python is not None:  # checked here too, so that the message names the option given
         check_value(lookup("ros.python", "--python"), python, "--python: ros.python")
+    if python is not None and any(text.partition("=")[0].strip() == "ros.python" for text in sets or ()):
+        raise ConfigError("--python: ros.python is also set by --set ros.python; give it in one place")
     # as a YAML single-quoted string, so that the path is the value whatever it holds (" #", "yes", ": ")
     quoted = None if python is None else "'" + python.replace("'", "''") + "'"
     settings = [*(sets or ()), *([f"ros.python={quoted}"] if quoted is not None else [])]

@@ -145,8 +145,6 @@ def _episode(
         from mailsim.task import parse_targets
 
     robot_controller = ControllerSpec.parse(controller).make()
-    if planner is not None or any(text.partition("=")[0].strip() == "controller.planner" for text in sets or ()):
-        warn_unread_planner(robot_controller, controller)
     world = World.load(map_path)
     targets = check_targets(world, parse_targets(deliver))
     settings = layered_settings(
@@ -157,10 +155,12 @@ def _episode(
     )
     config = world.config(settings)
     check_planner(config, [*world.spec.defaults, *settings])  # refused before the episode runs
+    if any(s.key == "controller.planner" for s in settings):  # once the input is known to be good
+        warn_unread_planner(robot_controller, controller)
     drawn = seed is None
     if seed is None:
         seed = fresh_seed()
-    log = _LiveLog(event_line, quiet)
+    log = _EpisodeLog(event_line, quiet)
     try:
         with (
             single_threaded_blas(),
@@ -170,24 +170,21 @@ def _episode(
             ) as episode,
         ):  # fmt: skip
             targets_now = " ".join(map(str, episode.task.targets))
-            log.begin(
-                [_drawn_seed(seed)] * drawn
-                + [f"mailsim: {map_path} deliver {targets_now} from {episode.sim.start_at:g}, seed {seed}"]
-                * (not quiet)
-            )
+            log.header = [_drawn_seed(seed)] * drawn + [
+                f"mailsim: {map_path} deliver {targets_now} from {episode.sim.start_at:g}, seed {seed}"
+            ] * (not quiet)
             result = episode.play()
     except SystemExit as exc:  # the controller's own exit(): a crash of its code, not this command's status
-        if not log.begun:
-            log.begin([_drawn_seed(seed)] * drawn)
+        log.print(drawn_seed=_drawn_seed(seed) if drawn else None)
         report = "".join(traceback.format_exception(exc)).rstrip("\n")
         raise ControllerCrash(f"{report}\nmailsim: the controller {controller!r} called exit()") from None
     except BaseException as exc:
-        # Bad input found as the episode began (exit 2: a ROS node mailsim cannot run) is its one line
-        # alone; after anything else (a crash, a broken contract, Ctrl-C) say how to repeat the episode.
-        bad_input = isinstance(exc, MailsimError) and not isinstance(exc, ContractError)
-        if not bad_input and not log.begun:  # it failed as it began: what it logged, then the failure
-            log.begin([_drawn_seed(seed)] * drawn)
+        # Bad input (exit 2: a ROS node mailsim cannot run) is its one line alone; after anything else (a
+        # crash, a broken contract, Ctrl-C) the log up to it, and how to repeat the episode.
+        if not (isinstance(exc, MailsimError) and not isinstance(exc, ContractError)):
+            log.print(drawn_seed=_drawn_seed(seed) if drawn else None)
         raise
+    log.print()
     return world, result
 
 
@@ -195,34 +192,28 @@ def _drawn_seed(seed: int) -> str:
     return f"mailsim: seed {seed} (pass --seed {seed} to run this episode again)"
 
 
-class _LiveLog:
-    """The episode's log lines on stderr as its events happen, so that a crash leaves the log up to it.
-
-    Lines of events recorded before :meth:`begin` (a node logging as it starts) wait for the header.
-    """
+class _EpisodeLog:
+    """The episode's log lines, kept as its events happen and printed once it is over: whole after an episode
+    that ran, up to the failure after one that crashed, not at all for bad input (its one line says it)."""
 
     def __init__(self, line_of: "Callable[[Event], str | None]", quiet: bool) -> None:
         self._line_of, self._quiet = line_of, quiet
-        self._waiting: list[str] = []
-        self.begun = False
+        self.header: list[str] = []
+        """the lines before the events' (the drawn seed, the episode's header), once the episode has begun"""
+        self._lines: list[str] = []
 
     def __call__(self, event: "Event") -> None:
-        if self._quiet:
-            return
-        line = self._line_of(event)
-        if line is None:
-            return
-        if self.begun:
-            err(line)
-        else:
-            self._waiting.append(line)
+        if not self._quiet:
+            line = self._line_of(event)
+            if line is not None:
+                self._lines.append(line)
 
-    def begin(self, header: Sequence[str]) -> None:
-        """Print the ``header`` lines, then the lines waiting for them; later lines print as they come."""
-        for line in [*header, *self._waiting]:
-            err(line)
-        self._waiting.clear()
-        self.begun = True
+    def print(self, drawn_seed: str | None = None) -> None:
+        """Print the header and the lines so far on stderr (with ``drawn_seed`` first if the episode failed
+        before its header was known)."""
+        header = self.header or ([drawn_seed] if drawn_seed else [])
+        if header or self._lines:
+            err("\n".join([*header, *self._lines]))
 
 
 def register(app: typer.Typer) -> None:

@@ -121,12 +121,6 @@ def sweep(
     Exit 0 when the sweep completes, 2 on bad input, 3 when a worker process dies, 130 on Ctrl-C and 143
     on SIGTERM (then --resume finishes it).
     """
-    planned = [
-        planner,
-        *(t for t in [*(sets or ()), *(vary or ())] if t.partition("=")[0].strip() == "controller.planner"),
-    ]
-    if controller != "seed" and any(p is not None for p in planned):
-        _warn_unread_planner(controller)
     bar = _ProgressBar(out, enabled=not quiet)
     try:
         # With --json, stdout holds the one object: what a controller prints goes to stderr.
@@ -152,6 +146,9 @@ def sweep(
                 progress=bar,
                 batch=batch,
             )
+            planned = [t for t in [*(sets or ()), *(vary or ())] if t.partition("=")[0].strip() == "controller.planner"]
+            if controller != "seed" and (planner is not None or planned):  # the sweep's input is good by now
+                _warn_unread_planner(controller)
     except SweepInterrupted as stop:
         bar.close()
         err(

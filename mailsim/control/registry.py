@@ -20,13 +20,14 @@ import hashlib
 import importlib
 import importlib.util
 import sys
+import traceback
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Literal
 
 from mailsim.config import Config, Setting
 from mailsim.control.base import Controller
-from mailsim.errors import ControllerError, did_you_mean, param
+from mailsim.errors import ControllerCrash, ControllerError, did_you_mean, param
 from mailsim.frozen import frozen
 from mailsim.plan import PLANNERS, Planner, PlanningContext
 
@@ -198,6 +199,8 @@ def _load_name(spec: str) -> Factory:
                     value=spec,
                 ) from None
     if spec.endswith(".py"):  # a file without its class
+        if not Path(spec).is_file():
+            raise ControllerError(f"no such file {spec!r}", param="controller", value=spec)
         names = _factories_in(Path(spec))
         which = f"{spec}:{names[0]}" if len(names) == 1 else f"{spec}:Name"
         found = f" (it defines {', '.join(names)})" if len(names) > 1 else ""
@@ -320,6 +323,9 @@ def make_controller(factory: Factory, spec: str) -> Controller:
     """Call ``factory`` and check that it made a controller (an object with ``reset`` and ``act``)."""
     try:
         controller = factory()
+    except SystemExit as exc:  # its own exit(): a crash of its code, not the command's status
+        report = "".join(traceback.format_exception(exc)).rstrip("\n")
+        raise ControllerCrash(f"{report}\nmailsim: making the controller {spec!r} called exit()") from None
     except Exception as exc:
         raise ControllerError(
             f"making the controller failed at {_user_frame(exc) or _defined_at(factory)}: {_describe(exc)}",

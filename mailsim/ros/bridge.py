@@ -395,7 +395,7 @@ class RosNodes:
         """Nothing published on ``cmd_vel``: a velocity on a topic no node reads (a typo, likely), or none."""
         if self.driven:
             return
-        if any(state in ("crashed", "busy") for state in self.state):
+        if any(state in ("crashed", "busy", "unsupported") for state in self.state):
             return  # its failure says why
         if CMD_VEL in self.published or not any(self.twists):
             self._remark(

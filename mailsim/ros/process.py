@@ -17,6 +17,7 @@ import contextlib
 import json
 import os
 import select
+import shutil
 import subprocess
 import sys
 import time
@@ -133,7 +134,8 @@ class NodeProcess:
     def _gone(self) -> Reply:
         code = self.proc.wait()
         self.alive = False
-        if not self._answered and os.path.realpath(self.python) != os.path.realpath(sys.executable):
+        ours = os.path.realpath(shutil.which(self.python) or self.python) == os.path.realpath(sys.executable)
+        if not self._answered and not ours:
             # another interpreter that never got as far as the node: not one that runs mailsim's rospy
             text = (
                 f"the node's process ended before it began (exit status {code}); expected a Python 3.8 or newer "

@@ -197,7 +197,7 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
                     chunk = next(source, None)
                     if chunk is None:
                         return
-                    future = client.submit(worker.run_tasks, shipped, list(chunk), pure=False)
+                    future = client.submit(worker.run_remote, shipped, list(chunk), pure=False)
                     future_chunks[future.key] = chunk
                     running.add(future)
 

@@ -23,6 +23,7 @@ publish) is no crash of one episode but the sweep's input: it is raised, and end
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import sys
@@ -42,7 +43,17 @@ from mailsim.frozen import frozen
 from mailsim.sim import Lockstep, World
 from mailsim.task import RandomTargets
 
-__all__ = ["Job", "Task", "episode_row", "error_row", "init_worker", "is_bad_input", "run_chunk", "run_tasks"]
+__all__ = [
+    "Job",
+    "Task",
+    "episode_row",
+    "error_row",
+    "init_worker",
+    "is_bad_input",
+    "run_chunk",
+    "run_remote",
+    "run_tasks",
+]
 
 Task = tuple[int, int, int]
 """(cell, episode, seed)"""
@@ -183,6 +194,13 @@ def run_tasks(job: Job, tasks: Sequence[Task]) -> list[Row]:
     return list(stream(job, tasks))
 
 
+def run_remote(job: Job, tasks: Sequence[Task]) -> list[Row]:
+    """:func:`run_tasks` in a process of a cluster's (a Dask worker): what a controller prints goes to that
+    process's stderr, as from a pool's workers, not to its stdout."""
+    with contextlib.redirect_stdout(sys.stderr):
+        return run_tasks(job, tasks)
+
+
 def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
     """Run ``tasks``, ``job.batch`` at a time in lock-step, taking the next one as a slot frees up;
     yields each one's row as it finishes."""
@@ -283,7 +301,7 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
                     group[1].append(action)
                 running = []
                 for dt, (slots, actions) in acting.items():
-                    refused: dict[int, Exception] = {}  # actions their episodes refused: error rows
+                    refused: dict[int, ContractError] = {}  # actions their episodes refused: error rows
                     step_together(locksteps[dt], [s.episode for s in slots], actions, refused.__setitem__)
                     running += [s for k, s in enumerate(slots) if k not in refused and not s.episode.done]
                     for k in refused:

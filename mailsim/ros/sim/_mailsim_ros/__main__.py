@@ -365,7 +365,7 @@ def main():
         os._exit(0)
     POLL_STEP[0] = float(start["poll_step"])
     seed = int(start["seed"])
-    NODE.pid = 1000 + seed % 30000  # a process id for anonymous names: the same run to run, one per node
+    NODE.pid = 1000 + seed % 4_000_000  # a process id for anonymous names, as Linux's go: the same run to run
     NODE_FILES.add(path)
     runtime = Runtime(channel, float(start["guard"]))
     sys.argv = [path, *start["args"]]

@@ -55,6 +55,8 @@ def missing(module, name, names, instead=None):
     a typo of one of them is Python's own AttributeError, with its suggestion; anything else is not simulated."""
     typo = _typo_of(name, names) if instead is None else None
     if typo is not None:
+        if sys.version_info >= (3, 12):  # its traceback adds the suggestion itself, from name and obj
+            raise AttributeError(f"module {module!r} has no attribute {name!r}", name=name, obj=sys.modules[module])
         raise AttributeError(f"module {module!r} has no attribute {name!r}. Did you mean: {typo!r}?")
     unsupported(f"{module}.{name}", instead)
 

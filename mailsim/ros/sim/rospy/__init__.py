@@ -369,8 +369,11 @@ class Publisher:
                 msg = self.data_class(*args, **kwds)
             except (TypeError, AttributeError) as exc:
                 raise ROSSerializationException(str(exc)) from None
-        problem = _wrong_field(msg)
-        if problem is not None:  # genpy fails to serialise it, and rospy says so from publish()
+        # rospy serialises a message for the topic's subscribers, and so fails on one genpy cannot serialise:
+        # mailsim's (cmd_vel) and the node's own; a topic nothing reads is not serialised at all
+        connected = self.resolved_name == "/cmd_vel" or NODE.subs.get(self.resolved_name)
+        problem = _wrong_field(msg) if connected else None
+        if problem is not None:
             raise ROSSerializationException(f"{self.type} on {self.resolved_name}: {problem}")
         NODE.publish(self.resolved_name, self.data_class, msg, self.latch)
 
