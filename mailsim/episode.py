@@ -324,8 +324,8 @@ class Episode:
         controller_name: how the result names the controller.
         record_trajectory: keep every pose for pictures (off in sweeps).
         lockstep: step this episode together with others on the same world (see :func:`step_together`).
-        on_event: called with each event as it is recorded, from the controller's first report on (a live
-            log: the CLI prints each line as it happens, so a crash leaves the log up to it).
+        on_event: called with each event as it is recorded, from the controller's first report on (the CLI
+            keeps the log lines so, and a crash leaves the log up to it).
 
     Raises:
         UsageError: a target the map lacks; ConfigError: a config the map cannot carry (a camera that
