@@ -16,6 +16,9 @@ INTEGER = {"int8", "int16", "int32", "int64", "uint8", "uint16", "uint32", "uint
 FLOAT = {"float32", "float64"}
 
 
+_NUMERIC = FLOAT | INTEGER | {"bool"}
+"""Field types an int serialises as (a float too, as struct packs an int as a double)."""
+
 _SCALAR_DEFAULTS = {**dict.fromkeys(INTEGER, 0), **dict.fromkeys(FLOAT, 0.0), "string": "", "bool": False}
 """The (immutable) default of each scalar field type."""
 
@@ -132,6 +135,13 @@ def wrong_field(msg, path=""):
 
 
 def _wrong(value, slot_type, where):
+    kind = type(value)  # the common cases first, without the calls below: a float or an int where one goes
+    if (kind is float and slot_type in FLOAT) or (kind is int and slot_type in _NUMERIC):
+        return None
+    return _wrong_slow(value, slot_type, where)
+
+
+def _wrong_slow(value, slot_type, where):
     if slot_type in FLOAT:  # struct's "d" and "f": a number, or anything with __float__ (numpy's scalars)
         ok = not isinstance(value, (str, bytes)) and hasattr(value, "__float__")
         return None if ok else _got(where, "a float", value)
