@@ -447,6 +447,11 @@ class Setting:
         return f"{self.where}: {self.label or self.key}"
 
 
+def setting_key(text: str) -> str:
+    """The key of a ``KEY=VALUE`` text, as :func:`parse_setting` reads it, without reading the value."""
+    return text.partition("=")[0].strip()
+
+
 def parse_setting(text: str, where: str = param("settings")) -> Setting:
     """``"camera.rgb_noise=5"`` -> ``Setting("camera.rgb_noise", 5, where)``; the value is read as YAML.
 
@@ -456,7 +461,7 @@ def parse_setting(text: str, where: str = param("settings")) -> Setting:
     key, sep, raw = text.partition("=")
     if not sep or not key.strip():
         raise ConfigError(f"{where} {text}: expected KEY=VALUE, e.g. camera.rgb_noise=5")
-    return Setting(key.strip(), parse_value(raw) if raw.strip() else None, where)
+    return Setting(setting_key(text), parse_value(raw) if raw.strip() else None, where)
 
 
 def lookup(key: str, origin: str) -> KeyInfo:

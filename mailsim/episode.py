@@ -202,7 +202,9 @@ class _Log:
     def measured(self, t: float, colour: str, rgb: Sequence[float], belief: np.ndarray) -> None:
         if not (isinstance(colour, str) and colour in self._names):
             index: Any = colour  # an int by mistake: say which colour it indexes
-            hint = f" (palette index {index} is {self._names[index]!r})" if _is_index(index, self._names) else ""
+            hint = (
+                f" (palette index {index} is {self._names[index]!r})" if _index_below(index, len(self._names)) else ""
+            )
             self._broken(
                 f"measured(t={t:.2f}, colour={colour!r}, ...)",
                 f"got a colour that is not the map's{hint}",
@@ -244,14 +246,6 @@ class _Log:
         self.add(Event(t, EventKind.LOG, {"node": node, "level": level, "text": text}))
 
 
-def _office_id(value: object, n: int) -> bool:
-    """Whether ``value`` is an office id of a map with ``n`` offices (an int or numpy's, not a bool)."""
-    try:
-        return not isinstance(value, bool) and 0 <= operator.index(value) < n  # type: ignore[arg-type]
-    except TypeError:
-        return False
-
-
 def _probability(value: object) -> bool:
     """Whether ``value`` is a probability (a normalised belief's largest entry may round a hair past 1)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
@@ -259,9 +253,10 @@ def _probability(value: object) -> bool:
     return 0.0 <= float(value) <= 1.0 + 1e-9
 
 
-def _is_index(colour: object, names: Sequence[str]) -> bool:
+def _index_below(value: object, n: int) -> bool:
+    """Whether ``value`` is an integer (Python's or numpy's) in ``[0, n)``."""
     try:
-        return 0 <= operator.index(colour) < len(names)  # type: ignore[arg-type]
+        return 0 <= operator.index(value) < n  # type: ignore[arg-type]
     except TypeError:
         return False
 
@@ -491,18 +486,15 @@ class Episode:
                 f"returned deliver={claim!r}"[:200],
                 "deliver=Delivery(target, believed, confidence) from mailsim.messages, or None",
             )
-        try:  # None leaves the target to the scoring: the nearest pending one
-            inside = claim.target is None or 0 <= operator.index(claim.target) < n
-        except TypeError:
-            inside = False
-        if not inside:
+        if not (claim.target is None or _index_below(claim.target, n)):  # None: the nearest pending target
             self._broken(
                 f"delivered for office {claim.target!r}",
                 f"an office id of {self.world.spec.name}, 0-{n - 1}, or None for the nearest pending target",
             )
-        if not (claim.believed is None or _office_id(claim.believed, n)):
+        believed = claim.believed
+        if not (believed is None or (not isinstance(believed, bool) and _index_below(believed, n))):
             self._broken(
-                f"delivered believing office {claim.believed!r}",
+                f"delivered believing office {believed!r}",
                 f"the office id it believes it is at, 0-{n - 1}, or None",
             )
         confidence = claim.confidence
@@ -649,9 +641,9 @@ def step_together(
     delivery for no office) raises, unless ``failed`` is given: it is then told the episode's index and the
     exception, the episode leaves the space and its step is None, and the others move on.
     """
-    steps: list[Step | None] = []
+    steps: list[Step | None] = []  # None: moving this step (or refused, if in ``refused``)
     moving: list[tuple[Episode, Action, float]] = []
-    refused: list[int] = []
+    refused: set[int] = set()
     for k, (episode, action) in enumerate(zip(episodes, actions, strict=True)):
         try:
             reward, ended = episode._begin(action)
@@ -660,7 +652,7 @@ def step_together(
                 raise
             failed(k, exc)
             episode.sim.release()
-            refused.append(k)
+            refused.add(k)
             steps.append(None)
             continue
         steps.append(ended)
@@ -672,7 +664,7 @@ def step_together(
     moved = iter(zip(moving, readings, strict=True))
     out: list[Step | None] = []
     for k, step in enumerate(steps):
-        if step is None and not (refused and k in refused):
+        if step is None and k not in refused:
             (episode, action, reward), reading = next(moved)
             step = episode._moved(reading, reward, action)
             if episode.done:

@@ -568,3 +568,39 @@ def test_a_long_controller_name_is_cut_in_the_middle_to_fit_the_panel() -> None:
     assert cut.endswith("node_2022.py")
     assert "…" in cut
     assert fitted(draw, "controller seed", face, 250) == "controller seed"
+
+
+class _Drawn:
+    """What a drawing call list did: its texts, and how many of its lines were the plot's thick peak line."""
+
+    def __init__(self) -> None:
+        self.texts: list[str] = []
+        self.thick = 0
+
+    def text(self, xy: object, text: str, **kwargs: object) -> None:
+        self.texts.append(text)
+
+    def line(self, xy: object, fill: object = None, width: int = 1) -> None:
+        self.thick += width == 4
+
+    def rectangle(self, *args: object, **kwargs: object) -> None:
+        pass
+
+    ellipse = polygon = rectangle
+
+
+def test_the_belief_panel_of_a_controller_that_reported_no_belief_says_so(
+    demo: EpisodeResult, galbraith: World
+) -> None:
+    from mailsim.render.summary import ConfidencePlot
+
+    plot = ConfidencePlot((0, 0, 300, 100), demo.sim_time_s)
+    believed, unsaid = _Drawn(), _Drawn()
+    plot.draw(believed, demo, galbraith)  # type: ignore[arg-type]
+    plot.draw(
+        unsaid, dataclasses.replace(demo, events=tuple(e for e in demo.events if e.kind != "measured")), galbraith
+    )  # type: ignore[arg-type]
+    assert believed.thick == 1
+    assert "the controller reported no belief" not in believed.texts
+    assert unsaid.thick == 0
+    assert "the controller reported no belief" in unsaid.texts

@@ -24,7 +24,7 @@ from mailsim.cli.common import (
     SetOption,
     StartOption,
 )
-from mailsim.config import check_value, lookup
+from mailsim.config import check_value, lookup, setting_key
 from mailsim.errors import ConfigError, UsageError
 from mailsim.ros.bridge import node_spec
 
@@ -82,7 +82,7 @@ def ros(
             )
     if python is not None:  # checked here too, so that the message names the option given
         check_value(lookup("ros.python", "--python"), python, "--python: ros.python")
-    if python is not None and any(text.partition("=")[0].strip() == "ros.python" for text in sets or ()):
+    if python is not None and any(setting_key(text) == "ros.python" for text in sets or ()):
         raise ConfigError("--python: ros.python is also set by --set ros.python; give it in one place")
     # as a YAML single-quoted string, so that the path is the value whatever it holds (" #", "yes", ": ")
     quoted = None if python is None else "'" + python.replace("'", "''") + "'"

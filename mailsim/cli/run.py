@@ -98,12 +98,12 @@ def _nodes_started_early(controller: str, sets: Sequence[str]) -> AbstractContex
     take is left for the config to refuse, with its own message, and nothing is started."""
     if not controller.startswith("ros:"):
         return nullcontext()
-    from mailsim.config import check_value, lookup, parse_setting
+    from mailsim.config import check_value, lookup, parse_setting, setting_key
     from mailsim.ros.bridge import started_early
 
     python = "current"
     for text in sets:
-        if text.partition("=")[0].strip() == "ros.python":
+        if setting_key(text) == "ros.python":
             try:
                 python = check_value(lookup("ros.python", "ros.python"), parse_setting(text).value, "ros.python")
             except MailsimError:
@@ -124,7 +124,7 @@ def _episode(
     render: Path | None,
     quiet: bool,
 ) -> "tuple[World, EpisodeResult]":  # a string: those modules load in here
-    """The command's episode, its log printed as it happens (unless ``quiet``): its world and result."""
+    """The command's episode, its log printed once it is over (unless ``quiet``): its world and result."""
     if render is not None:  # refused before the episode runs, not after
         from mailsim.files import check_output
         from mailsim.render import replay  # drawing code loads only when a picture is asked for
@@ -160,7 +160,7 @@ def _episode(
     drawn = seed is None
     if seed is None:
         seed = fresh_seed()
-    log = _EpisodeLog(event_line, quiet)
+    log = _EpisodeLog(event_line, quiet, [_drawn_seed(seed)] if drawn else [])
     try:
         with (
             single_threaded_blas(),
@@ -170,19 +170,17 @@ def _episode(
             ) as episode,
         ):  # fmt: skip
             targets_now = " ".join(map(str, episode.task.targets))
-            log.header = [_drawn_seed(seed)] * drawn + [
-                f"mailsim: {map_path} deliver {targets_now} from {episode.sim.start_at:g}, seed {seed}"
-            ] * (not quiet)
+            log.begin(f"mailsim: {map_path} deliver {targets_now} from {episode.sim.start_at:g}, seed {seed}")
             result = episode.play()
     except SystemExit as exc:  # the controller's own exit(): a crash of its code, not this command's status
-        log.print(drawn_seed=_drawn_seed(seed) if drawn else None)
+        log.print()
         report = "".join(traceback.format_exception(exc)).rstrip("\n")
         raise ControllerCrash(f"{report}\nmailsim: the controller {controller!r} called exit()") from None
     except BaseException as exc:
         # Bad input (exit 2: a ROS node mailsim cannot run) is its one line alone; after anything else (a
         # crash, a broken contract, Ctrl-C) the log up to it, and how to repeat the episode.
         if not (isinstance(exc, MailsimError) and not isinstance(exc, ContractError)):
-            log.print(drawn_seed=_drawn_seed(seed) if drawn else None)
+            log.print()
         raise
     log.print()
     return world, result
@@ -196,11 +194,10 @@ class _EpisodeLog:
     """The episode's log lines, kept as its events happen and printed once it is over: whole after an episode
     that ran, up to the failure after one that crashed, not at all for bad input (its one line says it)."""
 
-    def __init__(self, line_of: "Callable[[Event], str | None]", quiet: bool) -> None:
+    def __init__(self, line_of: "Callable[[Event], str | None]", quiet: bool, first: list[str]) -> None:
         self._line_of, self._quiet = line_of, quiet
-        self.header: list[str] = []
-        """the lines before the events' (the drawn seed, the episode's header), once the episode has begun"""
-        self._lines: list[str] = []
+        self._lines = list(first)  # the drawn seed, if it was, then the header, then the events'
+        self._first = len(first)
 
     def __call__(self, event: "Event") -> None:
         if not self._quiet:
@@ -208,12 +205,15 @@ class _EpisodeLog:
             if line is not None:
                 self._lines.append(line)
 
-    def print(self, drawn_seed: str | None = None) -> None:
-        """Print the header and the lines so far on stderr (with ``drawn_seed`` first if the episode failed
-        before its header was known)."""
-        header = self.header or ([drawn_seed] if drawn_seed else [])
-        if header or self._lines:
-            err("\n".join([*header, *self._lines]))
+    def begin(self, header: str) -> None:
+        """The episode has begun: its ``header`` goes before the lines of its events (a node's, as it starts)."""
+        if not self._quiet:
+            self._lines.insert(self._first, header)
+
+    def print(self) -> None:
+        """Print the lines so far on stderr."""
+        if self._lines:
+            err("\n".join(self._lines))
 
 
 def register(app: typer.Typer) -> None:

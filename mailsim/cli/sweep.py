@@ -36,6 +36,7 @@ from mailsim.cli.common import (
     sigterm_as_interrupt,
     warn_unread_planner,
 )
+from mailsim.config import setting_key
 from mailsim.errors import MailsimError
 from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, WorkerDied, run_sweep
 from mailsim.sweep.grid import format_value
@@ -146,8 +147,8 @@ def sweep(
                 progress=bar,
                 batch=batch,
             )
-            planned = [t for t in [*(sets or ()), *(vary or ())] if t.partition("=")[0].strip() == "controller.planner"]
-            if controller != "seed" and (planner is not None or planned):  # the sweep's input is good by now
+            planned = planner is not None or "controller.planner" in map(setting_key, [*(sets or ()), *(vary or ())])
+            if controller != "seed" and planned:  # the sweep's input is good by now
                 _warn_unread_planner(controller)
     except SweepInterrupted as stop:
         bar.close()

@@ -41,6 +41,8 @@ __all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_nod
 
 EPS = 1e-9
 CTRL_C = b"\x03"
+STOPPED = ("crashed", "busy")
+"""A node's states once it failed by itself: it raised, or it was stopped for holding the clock."""
 
 
 def node_spec(files: Sequence[str], args: Sequence[str] = ()) -> str:
@@ -316,7 +318,7 @@ class RosNodes:
         if reply.state == "unsupported":
             where = failure.get("where")
             raise ControllerError(f"{where or self.paths[i]}: {text}")
-        if reply.state in ("crashed", "busy"):
+        if reply.state in STOPPED:
             self._flush(math.inf)  # what the node logged up to its failure: the lines that explain it
         if reply.state == "crashed":
             raise ControllerCrash(text.rstrip("\n"))
@@ -395,7 +397,7 @@ class RosNodes:
         """Nothing published on ``cmd_vel``: a velocity on a topic no node reads (a typo, likely), or none."""
         if self.driven:
             return
-        if any(state in ("crashed", "busy", "unsupported") for state in self.state):
+        if any(state in (*STOPPED, "unsupported") for state in self.state):
             return  # its failure says why
         if CMD_VEL in self.published or not any(self.twists):
             self._remark(

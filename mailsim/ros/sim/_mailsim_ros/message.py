@@ -138,10 +138,6 @@ def _wrong(value, slot_type, where):
     kind = type(value)  # the common cases first, without the calls below: a float or an int where one goes
     if (kind is float and slot_type in FLOAT) or (kind is int and slot_type in _NUMERIC):
         return None
-    return _wrong_slow(value, slot_type, where)
-
-
-def _wrong_slow(value, slot_type, where):
     if slot_type in FLOAT:  # struct's "d" and "f": a number, or anything with __float__ (numpy's scalars)
         ok = not isinstance(value, (str, bytes)) and hasattr(value, "__float__")
         return None if ok else _got(where, "a float", value)
