@@ -480,7 +480,7 @@ def test_a_twist_genpy_could_not_serialise_raises_in_the_node_s_publish(
     assert result.code == 3
     assert f"rospy.ROSSerializationException: geometry_msgs/Twist on /cmd_vel: {problem}" in result.err
     assert f'File "{node}", line' in result.err
-    assert "mailsim/ros/" not in result.err.replace("mailsim/ros/sim/rospy", "")  # the node's error, not mailsim's
+    assert "mailsim/ros/" not in result.err.replace("mailsim/ros/sim/ros1/rospy", "")  # the node's error, not mailsim's
 
 
 def test_a_node_in_a_folder_with_a_space_runs_and_its_name_replays(

@@ -34,15 +34,26 @@ from mailsim.control.base import Controller, ControllerContext, Recorder
 from mailsim.errors import ControllerCrash, ControllerError
 from mailsim.messages import Action, CameraReading, Delivery
 from mailsim.ros.manoeuvre import ManoeuvreDetector
-from mailsim.ros.process import NodeProcess, Reply, started_ahead
+from mailsim.ros.process import NodeProcess, started_ahead
+from mailsim.ros.sim._mailsim_ros.protocol import (
+    Advertise,
+    Failure,
+    Init,
+    Log,
+    Op,
+    Print,
+    Publish,
+    Reply,
+    State,
+    Subscribe,
+    Unsubscribe,
+)
 from mailsim.ros.topics import CMD_VEL, OFFERED, TWISTS, camera_message, camera_types, velocity
 
 __all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_node_spec", "scheme", "started_early"]
 
 EPS = 1e-9
 CTRL_C = b"\x03"
-STOPPED = ("crashed", "busy")
-"""A node's states once it failed by itself: it raised, or it was stopped for holding the clock."""
 
 
 def node_spec(files: Sequence[str], args: Sequence[str] = ()) -> str:
@@ -170,17 +181,18 @@ class RosNodes:
         self.cfg, self.dt, self.recorder = cfg, ctx.config.sim.dt, ctx.recorder
         self.n_targets = len(ctx.targets)
         python = interpreter(cfg.python)
-        self.names = [p.stem for p in self.paths]
+        self.names: list[dict[int, str]] = [{} for _ in self.paths]
+        """each process's nodes' names by their number in it"""
         self.subs: list[dict[str, str]] = [{} for _ in self.paths]
         self.published: set[str] = set(OFFERED)
         self.ever_subscribed: set[str] = set()
         """every topic some node subscribed to during the run"""
         self.twists: list[dict[str, str]] = [{} for _ in self.paths]
-        """each node's advertised Twist / TwistStamped topics and their types"""
-        self.state = ["running" for _ in self.paths]
+        """each process's advertised Twist / TwistStamped topics and their types"""
+        self.state = [State.RUNNING for _ in self.paths]
         self.running = True
-        """some node is still running"""
-        self.queue: list[tuple[float, int, int, list[Any]]] = []
+        """some process is still running"""
+        self.queue: list[tuple[float, int, int, Any]] = []
         self.routed: list[list[list[Any]]] = [[] for _ in self.paths]
         self.seq = 0
         self.v = self.w = 0.0
@@ -235,30 +247,36 @@ class RosNodes:
         try:
             t_end = self.t
             for i, proc in enumerate(procs):
-                if self.state[i] != "running":
+                if self.state[i] is not State.RUNNING:
                     continue
                 proc.type_keys(CTRL_C)
-                self._take(i, proc.send({"op": "input"}))
-                if self.state[i] == "running":
-                    self._take(i, proc.send({"op": "signal", "until": t_end + self.cfg.grace}))
-                if self.state[i] == "running":
+                self._take(i, proc.send(Op.INPUT))
+                if self.state[i] is State.RUNNING:
+                    self._take(i, proc.send(Op.SIGNAL, until=t_end + self.cfg.grace))
+                if self.state[i] is State.RUNNING:
                     proc.kill()
-                    self._set_state(i, "ended")
+                    self._set_state(i, State.EXITED)
                     self._remark(
                         t_end + self.cfg.grace,
                         "WARN",
-                        f"{self.names[i]} had not exited {self.cfg.grace:g} s after Ctrl-C and SIGINT; ended it",
+                        f"{self._name(i)} had not exited {self.cfg.grace:g} s after Ctrl-C and SIGINT; ended it",
                     )
             self._flush(math.inf)
             self._warn_unpublished(t_end)
             self._warn_undriven(t_end)
         finally:
             for i, proc in enumerate(procs):
-                if self.state[i] == "busy":  # its threads never wait, so nothing in it reads "quit": end it now
+                if self.state[i] is State.BUSY:  # its threads never wait, so nothing in it reads "quit": end it now
                     proc.kill()
                 proc.close()
 
     # --- talking to the nodes ------------------------------------------------------------------
+
+    def _name(self, i: int, node: int | None = None) -> str:
+        """The name of process ``i``'s node ``node`` (its first, if None), or its file's stem before it has one."""
+        names = self.names[i]
+        name = names.get(node if node is not None else 0) if names else None
+        return name if name is not None else self.paths[i].stem
 
     def _contact(self, reading: CameraReading, t: float) -> None:
         if t >= self.next_frame - EPS:
@@ -275,11 +293,11 @@ class RosNodes:
         until = self.next_frame if single else t
         while True:
             for i, proc in enumerate(self.procs):
-                if self.state[i] != "running":
+                if self.state[i] is not State.RUNNING:
                     continue
                 msgs, self.routed[i] = self.routed[i], []
-                self._take(i, proc.send({"op": "advance", "now": t, "until": until, "msgs": msgs}))
-            if single or not any(self.routed[i] for i in range(len(self.procs)) if self.state[i] == "running"):
+                self._take(i, proc.send(Op.ADVANCE, now=t, until=until, msgs=msgs))
+            if single or not any(self.routed[i] for i in range(len(self.procs)) if self.state[i] is State.RUNNING):
                 break
         nexts = [r for r in self.next_wake if r is not None]
         self.next_contact = min([self.next_frame, *nexts])
@@ -289,52 +307,50 @@ class RosNodes:
         self.next_wake[i] = reply.next
         queue, ordered = self.queue, True
         for record in reply.out:
-            kind = record[0]
-            if kind == "init":
-                self.names[i] = str(record[2]).lstrip("/")
-            elif kind == "sub":
-                self._subscribed(i, record[2], record[3], record[4])
-            elif kind == "unsub":
-                self.subs[i].pop(record[2], None)
-            elif kind == "adv":
-                self._advertised(i, record[2], record[3], record[5])
+            kind = type(record)
+            if kind is Init:
+                self.names[i][record.node] = record.name.lstrip("/")
+            elif kind is Subscribe:
+                self._subscribed(i, record.topic, record.type, record.where)
+            elif kind is Unsubscribe:
+                self.subs[i].pop(record.topic, None)
+            elif kind is Advertise:
+                self._advertised(i, record.topic, record.type, record.where)
             else:
-                if kind == "pub" and len(self.procs) > 1:
+                if kind is Publish and len(self.procs) > 1:
                     for j, subs in enumerate(self.subs):
-                        if j != i and subs.get(record[2]) == record[3]:
-                            self.routed[j].append([record[2], record[3], record[4]])
+                        if j != i and subs.get(record.topic) == record.type:
+                            self.routed[j].append([record.topic, record.type, record.msg])
                 self.seq += 1
-                stamp = float(record[1])
+                stamp = float(record.t)
                 if queue and stamp < queue[-1][0]:
                     ordered = False
                 queue.append((stamp, i, self.seq, record))
         if not ordered:  # several nodes' records interleave; one node's come in time order
             queue.sort(key=lambda item: (item[0], item[2]))
-        if reply.state == "running":
+        if reply.state is State.RUNNING:
             return
         self._set_state(i, reply.state)
-        failure = reply.failure or {}
-        text = str(failure.get("text", ""))
-        if reply.state == "unsupported":
-            where = failure.get("where")
-            raise ControllerError(f"{where or self.paths[i]}: {text}")
-        if reply.state in STOPPED:
+        failure = reply.failure or Failure("")
+        if reply.state is State.UNSUPPORTED:
+            raise ControllerError(f"{failure.where or self.paths[i]}: {failure.text}")
+        if reply.state.stopped:
             self._flush(math.inf)  # what the node logged up to its failure: the lines that explain it
-        if reply.state == "crashed":
-            raise ControllerCrash(text.rstrip("\n"))
-        if reply.state == "busy":
-            raise ControllerCrash(f"mailsim: stopped node {self.names[i]}: {text}")
-        if reply.state == "exited":
+        if reply.state is State.CRASHED:
+            raise ControllerCrash(failure.text.rstrip("\n"))
+        if reply.state is State.BUSY:
+            raise ControllerCrash(f"mailsim: stopped node {self._name(i)}: {failure.text}")
+        if reply.state is State.EXITED:
             self._flush(self.t)
             if reply.code:  # sys.exit(1), sys.exit("message"): the node said it failed
-                self._remark(reply.t, "WARN", f"{self.names[i]} exited with status {reply.code}")
+                self._remark(reply.t, "WARN", f"{self._name(i)} exited with status {reply.code}")
 
-    def _set_state(self, i: int, state: str) -> None:
+    def _set_state(self, i: int, state: State) -> None:
         self.state[i] = state
-        self.running = any(s == "running" for s in self.state)
+        self.running = any(s is State.RUNNING for s in self.state)
 
     def _subscribed(self, i: int, topic: str, type_name: str, where: str | None) -> None:
-        """Node ``i`` subscribed to ``topic`` as ``type_name`` at ``where`` (``file:line`` in it, if known)."""
+        """Process ``i`` subscribed to ``topic`` as ``type_name`` at ``where`` (``file:line`` in it, if known)."""
         if topic in OFFERED and camera_message(topic, type_name, _PROBE) is None:
             raise ControllerError(
                 f"{where or self.paths[i]}: subscribes to {topic.lstrip('/')} as {type_name}; "
@@ -344,7 +360,7 @@ class RosNodes:
         self.ever_subscribed.add(topic)
 
     def _advertised(self, i: int, topic: str, type_name: str, where: str | None) -> None:
-        """Node ``i`` advertised ``topic`` as ``type_name`` at ``where`` (``file:line`` in it, if known)."""
+        """Process ``i`` advertised ``topic`` as ``type_name`` at ``where`` (``file:line`` in it, if known)."""
         if topic == CMD_VEL and type_name not in TWISTS:
             raise ControllerError(
                 f"{where or self.paths[i]}: publishes cmd_vel as {type_name}; mailsim drives the robot from "
@@ -361,15 +377,20 @@ class RosNodes:
         while k < len(queue) and queue[k][0] <= t + EPS:
             stamp, i, _, record = queue[k]
             k += 1
-            kind = record[0]
-            if kind == "pub" and record[2] == CMD_VEL and record[3] in TWISTS:
-                self.v, self.w, others = velocity(record[4])
-                self.last_cmd, self.driven = stamp, True
-                if others and "others" not in self.warned:
-                    self.warned.add("others")
-                    self._remark(stamp, "WARN", "cmd_vel: only linear.x and angular.z drive the robot; others ignored")
-            elif kind in ("log", "print"):
-                self.recorder.log(stamp, self.names[i], str(record[2]), str(record[3]))
+            kind = type(record)
+            if kind is Publish:
+                if record.topic == CMD_VEL and record.type in TWISTS:
+                    self.v, self.w, others = velocity(record.msg)
+                    self.last_cmd, self.driven = stamp, True
+                    if others and "others" not in self.warned:
+                        self.warned.add("others")
+                        self._remark(
+                            stamp, "WARN", "cmd_vel: only linear.x and angular.z drive the robot; others ignored"
+                        )
+            elif kind is Log:
+                self.recorder.log(stamp, self._name(i, record.node), record.level, record.line)
+            elif kind is Print:
+                self.recorder.log(stamp, self._name(i), record.stream, record.text)
         del queue[:k]
 
     def _remark(self, t: float, level: str, text: str) -> None:
@@ -389,7 +410,7 @@ class RosNodes:
                 self._remark(
                     t,
                     "WARN",
-                    f"{self.names[i]} subscribes to {', '.join(names)}, which nothing published; mailsim publishes "
+                    f"{self._name(i)} subscribes to {', '.join(names)}, which nothing published; mailsim publishes "
                     f"{', '.join(offered)} ({hint}, after -- on the command line)",
                 )
 
@@ -397,7 +418,7 @@ class RosNodes:
         """Nothing published on ``cmd_vel``: a velocity on a topic no node reads (a typo, likely), or none."""
         if self.driven:
             return
-        if any(state in (*STOPPED, "unsupported") for state in self.state):
+        if any(state.stopped or state is State.UNSUPPORTED for state in self.state):
             return  # its failure says why
         if CMD_VEL in self.published or not any(self.twists):
             self._remark(
@@ -415,7 +436,7 @@ class RosNodes:
                 self._remark(
                     t,
                     "WARN",
-                    f"{self.names[i]} publishes {name} as {type_name}, which nothing subscribes to; mailsim drives "
+                    f"{self._name(i)} publishes {name} as {type_name}, which nothing subscribes to; mailsim drives "
                     f"the robot from cmd_vel (remap the name with {name}:=cmd_vel)",
                 )
 

@@ -1,7 +1,8 @@
 """A node's child process, seen from mailsim: started with a terminal for stdin, talked to over pipes.
 
-The child is ``python -m _mailsim_ros`` with :data:`mailsim.ros.sim.PATH` first on its ``PYTHONPATH``
-(so ``import rospy`` finds the simulated one, in that process only), its working directory the node
+The child is ``python -m _mailsim_ros`` with :data:`mailsim.ros.sim.PATH` and the directory of the client
+library the node imports first on its ``PYTHONPATH`` (so ``import rospy`` finds the simulated one, in that
+process only), its working directory the node
 file's directory, its stdin the slave side of a new pseudo-terminal, its stdout and stderr mailsim's
 stderr (the simulated rospy sends what the node prints over the pipe instead), and a session of its own
 (a Ctrl-C typed at mailsim's terminal does not reach it: mailsim ends it). Its hash seed is fixed
@@ -14,47 +15,26 @@ from __future__ import annotations
 import ast
 import atexit
 import contextlib
-import json
 import os
-import select
 import shutil
 import subprocess
 import sys
-import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from mailsim.errors import ControllerError
+from mailsim.ros.sim import CLIENTS
 from mailsim.ros.sim import PATH as SIM_PATH
+from mailsim.ros.sim._mailsim_ros.protocol import Channel, Failure, Op, Reply, State
 
-__all__ = ["NodeProcess", "Reply", "started_ahead"]
-
-_encode = json.JSONEncoder(separators=(",", ":"), check_circular=False).encode
-"""``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
-_decode = json.JSONDecoder().raw_decode
-"""``json.loads`` of a line already known to be one JSON value, without guessing its encoding."""
+__all__ = ["NodeProcess", "client_of", "started_ahead"]
 
 WARM = ("numpy",)
 """What a process started ahead of its episode imports while it waits, if the node imports it: numpy is
 most of a course node's start (about 0.2 s of 0.3 s), and imports nothing that depends on the time."""
-
-
-@dataclass
-class Reply:
-    """What a node's process answered: its clock, its next wake-up, what it did, and how it is."""
-
-    t: float
-    next: float | None
-    """the earliest simulated time a thread of it waits for, or None"""
-    out: list[list[Any]] = field(default_factory=list)
-    """records ``[kind, t, ...]`` in time order: pub, sub, unsub, adv, init, log, print"""
-    state: str = "running"
-    """running, exited, crashed, unsupported or busy"""
-    failure: dict[str, Any] | None = None
-    code: int | None = None
 
 
 class NodeProcess:
@@ -88,48 +68,32 @@ class NodeProcess:
         self.proc, self._w, self._r, self._master = started
         self._ahead = launch if _SPARES.started(launch) and ahead else None
         """the launch to start the next process of once this one has answered (so that the two do not start at once)"""
-        self._pending = b""
+        self.channel = Channel(self._r, self._w)
         self.alive = True
-        start = {"op": "start", "guard": guard, "poll_step": poll_step, "seed": seed, "args": list(args)}
-        self._write((_encode(start) + "\n").encode())
+        self.channel.write({"op": Op.START, "guard": guard, "poll_step": poll_step, "seed": seed, "args": list(args)})
 
-    def send(self, obj: dict[str, Any]) -> Reply:
+    def send(self, op: Op, **fields: Any) -> Reply:
         """Send one command and wait for the answer (a :class:`Reply` with state ``busy`` if none comes)."""
-        if not self._write((_encode(obj) + "\n").encode()):
+        if not self.channel.write({"op": op, **fields}):
             return self._gone()
         return self.receive()
-
-    def _write(self, data: bytes) -> bool:
-        """Write ``data`` to the process; False if it has gone."""
-        try:
-            while data:
-                data = data[os.write(self._w, data) :]
-        except BrokenPipeError:
-            return False
-        return True
 
     def receive(self) -> Reply:
         # The child enforces the guard itself and names the busy thread; this backstop covers a child
         # that cannot answer at all (stuck in C code, killed).
-        deadline = time.monotonic() + self.guard * 1.5 + 5.0
-        while b"\n" not in self._pending:
-            left = deadline - time.monotonic()
-            ready = select.select([self._r], [], [], max(0.0, left))[0] if left > 0 else []
-            if not ready:
-                self.kill()
-                text = f"the node's process did not answer for {self.guard * 1.5 + 5.0:g} s"
-                return Reply(0.0, None, [], "busy", {"kind": "busy", "text": text})
-            chunk = os.read(self._r, 1 << 16)
-            if not chunk:
-                return self._gone()
-            self._pending += chunk
-        line, self._pending = self._pending.split(b"\n", 1)
-        data = _decode(line.decode())[0]
+        limit = self.guard * 1.5 + 5.0
+        try:
+            data = self.channel.read(timeout=limit)
+        except TimeoutError:
+            self.kill()
+            return Reply(0.0, None, [], State.BUSY, Failure(f"the node's process did not answer for {limit:g} s"))
+        except EOFError:
+            return self._gone()
         if self._ahead is not None:
             _SPARES.prepare(self._ahead)
             self._ahead = None
         self._answered = True
-        return Reply(data["t"], data["next"], data["out"], data["state"], data["failure"], data["code"])
+        return Reply.read(data)
 
     def _gone(self) -> Reply:
         code = self.proc.wait()
@@ -141,15 +105,9 @@ class NodeProcess:
                 f"the node's process ended before it began (exit status {code}); expected a Python 3.8 or newer "
                 "interpreter, which imports mailsim's simulated rospy"
             )
-            return Reply(
-                0.0,
-                None,
-                [],
-                "unsupported",
-                {"kind": "unsupported", "text": text, "where": f"ros.python {self.python}"},
-            )
+            return Reply(0.0, None, [], State.UNSUPPORTED, Failure(text, f"ros.python {self.python}"))
         text = f"the node's process ended unexpectedly (exit status {code})"
-        return Reply(0.0, None, [], "crashed", {"kind": "crashed", "text": text})
+        return Reply(0.0, None, [], State.CRASHED, Failure(text))
 
     def type_keys(self, keys: bytes) -> None:
         """Type ``keys`` at the node's terminal."""
@@ -167,7 +125,7 @@ class NodeProcess:
         """Tell the process to go, end it if it does not, and release its pipes and terminal."""
         if self.proc.poll() is None:
             with contextlib.suppress(OSError):
-                os.write(self._w, b'{"op":"quit"}\n')
+                self.channel.write({"op": Op.QUIT})
             try:
                 self.proc.wait(timeout=2.0)
             except subprocess.TimeoutExpired:
@@ -200,14 +158,18 @@ class _Launch:
 
     python: str
     path: Path
+    client: str
+    """the client library the node imports: ``rospy`` or ``rclpy``"""
     env: tuple[tuple[str, str], ...]
     err: tuple[int, int] | None
     """the device and inode the process's stdout and stderr go to (mailsim's stderr), or None for nowhere"""
 
     @classmethod
     def of(cls, path: Path, python: str) -> _Launch:
+        client = client_of(path)
         env = dict(os.environ)
-        env["PYTHONPATH"] = os.pathsep.join([str(SIM_PATH), *filter(None, [env.get("PYTHONPATH")])])
+        paths = [str(SIM_PATH), str(CLIENTS[client]), *filter(None, [env.get("PYTHONPATH")])]
+        env["PYTHONPATH"] = os.pathsep.join(paths)
         env.pop("PYTHONSTARTUP", None)
         env["PYTHONDONTWRITEBYTECODE"] = "1"
         env.setdefault("PYTHONHASHSEED", "0")  # the order of a set of strings: the same run to run
@@ -215,7 +177,7 @@ class _Launch:
         if _has_fileno(sys.stderr):
             st = os.fstat(sys.stderr.fileno())
             err = (st.st_dev, st.st_ino)
-        return cls(python, path, tuple(sorted(env.items())), err)
+        return cls(python, path, client, tuple(sorted(env.items())), err)
 
     def start(self, *, warm: bool) -> Started:
         """Start the process (``warm``: importing :data:`WARM` modules the node imports while it waits)."""
@@ -329,6 +291,12 @@ def _discard(started: Started) -> None:
 
 _SPARES = _Spares()
 os.register_at_fork(after_in_child=_SPARES.forget)
+
+
+def client_of(path: Path) -> str:
+    """The simulated client library the node file ``path`` runs against: the one it imports (rospy by default)."""
+    imported = _imported(path)
+    return next((client for client in CLIENTS if client in imported), "rospy")
 
 
 def _imported(path: Path) -> set[str]:

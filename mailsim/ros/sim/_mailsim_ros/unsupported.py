@@ -1,35 +1,15 @@
-"""What mailsim does not simulate: a node that reaches for it stops with one line saying so."""
+"""What mailsim does not simulate: a node that reaches for it stops with one line saying so.
+
+Which packages the simulated client library has, and what to say of the ROS packages it has not, is the
+client library's own description, ``_mailsim_client`` (beside its packages on the node's ``sys.path``).
+"""
 
 from __future__ import annotations
 
 import sys
 from importlib.machinery import PathFinder as _PathFinder
 
-CAMERA = (
-    "mailsim publishes the camera as camera_rgb / mean_img_rgb / color_rgb (String or a *MultiArray) and "
-    "line_idx (String or an integer), and drives the robot from cmd_vel (Twist)"
-)
-
-INSTEAD = {
-    "sensor_msgs": "no camera images are simulated; " + CAMERA,
-    "cv_bridge": "no camera images are simulated; " + CAMERA,
-    "image_transport": "no camera images are simulated; " + CAMERA,
-    "actionlib": "actions are not simulated; publish and subscribe to topics instead",
-    "rosservice": "services are not simulated; publish and subscribe to topics instead",
-    "std_srvs": "services are not simulated; publish and subscribe to topics instead",
-    "tf": "no transforms are simulated; " + CAMERA,
-    "tf2_ros": "no transforms are simulated; " + CAMERA,
-    "nav_msgs": "no odometry or maps are simulated; " + CAMERA,
-}
-
-ROS_PACKAGES = {
-    "actionlib_msgs", "diagnostic_msgs", "dynamic_reconfigure", "gazebo_msgs", "genpy", "message_filters",
-    "rosbag", "rosgraph", "rosgraph_msgs", "rosnode", "rosparam", "rospkg", "rostopic", "tf2_msgs",
-    "tf_conversions", "trajectory_msgs", "turtlesim", "visualization_msgs",
-}  # fmt: skip
-"""ROS 1 Python packages that exist in a ROS install and not here."""
-
-SIMULATED = "rospy, std_msgs.msg, geometry_msgs.msg and roslib"
+import _mailsim_client as CLIENT
 
 
 class Unsupported(BaseException):
@@ -39,7 +19,7 @@ class Unsupported(BaseException):
 
 def unsupported(what, instead=None):
     """Stop the node: ``what`` is not simulated."""
-    raise Unsupported(f"{what} is not simulated by mailsim ({instead or 'mailsim simulates ' + SIMULATED})")
+    raise Unsupported(f"{what} is not simulated by mailsim ({instead or 'mailsim simulates ' + CLIENT.SIMULATED})")
 
 
 def _typo_of(name, names):
@@ -61,14 +41,7 @@ def missing(module, name, names, instead=None):
     unsupported(f"{module}.{name}", instead)
 
 
-SIM_PACKAGES = ("rospy", "std_msgs", "geometry_msgs", "roslib", "_mailsim_ros")
-
-MODULE_INSTEAD = {
-    "srv": "services are not simulated; publish and subscribe to topics instead",
-    "service": "services are not simulated; publish and subscribe to topics instead",
-    "numpy_msg": "no camera images are simulated; " + CAMERA,
-}
-"""What to use instead of a module of a simulated package that mailsim does not have, by its name."""
+SIM_PACKAGES = (*CLIENT.PACKAGES, "_mailsim_ros", "_mailsim_client")
 
 
 class _Finder:
@@ -83,10 +56,10 @@ class _Finder:
                 typo = _typo_of(last, vars(sys.modules[parent])) if parent in sys.modules else None
                 if typo is not None:  # from std_msgs.msg import Strng
                     raise ImportError(f"cannot import name {last!r} from {parent!r}. Did you mean: {typo!r}?")
-                unsupported(f"import {fullname}", MODULE_INSTEAD.get(fullname.split(".")[1]))
+                unsupported(f"import {fullname}", CLIENT.MODULE_INSTEAD.get(fullname.split(".")[1]))
             return
-        if top in INSTEAD or top in ROS_PACKAGES or top.endswith(("_msgs", "_srvs")):
-            unsupported(f"import {fullname}", INSTEAD.get(top))
+        if top in CLIENT.INSTEAD or top in CLIENT.ROS_PACKAGES or top.endswith(("_msgs", "_srvs")):
+            unsupported(f"import {fullname}", CLIENT.INSTEAD.get(top))
         return
 
 

@@ -5,14 +5,20 @@ Anything of rospy's that is not here (services, actions, ...) stops the node wit
 
 from __future__ import annotations
 
+import contextlib
+import signal as _signal
 import sys
 
+from _mailsim_ros.graph import GRAPH as _GRAPH
+from _mailsim_ros.graph import caller as _caller
+from _mailsim_ros.graph import describe, format_exc
 from _mailsim_ros.message import wrong_field as _wrong_field
-from _mailsim_ros.node import LEVELS, NODE, describe, format_exc
 from _mailsim_ros.rostime import Duration as _Duration
 from _mailsim_ros.rostime import Time as _Time
 from _mailsim_ros.sched import EPS, SCHED
 from _mailsim_ros.unsupported import missing as _not_here
+
+from ._node import LEVELS, NODE
 
 __all__ = [
     "DEBUG",
@@ -113,25 +119,41 @@ def init_node(name, argv=None, anonymous=False, log_level=None, disable_rostime=
         raise ValueError("namespaces are not allowed in node names")
     base = "/" + str(name).strip("/")
     if anonymous:
-        base += f"_{NODE.pid}_1600000000000"  # rospy adds _<pid>_<ms>: here a pid of the node's own seed
-    NODE.name = base
-    NODE.initialized = True
+        base += f"_{_GRAPH.pid}_1600000000000"  # rospy adds _<pid>_<ms>: here a pid of the node's own seed
+    name = base
     NODE.disable_signals = bool(disable_signals)
     if log_level is not None:
         _log_level[0] = LEVELS.get(_LEVEL_NAMES.get(log_level, "INFO"), 20)
     mappings = _mappings(sys.argv[1:] if argv is None else argv)
     for key, value in mappings:
         if key == "__name":
-            NODE.name = "/" + value.strip("/")
+            name = "/" + value.strip("/")
         elif key == "__ns":
             NODE.namespace = "/" + value.strip("/")
         elif key.startswith("_") and not key.startswith("__"):
-            NODE.params[NODE.name + "/" + key[1:]] = _param_value(value)
+            NODE.params[name + "/" + key[1:]] = _param_value(value)
+    NODE.name = name
     for key, value in mappings:  # remappings, resolved now that the name is known
         if not key.startswith("_"):
             NODE.mappings[key] = value
             NODE.remaps[NODE.resolve(key)] = NODE.resolve(value)
-    NODE.record("init", NODE.name)
+    NODE.named(name)
+    if not NODE.disable_signals:
+        _chain[_signal.SIGINT] = _signal.signal(_signal.SIGINT, _ros_signal)
+
+
+_chain = {}
+"""The SIGINT handler the node's process had before rospy's, which rospy's calls on"""
+
+
+def _ros_signal(sig, stackframe):
+    """rospy's SIGINT handler: shut down, then the handler before it (Python's own raises KeyboardInterrupt,
+    which rospy filters out)."""
+    NODE.signal_shutdown("signal-" + str(sig))
+    previous = _chain.get(sig)
+    if callable(previous):
+        with contextlib.suppress(KeyboardInterrupt):
+            previous(sig, stackframe)
 
 
 def _mappings(argv):
@@ -356,7 +378,7 @@ class Publisher:
         self.type = getattr(data_class, "_type", "")
         if not self.type:
             raise ROSException(f"Publisher {name!r}: data_class {data_class!r} is not a message class")
-        NODE.advertise(self.resolved_name, data_class, latch)
+        NODE.advertise(self.resolved_name, data_class, latch, _caller())
 
     def publish(self, *args, **kwds):
         """``publish(msg)``, or the message's fields: ``publish(str(i))`` for a String."""
@@ -396,7 +418,7 @@ class Subscriber:
             raise ROSException(f"Subscriber {name!r}: data_class {data_class!r} is not a message class")
         self.callback = callback
         self._sub = NODE.subscribe(
-            self.resolved_name, data_class, callback or (lambda msg: None), callback_args, queue_size
+            self.resolved_name, data_class, callback or (lambda msg: None), callback_args, queue_size, _caller()
         )
 
     def unregister(self):

@@ -1,0 +1,265 @@
+"""What mailsim and a node's process say to each other, on both sides of the pipe.
+
+mailsim starts each node's process (``python -m _mailsim_ros``) and talks to it over two pipes, one JSON
+value a line (:class:`Channel`, used by both ends). mailsim sends a command (:class:`Op`); the process lets
+its node's threads run until every one of them waits, then answers with one reply (:class:`Reply`): its
+clock, its next wake-up, what its nodes did meanwhile, and how it is (:class:`State`).
+
+What the nodes did travels as records, each a list on the wire whose first item names its kind
+(:data:`KINDS`) and whose second is the simulated time it happened; each kind is a named tuple here,
+:func:`record` makes the wire form and :func:`records` reads it back. Messages inside records are
+JSON-ready dicts tagged with their type (``_t``), made by each client library's message classes.
+
+This module is plain Python 3.8 with the standard library only: the node's process imports it from the
+node's ``sys.path`` (as ``_mailsim_ros.protocol``) under whatever interpreter runs the node, and mailsim
+imports it from its own package (``mailsim.ros.sim._mailsim_ros.protocol``).
+"""
+
+from __future__ import annotations
+
+import enum
+import json
+import os
+import select
+import time
+from typing import Any, NamedTuple
+
+__all__ = [
+    "KINDS",
+    "Advertise",
+    "Channel",
+    "Failure",
+    "Init",
+    "Log",
+    "Op",
+    "Print",
+    "Publish",
+    "Reply",
+    "State",
+    "Subscribe",
+    "Unsubscribe",
+    "record",
+    "records",
+]
+
+
+class State(str, enum.Enum):
+    """How a node's process is, as its reply says."""
+
+    RUNNING = "running"
+    EXITED = "exited"
+    """the node's main returned or called ``sys.exit``; the process answers on, doing nothing"""
+    CRASHED = "crashed"
+    """the node raised: its traceback is the failure's text"""
+    UNSUPPORTED = "unsupported"
+    """the node used what mailsim does not simulate, or gave input it cannot run: bad input"""
+    BUSY = "busy"
+    """a thread of the node held the clock for the wall-clock guard"""
+
+    @property
+    def stopped(self) -> bool:
+        """Whether the node failed by itself: it raised, or it was stopped for holding the clock."""
+        return self in (State.CRASHED, State.BUSY)
+
+
+class Op(str, enum.Enum):
+    """mailsim's commands, each answered by one :class:`Reply`."""
+
+    START = "start"
+    """the node's start: ``args``, ``guard``, ``poll_step``, ``seed``, ``clock`` (answered once it first waits)"""
+    ADVANCE = "advance"
+    """``now`` is the time; ``msgs`` arrive; the node may run until ``until``"""
+    INPUT = "input"
+    """keys were typed at the node's terminal"""
+    SIGNAL = "signal"
+    """SIGINT, as a terminal delivers it; the node may run until ``until``"""
+    QUIT = "quit"
+    """the process ends at once, unanswered"""
+
+
+class Failure(NamedTuple):
+    """Why a process is no longer running."""
+
+    text: str
+    where: str | None = None
+    """``file:line`` in the node's own code, where the failure happened, if known"""
+
+
+class Init(NamedTuple):
+    """A node of the process took its name."""
+
+    t: float
+    node: int
+    """the node's number in its process, from 0"""
+    name: str
+    """fully qualified, ``/namespace/name``"""
+
+
+class Advertise(NamedTuple):
+    """A node will publish ``topic`` as ``type``."""
+
+    t: float
+    node: int
+    topic: str
+    type: str
+    latch: bool
+    """late subscribers get the last message (ROS 1's latch, ROS 2's transient-local durability)"""
+    where: str | None
+    reliable: bool = True
+
+
+class Subscribe(NamedTuple):
+    """A node subscribed to ``topic`` as ``type``."""
+
+    t: float
+    node: int
+    topic: str
+    type: str
+    where: str | None
+    reliable: bool = False
+    """it accepts only reliable publishers (ROS 2's reliable subscriptions); ROS 1 takes every publisher"""
+
+
+class Unsubscribe(NamedTuple):
+    """A node's subscription to ``topic`` as ``type`` ended."""
+
+    t: float
+    node: int
+    topic: str
+    type: str
+
+
+class Publish(NamedTuple):
+    """A node published ``msg`` on ``topic``."""
+
+    t: float
+    node: int
+    topic: str
+    type: str
+    msg: dict[str, Any]
+    where: str | None = None
+    """``file:line`` of the publish call, sent only where mailsim may need to name it"""
+
+
+class Log(NamedTuple):
+    """A node logged ``line`` (as its client library prints it) at ``level``."""
+
+    t: float
+    node: int
+    level: str
+    line: str
+
+
+class Print(NamedTuple):
+    """The process wrote a line of text on ``stream`` (``stdout`` or ``stderr``)."""
+
+    t: float
+    stream: str
+    text: str
+
+
+KINDS = {
+    "init": Init,
+    "adv": Advertise,
+    "sub": Subscribe,
+    "unsub": Unsubscribe,
+    "pub": Publish,
+    "log": Log,
+    "print": Print,
+}
+"""Each record's kind as the wire names it."""
+
+_KIND_OF = {cls: kind for kind, cls in KINDS.items()}
+
+
+def record(item: tuple[Any, ...]) -> list[Any]:
+    """The wire form of a record: ``[kind, t, ...]``.
+
+    >>> record(Log(1.5, 0, "INFO", "hello"))
+    ['log', 1.5, 0, 'INFO', 'hello']
+    >>> records([record(Log(1.5, 0, "INFO", "hello"))])
+    [Log(t=1.5, node=0, level='INFO', line='hello')]
+    """
+    return [_KIND_OF[type(item)], *item]
+
+
+def records(wire: list[list[Any]]) -> list[Any]:
+    """The records of a reply's wire form."""
+    return [KINDS[item[0]](*item[1:]) for item in wire]
+
+
+class Reply(NamedTuple):
+    """What a node's process answered."""
+
+    t: float
+    """its clock, simulated seconds"""
+    next: float | None
+    """the earliest simulated time a thread of it waits for, or None"""
+    out: list[Any]
+    """what its nodes did, in time order: :data:`KINDS` records"""
+    state: State = State.RUNNING
+    failure: Failure | None = None
+    code: int | None = None
+    """the node's exit status, once it exited"""
+
+    def wire(self) -> dict[str, Any]:
+        """The reply as the process sends it (``out`` already in wire form)."""
+        failure = None if self.failure is None else list(self.failure)
+        return {"t": self.t, "next": self.next, "out": self.out, "state": self.state.value,
+                "failure": failure, "code": self.code}  # fmt: skip
+
+    @classmethod
+    def read(cls, data: dict[str, Any]) -> Reply:
+        failure = data["failure"]
+        return cls(
+            data["t"],
+            data["next"],
+            records(data["out"]),
+            State(data["state"]),
+            None if failure is None else Failure(*failure),
+            data["code"],
+        )
+
+
+_monotonic = time.monotonic
+_select = select.select
+"""The real ones: in a node's process, ``time`` and ``select`` are made to follow simulated time."""
+
+_encode = json.JSONEncoder(separators=(",", ":"), check_circular=False).encode
+"""``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
+_decode = json.JSONDecoder().raw_decode
+"""``json.loads`` of a line known to be one JSON value, without guessing its encoding."""
+
+
+class Channel:
+    """One JSON value a line, read from ``fd_in`` and written to ``fd_out`` (raw file descriptors)."""
+
+    def __init__(self, fd_in: int, fd_out: int) -> None:
+        self.fd_in, self.fd_out = fd_in, fd_out
+        self._pending = b""
+
+    def write(self, obj: Any) -> bool:
+        """Send ``obj``; False if the other end has gone."""
+        data = (_encode(obj) + "\n").encode()
+        try:
+            while data:
+                data = data[os.write(self.fd_out, data) :]
+        except BrokenPipeError:
+            return False
+        return True
+
+    def read(self, timeout: float | None = None) -> Any:
+        """The next value; :class:`TimeoutError` if none came within ``timeout`` seconds (None: wait as long as
+        it takes), :class:`EOFError` if the other end has gone."""
+        deadline = None if timeout is None else _monotonic() + timeout
+        while b"\n" not in self._pending:
+            if deadline is not None:
+                left = deadline - _monotonic()
+                if left <= 0 or not _select([self.fd_in], [], [], left)[0]:
+                    raise TimeoutError
+            chunk = os.read(self.fd_in, 1 << 16)
+            if not chunk:
+                raise EOFError
+            self._pending += chunk
+        line, self._pending = self._pending.split(b"\n", 1)
+        return _decode(line.decode())[0]
