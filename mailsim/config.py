@@ -16,7 +16,7 @@ import functools
 import math
 import os
 import shutil
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Collection, Iterable, Iterator, Mapping
 from dataclasses import field
 from typing import Any
 
@@ -390,12 +390,13 @@ class Config:
     start: StartConfig = field(default_factory=StartConfig)
     localizer: LocalizerConfig = field(default_factory=LocalizerConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
-    ros: RosConfig = field(default_factory=RosConfig)
+    ros: RosConfig = field(default_factory=RosConfig, metadata={"owned": True})
+    """read by the ``ros:`` scheme's controllers only"""
 
 
-OWNED_SECTIONS = {"ros": "ros:"}
-"""Sections only some controllers read, by the prefix of those controllers' names: a result's config
-lists such a section only when its controller is one of them, so other results stay as they were."""
+OWNED_SECTIONS = frozenset(f.name for f in dataclasses.fields(Config) if f.metadata.get("owned"))
+"""Sections that only some controllers read (those of a scheme that declares them its own): a result's
+config lists such a section only when its controller reads it, so other results stay as they were."""
 
 
 # --- reading and writing keys ---------------------------------------------------------------------------
@@ -522,13 +523,12 @@ def get_value(config: Config, key: str) -> Any:
     return getattr(getattr(config, info.section), info.name)
 
 
-def to_dict(config: Config, controller: str | None = None) -> dict[str, dict[str, Any]]:
-    """The tree as nested plain dicts (tuples become lists), for JSON; given the ``controller``'s name,
-    without the :data:`OWNED_SECTIONS` it does not read."""
+def to_dict(config: Config, reads: Collection[str] | None = None) -> dict[str, dict[str, Any]]:
+    """The tree as nested plain dicts (tuples become lists), for JSON; given the :data:`OWNED_SECTIONS` that
+    the result's controller ``reads``, without the others."""
     out: dict[str, dict[str, Any]] = {}
     for section in dataclasses.fields(config):
-        owner = OWNED_SECTIONS.get(section.name)
-        if controller is not None and owner is not None and not controller.startswith(owner):
+        if reads is not None and section.name in OWNED_SECTIONS and section.name not in reads:
             continue
         values = dataclasses.asdict(getattr(config, section.name))
         out[section.name] = {k: list(v) if isinstance(v, tuple) else v for k, v in values.items()}

@@ -150,11 +150,25 @@ class EpisodeResult:
             "sim_time_s": round(self.sim_time_s, 6),
             "wall_time_s": self.wall_time_s,
             "steps": self.steps,
-            "config": to_dict(self.config, self.controller),
+            "config": to_dict(self.config, _sections_read(self.controller)),
             "events": [e.to_json() for e in self.events],
             "end_reason": str(self.ended),
             "finish_time_s": None if (finish := self.finish_time_s) is None else round(finish, 6),
         }
+
+
+def _sections_read(controller: str | None) -> tuple[str, ...] | None:
+    """The config sections of its own (a scheme's) that the controller named ``controller`` reads; None for a
+    result of no named controller, which lists them all."""
+    if controller is None:
+        return None
+    from mailsim.control.registry import ControllerSpec
+    from mailsim.errors import MailsimError
+
+    try:
+        return ControllerSpec.parse(controller).sections()
+    except MailsimError:  # a name only its maker could read: it reads no scheme's sections
+        return ()
 
 
 def check_targets(world: World, targets: Targets) -> tuple[int, ...] | RandomTargets:

@@ -300,13 +300,13 @@ def test_a_process_started_ahead_runs_the_node_as_one_started_for_its_episode(
 
 
 TAKEN = """\
-import contextlib
+import dataclasses
 import sys
 from mailsim.cli import main
 from mailsim.ros import bridge, process
 
 if sys.argv[1] == "cold":  # no process started before the episode asks for one
-    bridge.started_early = lambda *args: contextlib.nullcontext()
+    bridge.scheme = dataclasses.replace(bridge.scheme, early=None)
 take = process._Spares.take
 taken = []
 process._Spares.take = lambda self, launch: taken.append(take(self, launch)) or taken[-1]

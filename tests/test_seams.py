@@ -54,7 +54,7 @@ def test_a_scheme_names_a_controller_made_from_its_argument(monkeypatch: pytest.
         made.append(argument)
         return SeedController
 
-    registry.register_scheme("echo", factory_for)
+    registry.register_scheme("echo", factory_for)  # a bare maker: a Scheme of nothing else
     spec = ControllerSpec.parse("echo:node.py")
     assert (spec.kind, spec.module, spec.attr) == ("scheme", "echo", "node.py")
     assert isinstance(spec.make(), SeedController)

@@ -69,7 +69,7 @@ def run(
         flag, value = replay_only[0]
         raise UsageError(f"{flag} {value:g}: only used with --render OUT.gif or OUT.mp4 (a replay)")
     # With --json, stdout holds the one object: what a controller prints goes to stderr with the log.
-    with _nodes_started_early(controller, sets or ()), redirect_stdout(sys.stderr) if json_out else nullcontext():
+    with _started_early(controller, sets or ()), redirect_stdout(sys.stderr) if json_out else nullcontext():
         world, result = _episode(
             map_path, deliver, seed, start, noise, sets, max_time, controller, planner, render, quiet
         )  # fmt: skip
@@ -92,23 +92,17 @@ def run(
     return 0 if result.success else 1
 
 
-def _nodes_started_early(controller: str, sets: Sequence[str]) -> AbstractContextManager[object]:
-    """For a ``ros:`` controller, its nodes' processes started now (see :func:`~mailsim.ros.bridge.started_early`),
-    under the interpreter the last ``ros.python`` setting names, or mailsim's own. A value that setting cannot
-    take is left for the config to refuse, with its own message, and nothing is started."""
-    if not controller.startswith("ros:"):
-        return nullcontext()
-    from mailsim.config import check_value, lookup, parse_setting, setting_key
-    from mailsim.ros.bridge import started_early
+def _started_early(controller: str, sets: Sequence[str]) -> AbstractContextManager[object]:
+    """What the controller starts as the command begins, before the simulator loads (a ``ros:`` node's
+    process: see :meth:`~mailsim.control.registry.ControllerSpec.start_early`); nothing for a name the
+    episode will refuse, with its own message."""
+    from mailsim.control.registry import ControllerSpec
 
-    python = "current"
-    for text in sets:
-        if setting_key(text) == "ros.python":
-            try:
-                python = check_value(lookup("ros.python", "ros.python"), parse_setting(text).value, "ros.python")
-            except MailsimError:
-                return nullcontext()
-    return started_early(controller.removeprefix("ros:"), python)
+    try:
+        spec = ControllerSpec.parse(controller)
+    except MailsimError:
+        return nullcontext()
+    return spec.start_early(sets)
 
 
 def _episode(

@@ -16,6 +16,7 @@ and Dask) and the library share::
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib
 import importlib.util
@@ -29,14 +30,16 @@ from mailsim.config import Config, Setting
 from mailsim.control.base import Controller
 from mailsim.errors import ControllerCrash, ControllerError, did_you_mean, param
 from mailsim.frozen import frozen
-from mailsim.plan import PLANNERS, Planner, PlanningContext
 
 if TYPE_CHECKING:
     from importlib.metadata import EntryPoint
 
+    from mailsim.plan import Planner, PlanningContext
+
 __all__ = [
     "ENTRY_POINT_GROUP",
     "ControllerSpec",
+    "Scheme",
     "available",
     "check_planner",
     "load_controller",
@@ -54,7 +57,38 @@ Factory = Callable[[], Controller]
 
 _REGISTRY: dict[str, str | Factory] = {"seed": "mailsim.control.seed:SeedController"}
 
-_SCHEMES: dict[str, Callable[[str], Factory]] = {}
+
+@frozen
+class Scheme:
+    """Everything mailsim needs to know of a ``scheme:ARGUMENT`` controller, declared in one place.
+
+    >>> from mailsim.control.seed import SeedController
+    >>> echo = Scheme(lambda argument: SeedController)
+    >>> echo.sections, echo.sources("x.py")
+    ((), [])
+    """
+
+    make: Callable[[str], Factory]
+    """the controller factory an argument names; raises :class:`~mailsim.errors.ControllerError`
+    (``param="controller"``) for an argument it cannot use"""
+    files: Callable[[str], Sequence[str]] | None = None
+    """the files an argument runs, whose bytes a sweep's spec records (so that a resumed sweep refuses a
+    changed file)"""
+    early: Callable[[str, Sequence[str]], contextlib.AbstractContextManager[object]] | None = None
+    """work to start as a command begins, before mailsim loads the simulator: given the argument and the
+    command's ``--set`` settings, a context manager for the command's episode"""
+    sections: tuple[str, ...] = ()
+    """the config sections (``ros``) that only this scheme's controllers read: a result of another
+    controller's leaves them out"""
+
+    def sources(self, argument: str) -> list[str]:
+        return [] if self.files is None else list(self.files(argument))
+
+    def start_early(self, argument: str, settings: Sequence[str]) -> contextlib.AbstractContextManager[object]:
+        return contextlib.nullcontext() if self.early is None else self.early(argument, settings)
+
+
+_SCHEMES: dict[str, Scheme] = {}
 
 
 def register(name: str, factory: str | Factory) -> None:
@@ -62,13 +96,12 @@ def register(name: str, factory: str | Factory) -> None:
     _REGISTRY[name] = factory
 
 
-def register_scheme(scheme: str, make: Callable[[str], Factory]) -> None:
-    """Make ``scheme:ARGUMENT`` name the controller factory ``make(ARGUMENT)`` returns.
-
-    ``make`` raises :class:`~mailsim.errors.ControllerError` (``param="controller"``) for an argument
-    it cannot use. A scheme wins over a module of the same name.
+def register_scheme(scheme: str, spec: Scheme | Callable[[str], Factory]) -> None:
+    """Make ``scheme:ARGUMENT`` name the controller the :class:`Scheme` ``spec`` makes from ARGUMENT (or
+    that ``spec(ARGUMENT)`` returns, for a scheme that needs nothing else). A scheme wins over a module of
+    the same name.
     """
-    _SCHEMES[scheme] = make
+    _SCHEMES[scheme] = spec if isinstance(spec, Scheme) else Scheme(spec)
 
 
 Kind = Literal["name", "module", "file", "scheme"]
@@ -111,17 +144,21 @@ class ControllerSpec:
         path = str(Path(self.module).resolve())
         return ControllerSpec(f"{path}:{self.attr}", "file", path, self.attr)
 
+    @property
+    def scheme(self) -> Scheme | None:
+        """The scheme this spec names a controller of, or None."""
+        return _SCHEMES[self.module] if self.kind == "scheme" else None
+
     def sha256(self) -> str | None:
         """The hash of the files the controller runs, which a sweep's spec records (so that a resumed sweep
-        refuses a changed file): a controller file's bytes; for a scheme whose maker has a ``sources``
-        attribute (``sources(argument)``: the files, as ``ros:`` lists its nodes), theirs, one file's hash as
-        it is, several hashed together. None for a registered name, a module or a scheme without sources.
+        refuses a changed file): a controller file's bytes; for a scheme, the files it names
+        (:attr:`Scheme.files`), one file's hash as it is, several hashed together. None for a registered
+        name, a module or a scheme without files.
         """
         if self.kind == "file":
             paths = [self.module]
         elif self.kind == "scheme":
-            sources = getattr(_SCHEMES[self.module], "sources", None)
-            paths = [str(p) for p in sources(self.attr)] if callable(sources) else []
+            paths = _SCHEMES[self.module].sources(self.attr)
         else:
             return None
         digests = [hashlib.sha256(Path(p).read_bytes()).hexdigest() for p in paths]
@@ -137,7 +174,7 @@ class ControllerSpec:
                 be imported, or no such attribute in it.
         """
         if self.kind == "scheme":
-            return _SCHEMES[self.module](self.attr)
+            return _SCHEMES[self.module].make(self.attr)
         if self.kind == "name":
             return _load_name(self.text)
         return _import(self.text, self.text)
@@ -145,6 +182,16 @@ class ControllerSpec:
     def make(self) -> Controller:
         """A new controller from :meth:`load`'s factory, checked to be one."""
         return make_controller(self.load(), self.text)
+
+    def start_early(self, settings: Sequence[str]) -> contextlib.AbstractContextManager[object]:
+        """What the controller starts as a command begins (:attr:`Scheme.early`), for the command's episode."""
+        scheme = self.scheme
+        return contextlib.nullcontext() if scheme is None else scheme.start_early(self.attr, settings)
+
+    def sections(self) -> tuple[str, ...]:
+        """The config sections only this controller's kind reads (:attr:`Scheme.sections`)."""
+        scheme = self.scheme
+        return () if scheme is None else scheme.sections
 
     @staticmethod
     def reusable(controller: Controller) -> bool:
@@ -277,6 +324,8 @@ def load_planner(spec: str) -> Callable[[PlanningContext], Planner]:
         ControllerError: (``param="planner"``) an unknown name, or a module, file or class that cannot
             be loaded.
     """
+    from mailsim.plan import PLANNERS  # here: naming a controller (before a node's process starts) loads no numpy
+
     if spec in PLANNERS:
         return PLANNERS[spec]
     if ":" not in spec:

@@ -29,9 +29,10 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from mailsim.config import RosConfig
+from mailsim.config import RosConfig, check_value, lookup, parse_setting, setting_key
 from mailsim.control.base import Controller, ControllerContext, Recorder
-from mailsim.errors import ControllerCrash, ControllerError
+from mailsim.control.registry import Scheme
+from mailsim.errors import ControllerCrash, ControllerError, MailsimError
 from mailsim.messages import Action, CameraReading, Delivery
 from mailsim.ros.manoeuvre import ManoeuvreDetector
 from mailsim.ros.process import NodeProcess, started_ahead
@@ -119,15 +120,24 @@ def interpreter(python: str) -> str:
     return os.path.abspath(python) if os.sep in python else python
 
 
-def started_early(argument: str, python: str = "current") -> contextlib.AbstractContextManager[None]:
+def started_early(argument: str, settings: Sequence[str] = ()) -> contextlib.AbstractContextManager[None]:
     """Start the processes of the nodes ``argument`` names (a ``ros:`` controller's argument) under ``python``
     now, for the block's episode to take: a process started early is the same process, given the same start,
     as one started when the episode begins (see :class:`~mailsim.ros.process.NodeProcess`). Its start,
     mostly importing numpy, then takes the other core while mailsim imports its own modules and loads the
     map. One that the episode did not take (its config named another interpreter, or the command failed
     first) is ended with the block. A file that is not a node mailsim can run is left for the controller's
-    own checks to refuse.
+    own checks to refuse. The interpreter is the one the last ``ros.python`` of ``settings`` (``--set`` texts)
+    names, or mailsim's own; a value that key cannot take is left for the config to refuse, with its own
+    message, and nothing is started.
     """
+    python = "current"
+    for text in settings:
+        if setting_key(text) == "ros.python":
+            try:
+                python = check_value(lookup("ros.python", "ros.python"), parse_setting(text).value, "ros.python")
+            except MailsimError:
+                return contextlib.nullcontext()
     # The episode imports threadpoolctl before its nodes start, and importing it sets KMP_DUPLICATE_LIB_OK:
     # imported now, the processes started now get the environment those would have.
     with contextlib.suppress(ImportError):
@@ -143,8 +153,9 @@ def started_early(argument: str, python: str = "current") -> contextlib.Abstract
     return started_ahead(nodes)
 
 
-def scheme(argument: str) -> Callable[[], Controller]:
-    """The ``ros:`` scheme: ``ros:NODE.py[,NODE2.py...][ NODE_ARGS...]`` names the nodes run together."""
+def make(argument: str) -> Callable[[], Controller]:
+    """The ``ros:`` scheme's controllers: ``ros:NODE.py[,NODE2.py...][ NODE_ARGS...]`` names the nodes run
+    together."""
     files, args = parse_node_spec(argument)
     if not files:
         raise ControllerError("expected ros:NODE.py", param="controller", value=f"ros:{argument}")
@@ -159,7 +170,8 @@ def _sources(argument: str) -> list[str]:
     return parse_node_spec(argument)[0]
 
 
-scheme.sources = _sources  # type: ignore[attr-defined]
+scheme = Scheme(make, files=_sources, early=started_early, sections=("ros",))
+"""``ros:``: ROS nodes as the controller, registered under the ``mailsim.schemes`` entry point ``ros``."""
 
 
 class RosNodes:
