@@ -123,6 +123,26 @@ class Name:
         return raw
 
 
+@frozen
+class Choice:
+    """One of a few words.
+
+    >>> Choice(("robot", "gazebo")).parse("gazebo")
+    'gazebo'
+    """
+
+    words: tuple[str, ...]
+
+    @property
+    def expect(self) -> str:
+        return " or ".join(repr(w) for w in self.words)
+
+    def parse(self, raw: Any) -> str:
+        if raw not in self.words:
+            raise ValueError
+        return str(raw)
+
+
 class Refused(ValueError):
     """A value of the right form that is still refused; the reason goes into the message."""
 
@@ -150,7 +170,7 @@ class Interpreter:
         return name
 
 
-Kind = Number | Position | Moves | Name | Interpreter
+Kind = Number | Position | Moves | Name | Interpreter | Choice
 
 
 def _fmt(x: float) -> str:
@@ -345,6 +365,20 @@ class RosConfig:
     )
     python: str = _key(
         "current", Interpreter(), "interpreter that runs the nodes: 'current' (mailsim's own) or a path to a python"
+    )
+    clock: str = _key(
+        "robot",
+        Choice(("robot", "gazebo")),
+        "where ROS time starts: 'robot', the wall clock (about 1.6e9 s); 'gazebo', the simulated Gazebo's clock, "
+        "which had run ros.launch_delay when the node started",
+    )
+    # The report's Appendix B log sees its first office at 40.209 s of Gazebo time; its node, from the report's
+    # start, reaches that office 6.64 s after it starts.
+    launch_delay: float = _key(
+        33.6,
+        Number(lo=0.0),
+        "how long the simulated Gazebo has run when the node starts (roslaunch, then rosrun); its /clock",
+        "s",
     )
 
 

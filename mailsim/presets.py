@@ -9,7 +9,8 @@ A preset is a list of settings of the noise keys, applied after a map's defaults
 - ``harsh``: every source on, at levels where the seed's controller fails most episodes (5 of 20
   succeeded from random starts on Galbraith).
 - ``course2020``: the default noise with the course's 2020 Gazebo camera node's N(0, 3) on each channel of
-  the mean colour, every frame: the conditions the report's node was written under.
+  the mean colour, every frame, and ROS time as Gazebo's clock (``ros.clock: gazebo``): the conditions the
+  report's node was written under.
 
 A FILE is a YAML config fragment (``camera: {rgb_noise: 5}``) applied the same way; it may set any key.
 """
@@ -40,12 +41,13 @@ NOISE_KEYS = (
 
 _DEFAULTS = {key: config_keys()[key].default for key in NOISE_KEYS}
 
-PRESETS: dict[str, dict[str, float]] = {
+PRESETS: dict[str, dict[str, float | str]] = {
     "none": dict.fromkeys(NOISE_KEYS, 0.0),
     "default": dict(_DEFAULTS),
     "seed": {**_DEFAULTS, "camera.patch_noise": 30.0},
-    # The 2020 camera node added numpy's normal(0, 3) to each channel of the mean colour of every frame.
-    "course2020": {**_DEFAULTS, "camera.rgb_noise": 3.0},
+    # The 2020 camera node added numpy's normal(0, 3) to each channel of the mean colour of every frame; the
+    # course ran in Gazebo, whose clock is ROS time.
+    "course2020": {**_DEFAULTS, "camera.rgb_noise": 3.0, "ros.clock": "gazebo"},
     "harsh": {
         "camera.rgb_noise": 3.0,
         "camera.line_noise": 4.0,

@@ -41,7 +41,7 @@ def test_defaults_are_the_seed_reports_constants() -> None:
     assert c.sim.dt == 0.02
 
 
-CANDIDATES: tuple[Any, ...] = (0.5, 0.25, 0.002, 1.0, 3.0, "random", (0.1, 0.2, 0.7), sys.executable)
+CANDIDATES: tuple[Any, ...] = (0.5, 0.25, 0.002, 1.0, 3.0, "random", (0.1, 0.2, 0.7), sys.executable, "gazebo")
 
 
 def test_every_key_can_be_set_and_read_back_alone() -> None:

@@ -66,6 +66,22 @@ def test_the_same_node_and_seed_give_the_same_json(cli: Callable[..., CliResult]
     assert runs[0] == runs[1]
 
 
+@pytest.mark.parametrize(("clock", "first"), [("robot", 1600000006.64), ("gazebo", 40.24)])
+def test_ros_time_is_the_robot_s_clock_or_gazebo_s_and_the_report_s_cool_down_measures_the_first_office(
+    clock: str, first: float, cli: Callable[..., CliResult]
+) -> None:
+    # node_2020 starts with the report's `coolDown = 0` and measures only when `get_time() - coolDown >= 13`:
+    # with ROS time counted from 0 it drove past its first office unmeasured
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "70", "--json"]
+    data = json.loads(cli("ros", NODES["2020"][0], *args, "--set", f"ros.clock={clock}").out)
+    logs = _log_texts(data)
+    stamps = [re.match(r"\[INFO\] \[([\d.]+), ([\d.]+)\]", line).groups() for line in logs[:1]]  # type: ignore[union-attr]
+    assert [(float(wall), float(ros)) for wall, ros in stamps] == [(1600000006.64, first)]
+    beliefs = [line.rsplit("p = ", 1)[1] for line in logs if "Most likely office" in line]
+    assert beliefs == ["0.297", "0.473", "0.497", "0.948"]  # the report's Appendix B, from its first office on
+    assert data["config"]["ros"]["clock"] == clock
+
+
 QUEUE_NODE = """\
 import sys
 import time
@@ -76,11 +92,12 @@ size = None if sys.argv[1] == "none" else int(sys.argv[1])
 got = []
 
 def on_line(msg):
-    got.append(rospy.get_time())
+    got.append(rospy.get_time() - START)
     if len(got) == 1:
         rospy.sleep(1.0)  # blocks this subscriber's thread; its messages wait
 
 rospy.init_node("queue")
+START = rospy.get_time()  # the robot's wall clock: about 1.6e9 s
 rospy.Subscriber("line_idx", String, on_line, queue_size=size)
 t0 = rospy.get_time()
 while rospy.get_time() - t0 < 1.5:  # busy-polling ROS time must let the clock move
@@ -108,7 +125,7 @@ def test_queue_size_decides_what_waits_for_a_sleeping_callback(
     )
     assert result.code == 1  # nothing delivered
     [line] = [t for t in _log_texts(json.loads(result.out)) if "got" in t]
-    assert line == f"[INFO] [1600000001.500000, 1.500000]: got {times}; time.time 1.500"
+    assert line == f"[INFO] [1600000001.500000, 1600000001.500000]: got {times}; time.time 1.500"
 
 
 def _node(tmp_path: Path, name: str, source: str) -> Path:
@@ -247,9 +264,11 @@ def test_a_callback_that_raises_is_logged_and_a_silent_topic_named(
     logs = [e for e in json.loads(result.out)["events"] if e["kind"] == "log"]
     assert logs[0]["level"] == "ERROR"
     # named without its memory address, so that the log is the same run to run
-    assert logs[0]["text"].startswith("[ERROR] [1600000000.000000, 0.000000]: bad callback: <function on_line>\n")
+    assert logs[0]["text"].startswith(
+        "[ERROR] [1600000000.000000, 1600000000.000000]: bad callback: <function on_line>\n"
+    )
     assert "RuntimeError: first frame" in logs[0]["text"]
-    assert logs[1]["text"] == "[INFO] [1600000000.260000, 0.260000]: still going"
+    assert logs[1]["text"] == "[INFO] [1600000000.260000, 1600000000.260000]: still going"
     assert logs[-2]["node"] == logs[-1]["node"] == "mailsim"
     assert "cb subscribes to camera_rbg, which nothing published" in logs[-2]["text"]
     assert "(remap it: camera_rbg:=camera_rgb, after -- on the command line)" in logs[-2]["text"]
@@ -408,7 +427,9 @@ def test_rospy_s_own_modules_and_the_rest_of_geometry_msgs(cli: Callable[..., Cl
     result = cli("ros", node, *args, "--", "outline:=shape")  # both ends of the topic remapped alike
     [line] = [t for t in _log_texts(json.loads(result.out)) if "True" in t]
     # the polygon crossed a topic as genpy would carry it; a covariance is 36 zeros by default
-    assert line.endswith("]: x: 1\ny: 2\nz: 3 36 True True (True, 0.1, '/shapes/x') ('/shape', '/outline', False)")
+    assert line.endswith(
+        "]: x: 1\ny: 2\nz: 3 36 True True (True, 1600000000.1, '/shapes/x') ('/shape', '/outline', False)"
+    )
 
 
 DRIVER_TYPO = """\
@@ -441,7 +462,7 @@ def test_a_busy_node_s_log_up_to_the_stop_is_printed(cli: Callable[..., CliResul
     result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--set", "ros.wall_guard=1")
     assert result.code == 3
     lines = result.err.splitlines()
-    assert lines[:2] == ["[INFO] [1600000000.000000, 0.000000]: waiting", "hello"]
+    assert lines[:2] == ["[INFO] [1600000000.000000, 1600000000.000000]: waiting", "hello"]
     assert lines[-2].startswith("mailsim: stopped node busy: thread 'MainThread' ran 1 s without waiting")
 
 
@@ -456,7 +477,7 @@ def test_a_node_that_crashes_later_leaves_its_log_up_to_the_crash(
     assert result.code == 3
     lines = result.err.splitlines()
     assert lines[0] == "mailsim: galbraith deliver 7 from 0.5, seed 1"
-    assert lines[1] == "[INFO] [1600000002.000000, 2.000000]: about to fail"
+    assert lines[1] == "[INFO] [1600000002.000000, 1600000002.000000]: about to fail"
     assert lines[2] == "Traceback (most recent call last):"
 
 

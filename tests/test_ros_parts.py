@@ -88,7 +88,7 @@ def test_a_remapped_name_gets_the_camera_in_the_node_s_types(cli: Callable[..., 
     assert logs.pop(0) == "ERROR: Invalid remapping argument 'a:=b:=c'"
     # on the line at the start, with no noise: the line's grey as 'r:R, g:G, b:B', the line mid-view as an int
     found = re.fullmatch(
-        r"\[INFO\] \[1600000000\.100000, 0\.100000\]: r:([\d.]+), g:([\d.]+), b:([\d.]+) (\d+) (.*)", logs[0]
+        r"\[INFO\] \[1600000000\.100000, 1600000000\.100000\]: r:([\d.]+), g:([\d.]+), b:([\d.]+) (\d+) (.*)", logs[0]
     )
     assert found is not None, logs[0]
     r, g, b, line, argv = found.groups()

@@ -47,7 +47,7 @@ class MailRobot:
         self.colour = None
         self.error = self.last_error = 0
         self.integral = 0.0
-        self.cool_down = -100.0
+        self.cool_down = 0  # as the report's code has it: ROS time is the robot's clock, long past 13 s
         self.twist = Twist()
         self.twist.linear.x = 0.10
         self.rate = rospy.Rate(50)

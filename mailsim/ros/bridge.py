@@ -35,7 +35,7 @@ from mailsim.control.registry import Scheme
 from mailsim.errors import ControllerCrash, ControllerError, MailsimError
 from mailsim.messages import Action, CameraReading, Delivery
 from mailsim.ros.manoeuvre import ManoeuvreDetector
-from mailsim.ros.process import NodeProcess, started_ahead
+from mailsim.ros.process import WALL_EPOCH, NodeProcess, started_ahead
 from mailsim.ros.sim._mailsim_ros.protocol import (
     Advertise,
     Failure,
@@ -221,9 +221,11 @@ class RosNodes:
         self.next_contact = 0.0
         self.t = 0.0
         self.next_wake: list[float | None] = [None] * len(self.paths)
+        clock = {"wall": WALL_EPOCH, "gazebo": cfg.launch_delay, "mode": cfg.clock}
         for path in self.paths:  # each node's random numbers drawn from the controller's stream
             seed = int(ctx.rng.integers(2**32))
-            self.procs.append(NodeProcess(path, self.args, python, cfg.wall_guard, self.dt, seed, ahead=self.ahead))
+            proc = NodeProcess(path, self.args, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead)
+            self.procs.append(proc)
         for i, proc in enumerate(self.procs):
             self._take(i, proc.receive())
 

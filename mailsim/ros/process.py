@@ -32,6 +32,9 @@ from mailsim.ros.sim._mailsim_ros.protocol import Channel, Failure, Op, Reply, S
 
 __all__ = ["NodeProcess", "client_of", "started_ahead"]
 
+WALL_EPOCH = 1_600_000_000.0
+"""What a node's wall clock reads when it starts, seconds since 1970 (September 2020, the report's term)."""
+
 WARM = ("numpy",)
 """What a process started ahead of its episode imports while it waits, if the node imports it: numpy is
 most of a course node's start (about 0.2 s of 0.3 s), and imports nothing that depends on the time."""
@@ -47,6 +50,8 @@ class NodeProcess:
         guard: wall-clock seconds a node thread may run without waiting.
         poll_step: how far a busy poller of the clock waits, simulated seconds.
         seed: the seed of the node's random numbers, 0 to 2**32 - 1.
+        clock: what its clocks read at its start (``wall``, ``gazebo``) and which of them is ROS time
+            (``mode``): see ``_mailsim_ros.world.Clock``.
         ahead: take a process started ahead of time for the same launch, if one waits (see :class:`_Spares`).
     """
 
@@ -58,6 +63,7 @@ class NodeProcess:
         guard: float,
         poll_step: float,
         seed: int = 0,
+        clock: dict[str, Any] | None = None,
         *,
         ahead: bool = True,
     ) -> None:
@@ -70,7 +76,9 @@ class NodeProcess:
         """the launch to start the next process of once this one has answered (so that the two do not start at once)"""
         self.channel = Channel(self._r, self._w)
         self.alive = True
-        self.channel.write({"op": Op.START, "guard": guard, "poll_step": poll_step, "seed": seed, "args": list(args)})
+        clock = clock or {"wall": WALL_EPOCH, "gazebo": 0.0, "mode": "robot"}
+        start = {"guard": guard, "poll_step": poll_step, "seed": seed, "args": list(args), "clock": clock}
+        self.channel.write({"op": Op.START, **start})
 
     def send(self, op: Op, **fields: Any) -> Reply:
         """Send one command and wait for the answer (a :class:`Reply` with state ``busy`` if none comes)."""

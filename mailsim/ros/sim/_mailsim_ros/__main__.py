@@ -63,6 +63,7 @@ def main():
     if start.get("op") != Op.START:
         os._exit(0)
     POLL_STEP[0] = float(start["poll_step"])
+    world.CLOCK.set(start["clock"])
     seed = int(start["seed"])
     GRAPH.pid = 1000 + seed % 4_000_000  # a process id for anonymous names, as Linux's go: the same run to run
     NODE_FILES.add(path)

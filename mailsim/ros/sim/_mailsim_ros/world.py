@@ -29,14 +29,35 @@ _real_signal, _real_getsignal = signal.signal, signal.getsignal
 
 
 class Clock:
-    """What the node's clocks read, in terms of simulated time since the node started."""
+    """What the node's clocks read, in terms of simulated time since the node started (:attr:`SCHED.now`).
+
+    On the robot ROS time is its wall clock; under Gazebo it is Gazebo's clock, which had run a while when
+    the node started (``mode`` is ``robot`` or ``gazebo``, mailsim's ``ros.clock``). The wall clock
+    (``time.time``) reads :attr:`wall0` at the node's start either way.
+    """
 
     def __init__(self):
         self.wall0 = 1_600_000_000.0
-        """the wall clock (``time.time``) at the node's start, seconds since 1970"""
+        """the wall clock at the node's start, seconds since 1970"""
+        self.gazebo0 = 0.0
+        """the simulated Gazebo's clock at the node's start (what a ``/clock`` topic carries)"""
+        self.mode = "robot"
+
+    def set(self, clock):
+        """From the start's ``clock``: ``wall``, ``gazebo`` and ``mode``."""
+        self.wall0, self.gazebo0, self.mode = float(clock["wall"]), float(clock["gazebo"]), str(clock["mode"])
 
     def wall(self):
         return self.wall0 + now()
+
+    @property
+    def ros0(self):
+        """ROS 1's ROS time at the node's start, seconds."""
+        return self.wall0 if self.mode == "robot" else self.gazebo0
+
+    def ros_ns(self, t):
+        """ROS 1's ROS time at simulated time ``t``, integer nanoseconds."""
+        return round(self.ros0 * 1e9) + round(t * 1e9)
 
 
 CLOCK = Clock()

@@ -17,6 +17,7 @@ from _mailsim_ros.rostime import Duration as _Duration
 from _mailsim_ros.rostime import Time as _Time
 from _mailsim_ros.sched import EPS, SCHED
 from _mailsim_ros.unsupported import missing as _not_here
+from _mailsim_ros.world import CLOCK as _CLOCK
 
 from ._node import LEVELS, NODE
 
@@ -259,14 +260,14 @@ def spin():
 
 
 def get_time():
-    """Simulated seconds since the start."""
+    """ROS time, seconds: the robot's wall clock, or the simulated Gazebo's (``ros.clock``)."""
     SCHED.poll()
-    return SCHED.now
+    return _CLOCK.ros0 + SCHED.now
 
 
 def get_rostime():
     SCHED.poll()
-    return Time(0, round(SCHED.now * 1e9))
+    return Time(0, _CLOCK.ros_ns(SCHED.now))
 
 
 def _seconds(duration):
@@ -353,13 +354,13 @@ class Timer:
                 return
             if self._shutdown:
                 return
-            now = Time.from_sec(SCHED.now)
-            event = TimerEvent(last_expected, last_real, Time.from_sec(expected), now, last_duration)
+            now = Time(0, _CLOCK.ros_ns(SCHED.now))
+            event = TimerEvent(last_expected, last_real, Time(0, _CLOCK.ros_ns(expected)), now, last_duration)
             try:
                 self._callback(event)
             except Exception:
                 logerr("bad callback: %s\n%s", describe(self._callback), format_exc())
-            last_expected, last_real, last_duration = Time.from_sec(expected), now, 0.0
+            last_expected, last_real, last_duration = Time(0, _CLOCK.ros_ns(expected)), now, 0.0
             n += 1
             if self._oneshot:
                 return

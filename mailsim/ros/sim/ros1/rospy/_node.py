@@ -117,7 +117,7 @@ class RosNode:
 
     def log(self, level, text):
         now = SCHED.now
-        GRAPH.log(NODE_NUMBER, level, f"[{level}] [{CLOCK.wall0 + now:.6f}, {now:.6f}]: {text}")
+        GRAPH.log(NODE_NUMBER, level, f"[{level}] [{CLOCK.wall0 + now:.6f}, {CLOCK.ros0 + now:.6f}]: {text}")
 
     # --- ending -----------------------------------------------------------------------------------
 
