@@ -82,6 +82,55 @@ def test_ros_time_is_the_robot_s_clock_or_gazebo_s_and_the_report_s_cool_down_me
     assert data["config"]["ros"]["clock"] == clock
 
 
+THREADS_NODE = """\
+import queue
+import threading
+import time
+import rospy
+from std_msgs.msg import String
+
+rospy.init_node("threads")
+got = queue.Queue()
+rospy.Subscriber("line_idx", String, lambda msg: got.put(rospy.get_time() - START))
+START = rospy.get_time()
+lock = threading.Lock()
+done = threading.Event()
+seen = []
+
+def worker():
+    while not done.is_set():
+        try:
+            t = got.get(timeout=0.5)  # waits in simulated time, giving up the turn
+        except queue.Empty:
+            continue
+        with lock:
+            seen.append(round(t, 2))
+
+threading.Thread(target=worker, name="worker", daemon=True).start()
+timer = threading.Timer(0.3, lambda: rospy.loginfo("timer at %.2f", rospy.get_time() - START))
+timer.start()
+time.sleep(0.9)
+done.set()
+helper = threading.Thread(target=lambda: time.sleep(0.2), name="helper")
+helper.start()
+helper.join()
+rospy.loginfo("seen %s; helper alive %s at %.2f", seen, helper.is_alive(), rospy.get_time() - START)
+"""
+
+
+def test_threads_the_node_starts_take_turns_in_simulated_time(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "threads.py", THREADS_NODE)
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "2", "--json"]
+    runs = [cli("ros", node, *args) for _ in range(2)]
+    logs = [_log_texts(json.loads(run.out)) for run in runs]
+    assert logs[0] == logs[1]  # the same to the bit: the threads take turns in a fixed order
+    texts = [line.split("]: ", 1)[1] for line in logs[0] if line.startswith("[INFO]")]
+    # frames at 8 Hz fall on 0, 0.14, 0.26, 0.38, ...: the worker takes each as it comes, in simulated time, and
+    # the one at 1.0 too, which it was waiting for when its loop was told to stop at 0.9
+    seen = "[0.0, 0.14, 0.26, 0.38, 0.5, 0.64, 0.76, 0.88, 1.0]"
+    assert texts == ["timer at 0.30", f"seen {seen}; helper alive False at 1.10"]
+
+
 QUEUE_NODE = """\
 import sys
 import time

@@ -75,7 +75,9 @@ def main():
     SCHED.on_idle = runtime.on_idle
     SCHED.stopped = lambda: GRAPH.over
     SCHED.adopt_main()
-    threading.Thread(target=runtime.watch, name="mailsim guard", daemon=True).start()
+    guard = threading.Thread(target=runtime.watch, name="mailsim guard", daemon=True)
+    guard._mailsim_internal = True  # outside the lock-step: it watches it
+    guard.start()
     code = _run(path)
     world.leave()
     GRAPH.finish(code)

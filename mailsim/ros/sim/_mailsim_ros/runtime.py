@@ -9,8 +9,8 @@ holds the turn for the wall-clock guard without waiting. Plain Python (3.8 and l
 
 from __future__ import annotations
 
+import _thread
 import sys
-import threading
 import time
 
 from . import world
@@ -61,7 +61,7 @@ class Runtime:
 
     def __init__(self, channel, guard):
         self.channel, self.guard = channel, guard
-        self.lock = threading.Lock()
+        self.lock = _thread.allocate_lock()
         self.busy = False
 
     def reply(self):
@@ -90,6 +90,9 @@ class Runtime:
                 SCHED.until = float(cmd["until"])
             for topic, type_name, wire in cmd["msgs"]:
                 GRAPH.deliver(topic, type_name, wire)
+            for notice in cmd.get("notices", ()):
+                for listener in GRAPH.listeners:
+                    listener(*notice)
         elif op == Op.INPUT:
             # the typed keys reach the terminal's buffer a moment later, if they ever will
             end = _real_monotonic() + (1.0 if ctrl_c_is_input() else 0.0)

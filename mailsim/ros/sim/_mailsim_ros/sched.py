@@ -12,9 +12,13 @@ Plain Python (3.8 and later): this package runs under whatever interpreter runs 
 
 from __future__ import annotations
 
+import _thread
 import heapq
 import threading
 from collections import deque
+
+_allocate = _thread.allocate_lock
+"""The real lock (``threading.Lock`` is made to wait in simulated time in a node's process)."""
 
 EPS = 1e-9
 """Times closer than this (seconds) are the same time."""
@@ -27,13 +31,18 @@ class Interrupt(BaseException):
     """Raised inside a waiting thread to make it act on a signal (internal)."""
 
 
+class Stopped(BaseException):
+    """Raised to end a thread of a node that cannot go on (the process's failure is already set): a
+    BaseException, so that the node's ``except Exception`` does not swallow it."""
+
+
 class Task:
     """One scheduled thread; it runs while it holds the turn, which is handed to it by releasing ``sem``."""
 
     def __init__(self, name, seq):
         self.name = name
         self.seq = seq
-        self.sem = threading.Lock()
+        self.sem = _allocate()
         self.sem.acquire()
         self.deadline = None
         self.version = 0
@@ -41,6 +50,11 @@ class Task:
         self.polls = 0
         self.pending = None  # a callable to run in this thread when it next wakes (a signal)
         self.thread = None
+        self.hold = False
+        """it waits for real, keeping the turn (while it starts a thread)"""
+        self.ended = False
+        self.end = None
+        """the threads waiting for it to end (a :class:`Waiters`, made when one joins it)"""
 
 
 class Scheduler:
@@ -54,7 +68,7 @@ class Scheduler:
     """
 
     def __init__(self):
-        self.cv = threading.Lock()
+        self.cv = _allocate()
         self.now = 0.0
         self.until = 0.0
         self.runnable = deque()
@@ -88,7 +102,7 @@ class Scheduler:
     def spawn(self, name, body):
         """Start ``body()`` on a new scheduled thread; it runs when it is first given a turn."""
         task = self.new_task(name)
-        started = threading.Lock()
+        started = _allocate()
         started.acquire()
 
         def run():
@@ -97,10 +111,13 @@ class Scheduler:
             task.sem.acquire()
             try:
                 body()
+            except Stopped:
+                pass
             finally:
                 self.exit_current()
 
         thread = threading.Thread(target=run, name=name, daemon=True)
+        thread._mailsim_internal = True  # started as it is: it is scheduled by this method
         task.thread = thread
         thread.start()
         started.acquire()
@@ -183,6 +200,10 @@ class Scheduler:
     def exit_current(self):
         """The calling task ends: hand the turn on."""
         task = self.tasks.pop(threading.get_ident(), None)
+        if task is not None:
+            task.ended = True
+            if task.end is not None:
+                task.end.notify("ended")
         if task is not None and self.current is task:
             self._hand_on(None)
 
@@ -228,6 +249,35 @@ class Scheduler:
         """Wake ``task`` if it still waits the wait it registered at ``version`` (lock held)."""
         if task.version == version:
             self._wake(task, reason)
+
+
+class Waiters:
+    """The threads waiting for one thing (a message, a guard condition, a shutdown), each woken once by it.
+
+    A thread may wait for several things at once (an executor waits for all its subscriptions): the first of
+    them to happen wakes it, and its registrations with the others are stale from then on (its version has
+    moved on), dropped at the next registration.
+    """
+
+    __slots__ = ("items",)
+
+    def __init__(self):
+        self.items = []
+
+    def register(self, task):
+        """``task`` waits here (called by :meth:`Scheduler.wait` with the lock held)."""
+        items = self.items
+        if items:
+            items[:] = [(t, v) for t, v in items if t.version == v and t is not task]
+        items.append((task, task.version))
+
+    def notify(self, reason):
+        """Wake the threads waiting here (the lock not held)."""
+        if self.items:
+            items, self.items = self.items, []
+            with SCHED.cv:
+                for task, version in items:
+                    SCHED.wake_if(task, version, reason)
 
 
 POLL_STEP = [0.02]

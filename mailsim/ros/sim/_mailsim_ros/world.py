@@ -9,7 +9,9 @@ Before the node's code runs, :func:`enter` makes the process the node's world, f
 - SIGINT and SIGTERM handlers are kept rather than installed: mailsim delivers the signal itself, at a
   simulated moment, and :func:`deliver_sigint` runs the handler the node's process has (a client library's,
   the node's own, or Python's, which raises ``KeyboardInterrupt``) in its main thread;
-- what the node prints goes to mailsim, stamped with simulated time.
+- what the node prints goes to mailsim, stamped with simulated time;
+- the threads the node starts are scheduled as its callbacks' are, and its locks wait in simulated time
+  (:mod:`~_mailsim_ros.threads`).
 
 Plain Python (3.8 and later).
 """
@@ -260,8 +262,11 @@ OUT, ERR = _Lines("stdout"), _Lines("stderr")
 def enter(seed):
     """Make this process the node's world (see the module's description); the node's random numbers from
     ``seed``."""
+    from . import threads
+
     _seed_random(seed)
     _patch_time()
+    threads.install(now)
     select.select = _select
     signal.signal, signal.getsignal = _signal, _getsignal
     sys.stdout, sys.stderr = OUT, ERR
