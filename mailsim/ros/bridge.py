@@ -49,7 +49,16 @@ from mailsim.ros.sim._mailsim_ros.protocol import (
     Subscribe,
     Unsubscribe,
 )
-from mailsim.ros.topics import CMD_VEL, OFFERED, TWISTS, camera_message, camera_types, velocity
+from mailsim.ros.topics import (
+    CMD_VEL,
+    OFFERED,
+    TWIST,
+    TWISTS,
+    base_type,
+    camera_message,
+    camera_types,
+    velocity,
+)
 
 __all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_node_spec", "scheme", "started_early"]
 
@@ -201,6 +210,11 @@ class RosNodes:
         """every topic some node subscribed to during the run"""
         self.twists: list[dict[str, str]] = [{} for _ in self.paths]
         """each process's advertised Twist / TwistStamped topics and their types"""
+        self.drives: list[set[str]] = [set() for _ in self.paths]
+        """the message types in which each process's cmd_vel reaches the robot (the robot's side of Jazzy
+        takes TwistStamped from a reliable publisher only)"""
+        self.notices: list[list[list[Any]]] = [[] for _ in self.paths]
+        """what each process's nodes are to be told with the next advance (an incompatible type or QoS)"""
         self.state = [State.RUNNING for _ in self.paths]
         self.running = True
         """some process is still running"""
@@ -226,6 +240,8 @@ class RosNodes:
             seed = int(ctx.rng.integers(2**32))
             proc = NodeProcess(path, self.args, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead)
             self.procs.append(proc)
+        self.clients = [proc.client for proc in self.procs]
+        """each process's client library"""
         for i, proc in enumerate(self.procs):
             self._take(i, proc.receive())
 
@@ -310,7 +326,8 @@ class RosNodes:
                 if self.state[i] is not State.RUNNING:
                     continue
                 msgs, self.routed[i] = self.routed[i], []
-                self._take(i, proc.send(Op.ADVANCE, now=t, until=until, msgs=msgs))
+                notices, self.notices[i] = self.notices[i], []
+                self._take(i, proc.send(Op.ADVANCE, now=t, until=until, msgs=msgs, notices=notices))
             if single or not any(self.routed[i] for i in range(len(self.procs)) if self.state[i] is State.RUNNING):
                 break
         nexts = [r for r in self.next_wake if r is not None]
@@ -329,7 +346,7 @@ class RosNodes:
             elif kind is Unsubscribe:
                 self.subs[i].pop(record.topic, None)
             elif kind is Advertise:
-                self._advertised(i, record.topic, record.type, record.where)
+                self._advertised(i, record)
             else:
                 if kind is Publish and len(self.procs) > 1:
                     for j, subs in enumerate(self.subs):
@@ -373,16 +390,44 @@ class RosNodes:
         self.subs[i][topic] = type_name
         self.ever_subscribed.add(topic)
 
-    def _advertised(self, i: int, topic: str, type_name: str, where: str | None) -> None:
-        """Process ``i`` advertised ``topic`` as ``type_name`` at ``where`` (``file:line`` in it, if known)."""
-        if topic == CMD_VEL and type_name not in TWISTS:
-            raise ControllerError(
-                f"{where or self.paths[i]}: publishes cmd_vel as {type_name}; mailsim drives the robot from "
-                "geometry_msgs/Twist or TwistStamped"
+    def _advertised(self, i: int, record: Advertise) -> None:
+        """Process ``i`` advertised a topic (at ``record.where``, ``file:line`` in it, if known)."""
+        topic, type_name, base = record.topic, record.type, base_type(record.type)
+        ros2 = self.clients[i] == "rclpy"
+        if topic == CMD_VEL and base not in TWISTS:
+            takes = (
+                "geometry_msgs/msg/TwistStamped, as the TurtleBot3 on Jazzy"
+                if ros2
+                else "geometry_msgs/Twist or TwistStamped"
             )
+            where = record.where or self.paths[i]
+            raise ControllerError(f"{where}: publishes cmd_vel as {type_name}; mailsim drives the robot from {takes}")
         self.published.add(topic)
-        if type_name in TWISTS:
+        if base in TWISTS:
             self.twists[i].setdefault(topic, type_name)
+        if topic != CMD_VEL:
+            return
+        if not ros2:
+            self.drives[i].add(type_name)
+        elif base == TWIST:  # turtlebot3_node subscribes TwistStamped: the types do not match
+            self.notices[i].append(["incompatible_type", record.node, topic])
+            self._remark(
+                record.t,
+                "WARN",
+                f"{self._name(i, record.node)} publishes cmd_vel as {type_name}; the TurtleBot3 on Jazzy takes "
+                "geometry_msgs/msg/TwistStamped (enable_stamped_cmd_vel), so the robot does not move: publish a "
+                "TwistStamped, its twist the Twist and header.stamp the node's clock's now().to_msg()",
+            )
+        elif not record.reliable:  # turtlebot3_node's subscription is reliable, KeepLast(10)
+            self.notices[i].append(["incompatible_qos", record.node, topic, "RELIABILITY"])
+            self._remark(
+                record.t,
+                "WARN",
+                f"{self._name(i, record.node)} publishes cmd_vel best effort; the TurtleBot3's subscription is "
+                "reliable, so the robot does not move: publish with a reliable QoS (a depth, such as 10)",
+            )
+        else:
+            self.drives[i].add(type_name)
 
     def _flush(self, t: float) -> None:
         """Apply what the nodes did up to time ``t``: velocities held, lines logged."""
@@ -393,7 +438,7 @@ class RosNodes:
             k += 1
             kind = type(record)
             if kind is Publish:
-                if record.topic == CMD_VEL and record.type in TWISTS:
+                if record.topic == CMD_VEL and record.type in self.drives[i]:
                     self.v, self.w, others = velocity(record.msg)
                     self.last_cmd, self.driven = stamp, True
                     if others and "others" not in self.warned:
@@ -434,12 +479,15 @@ class RosNodes:
             return
         if any(state.stopped or state is State.UNSUPPORTED for state in self.state):
             return  # its failure says why
+        if any(CMD_VEL in twists and not drives for twists, drives in zip(self.twists, self.drives, strict=False)):
+            return  # a cmd_vel the robot cannot take: said when it was advertised
         if CMD_VEL in self.published or not any(self.twists):
+            ros2 = "rclpy" in self.clients
+            takes = "geometry_msgs/msg/TwistStamped" if ros2 else " or ".join(sorted(TWISTS))
             self._remark(
                 t,
                 "WARN",
-                "no node published on cmd_vel, so the robot never moved; mailsim drives it from cmd_vel "
-                f"({' or '.join(sorted(TWISTS))})",
+                f"no node published on cmd_vel, so the robot never moved; mailsim drives it from cmd_vel ({takes})",
             )
             return
         for i, twists in enumerate(self.twists):

@@ -70,6 +70,8 @@ class NodeProcess:
         self.path, self.guard, self.python = path, guard, python
         self._answered = False
         launch = _Launch.of(path, python)
+        self.client = launch.client
+        """the client library the node imports: ``rospy`` or ``rclpy``"""
         started = (_SPARES.take(launch) if ahead else None) or launch.start(warm=False)
         self.proc, self._w, self._r, self._master = started
         self._ahead = launch if _SPARES.started(launch) and ahead else None

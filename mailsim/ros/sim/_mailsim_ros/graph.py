@@ -23,7 +23,7 @@ import sys
 from collections import deque
 
 from .protocol import Advertise, Failure, Init, Log, Print, Publish, State, Subscribe, Unsubscribe, record
-from .sched import SCHED
+from .sched import SCHED, Waiters
 
 
 class Inbox:
@@ -35,25 +35,15 @@ class Inbox:
     def __init__(self, node, topic, type_name, depth, reliable=False):
         self.node, self.topic, self.type_name, self.reliable = node, topic, type_name, reliable
         self.items = deque(maxlen=depth)
-        self.waiters = []
-        """(task, version) of the threads waiting for a message here"""
+        self.waiters = Waiters()
+        """the threads waiting for a message here"""
+        self.register = self.waiters.register
         self.alive = True
 
     def push(self, wire):
         self.items.append(wire)  # a full deque drops its oldest, as rospy's and rclpy's queues do
-        if self.waiters:
-            self.notify("message")
-
-    def notify(self, reason):
-        """Wake the threads waiting here."""
-        waiters, self.waiters = self.waiters, []
-        with SCHED.cv:
-            for task, version in waiters:
-                SCHED.wake_if(task, version, reason)
-
-    def register(self, task):
-        """Wait here (called by :meth:`~_mailsim_ros.sched.Scheduler.wait` with the lock held)."""
-        self.waiters.append((task, task.version))
+        if self.waiters.items:
+            self.waiters.notify("message")
 
 
 class Graph:
@@ -75,6 +65,11 @@ class Graph:
         """what the process's id reads as (an anonymous name's suffix): one per node, from its seed"""
         self.shut_down = False
         """the client library has shut down (a ``KeyboardInterrupt`` out of the node's main is then no failure)"""
+        self.parameters = {}
+        """parameters mailsim gives every node, name -> value (the targets, from the start)"""
+        self.listeners = []
+        """what the client library calls with mailsim's notices (``kind, node, topic, ...``): a publisher whose
+        type or QoS no subscription can take, which rclpy's default event callbacks log"""
         self.at_end = []
         """what the client library does when the node's main ends, unless it failed (rospy shuts down)"""
 
@@ -114,7 +109,7 @@ class Graph:
         if inbox in inboxes:
             inboxes.remove(inbox)
             self.emit(Unsubscribe(SCHED.now, inbox.node, inbox.topic, inbox.type_name))
-        inbox.notify("unregistered")
+        inbox.waiters.notify("unregistered")
 
     def publish(self, node, topic, type_name, wire, latch=False, reliable=True, where=None):
         """``wire`` goes to mailsim, and to the process's own inboxes of ``type_name`` on ``topic``."""

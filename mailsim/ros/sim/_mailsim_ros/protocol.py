@@ -68,7 +68,8 @@ class Op(str, enum.Enum):
     START = "start"
     """the node's start: ``args``, ``guard``, ``poll_step``, ``seed``, ``clock`` (answered once it first waits)"""
     ADVANCE = "advance"
-    """``now`` is the time; ``msgs`` arrive; the node may run until ``until``"""
+    """``now`` is the time; ``msgs`` arrive; ``notices`` (``[kind, node, topic, ...]``) are told to the client
+    library; the node may run until ``until``"""
     INPUT = "input"
     """keys were typed at the node's terminal"""
     SIGNAL = "signal"
