@@ -20,6 +20,8 @@ from mailsim import __version__
 from mailsim.episode import check_targets
 from mailsim.errors import OutputError, UsageError
 from mailsim.sim import World
+from mailsim.world.bundled import bundled_maps
+from mailsim.world.generate import generate_map
 from mailsim.world.mapspec import load_map
 
 Cli = Callable[..., CliResult]
@@ -703,6 +705,34 @@ def test_maps_check_warns_where_the_line_would_read_as_an_office(cli: Cli, write
         "a larger line.corner_radius (or a thinner line) avoids it"
     )
     assert cli("maps", "check", GALBRAITH).err == ""
+
+
+@pytest.mark.parametrize(("at", "said"), [("3.1", "sits 0.10 m into a curve"), ("2.9", "is 0.10 m from a curve")])
+def test_maps_check_warns_of_an_office_too_near_a_curve(cli: Cli, tmp_path: Path, at: str, said: str) -> None:
+    # a generated map with office 1 moved 0.8 m along its side, into (or up to) the corner's fillet, which
+    # starts 0.5 m before the corner: the seed controller loses the line there (docs/maps.md: at least 0.7 m)
+    text = generate_map(offices=8, colours=3, seed=3, name="m")
+    assert "{colour: green,  at: [2.3, 0]}" in text
+    path = tmp_path / "m.yaml"
+    path.write_text(text.replace("at: [2.3, 0]}", f"at: [{at}, 0]}}"), encoding="utf-8")
+    result = cli("maps", "check", path)
+    assert result.code == 0
+    assert result.out.startswith(f"ok  {path}: m, 8 offices")
+    (warning,) = result.err.splitlines()
+    assert warning.startswith(f"mailsim: warning: {path}: office 1 at [{float(at):.2f}, 0.0")
+    assert f"] {said} of the line, where the report's timings need at least 0.7 m" in warning
+    assert "0.7 m from a curve" in (ROOT / "docs" / "maps.md").read_text(encoding="utf-8")
+
+
+def test_maps_check_finds_the_bundled_and_generated_maps_clear_of_the_curves(
+    cli: Cli, write_map: Callable[..., Path]
+) -> None:
+    result = cli("maps", "check", *bundled_maps())
+    assert (result.code, result.err) == (0, "")
+    assert load_map(write_map(SMALL_MAP)).near_bends(0.7) == []  # offices exactly 0.7 m from a curve pass
+    for shape, offices in (("rectangle", 8), ("rectangle", 20), ("L", 16)):
+        generated = write_map(generate_map(offices=offices, colours=4, seed=1, shape=shape))
+        assert load_map(generated).near_bends(0.7) == [], (shape, offices)
 
 
 def test_maps_check_reports_every_problem_of_a_file(cli: Cli, write_map: Callable[..., Path]) -> None:

@@ -267,3 +267,25 @@ def test_ribbon_points_lie_at_the_requested_offsets(s0: float, s1: float, left: 
     for a, b in itertools.pairwise(stations):
         assert -1e-9 < (b - a + half) % loop.length - half <= 0.05 + 1e-9
     assert (stations[0], stations[-1]) == pytest.approx((s0 % loop.length, s1 % loop.length))
+
+
+# --- bends: how far an office is from a curve ---------------------------------------------------------
+
+
+def test_bends_are_the_fillets_or_the_sharp_corners_and_not_a_straight_vertex() -> None:
+    rounded = build_loop(square(3.0), 0.5)
+    assert [(round(a, 9), round(b - a, 9)) for a, b in rounded.bends()] == [
+        (round(2.0 + k * (2.0 + math.pi / 4), 9), round(math.pi / 4, 9)) for k in range(4)
+    ]
+    sharp = build_loop([(0.0, 0.0), (1.5, 0.0), (3.0, 0.0), (3.0, 2.0), (0.0, 2.0)], 0.0)  # (1.5, 0) is no bend
+    assert sharp.bends() == [(0.0, 0.0), (3.0, 3.0), (5.0, 5.0), (8.0, 8.0)]
+    assert [sharp.clearance(s) for s in (1.5, 2.5, 3.0, 9.5)] == [1.5, 0.5, 0.0, 0.5]
+
+
+@given(st.floats(0.0, 40.0))
+def test_clearance_is_negative_exactly_on_a_fillet(s: float) -> None:
+    loop = build_loop([(0.0, 0.0), (4.0, 0.0), (4.0, 2.0), (2.0, 2.0), (2.0, 4.0), (0.0, 4.0)], 0.5)
+    d = loop.clearance(s)
+    on_arc = isinstance(loop.segments[max(i for i, a in enumerate(loop.starts) if a <= s % loop.length)], Arc)
+    assert (d < 0) == on_arc or d == 0
+    assert abs(d) <= loop.length / 2

@@ -14,7 +14,7 @@ from mailsim.files import check_output, save_atomic
 from mailsim.plan.colours import confusions
 from mailsim.sim import World
 from mailsim.world.bundled import bundled_maps
-from mailsim.world.generate import SHAPES, generate_map
+from mailsim.world.generate import CLEARANCE, SHAPES, generate_map
 from mailsim.world.mapspec import MapSpec, load_map
 
 maps_app = typer.Typer(help="Work with map files and the bundled maps.", no_args_is_help=True, add_completion=False)
@@ -32,8 +32,11 @@ def check(
         ),
     ],
 ) -> int:
-    """Validate map files: one line per valid file (and a warning where the line would read as an
-    office), one per problem of an invalid one; exit 2 if any is invalid."""
+    """Validate map files: one line per valid file, one per problem of an invalid one; exit 2 if any is
+    invalid.
+
+    A valid file is also warned of (exit status still 0) where the line would read as an office, where an
+    office is closer than 0.7 m to a curve, and where two palette colours are read for each other."""
     bad = 0
     for path in paths:
         try:
@@ -61,6 +64,16 @@ def check(
                 f"mailsim: warning: {path}: at [{x:.2f}, {y:.2f}] the line reads {darkest:.0f} in one channel, "
                 f"at or below controller.office_threshold {threshold:g}: the seed controller would see an office "
                 "there; a larger line.corner_radius (or a thinner line) avoids it"
+            )
+        straight = config.controller.straight_time
+        for office, d in spec.near_bends(CLEARANCE):
+            x, y, _ = spec.loop.at(office.s)
+            where = f"sits {-d:.2f} m into a curve of the line" if d < 0 else f"is {d:.2f} m from a curve of the line"
+            err(
+                f"mailsim: warning: {path}: office {office.id} at [{x:.2f}, {y:.2f}] {where}, where the report's "
+                f"timings need at least {CLEARANCE:g} m (the seed controller drives straight for "
+                f"controller.straight_time {straight:g} s after it detects an office, so it must detect it on a "
+                "straight it is lined up with): move it along the line, away from the curve"
             )
         print(
             f"ok  {path}: {spec.name}, {len(spec.offices)} offices, {spec.loop.length:.2f} m loop, "

@@ -106,6 +106,38 @@ class Loop:
                 best = ((start + u) % self.length, lateral, dist)
         return best
 
+    def bends(self) -> list[tuple[float, float]]:
+        """Arc lengths ``(start, end)`` of each place where the line turns: a corner's fillet, or a sharp
+        corner (``start == end``) where two straight pieces meet at an angle."""
+        out = []
+        for i, (start, seg) in enumerate(zip(self.starts, self.segments, strict=True)):
+            if isinstance(seg, Arc):
+                out.append((start, start + seg.length))
+                continue
+            before = self.segments[i - 1]
+            if isinstance(before, Straight) and abs(_wrap(seg.heading - before.heading)) > 1e-9:
+                out.append((start, start))
+        return out
+
+    def clearance(self, s: float) -> float:
+        """The distance along the line from arc length ``s`` to the nearest bend (see :meth:`bends`), metres;
+        negative when ``s`` is on a fillet: how far into it, from its nearer end. ``inf`` on a loop without one.
+
+        >>> loop = build_loop([(0, 0), (4, 0), (4, 3), (0, 3)], 0.5)
+        >>> round(loop.clearance(1.0), 6), round(loop.clearance(2.7), 6)  # the first side runs from 0 to 3
+        (1.0, 0.3)
+        >>> round(loop.clearance(3.1), 6)  # 0.1 m into the next corner's fillet
+        -0.1
+        """
+        s %= self.length
+        best = math.inf
+        for a, b in self.bends():
+            into = (s - a) % self.length
+            if into <= b - a:
+                return -min(into, b - a - into)
+            best = min(best, (a - s) % self.length, (s - b) % self.length)
+        return best
+
     def ribbon(self, s0: float, s1: float, left: float, right: float, step: float) -> list[Point]:
         """Polygon covering arc lengths ``s0..s1`` from ``right`` (metres, right of travel) to ``left``.
 

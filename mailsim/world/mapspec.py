@@ -176,6 +176,14 @@ class MapSpec:
                 spans.append((hi, lo))
         return spans
 
+    def near_bends(self, clearance: float) -> list[tuple[Office, float]]:
+        """The offices whose centres are less than ``clearance`` metres along the line from a bend of it,
+        each with that distance (negative: the centre is on a fillet, that far from its nearer end; see
+        :meth:`~mailsim.world.geometry.Loop.clearance`). Distances within a micrometre of ``clearance`` pass,
+        so that an office placed exactly at it is not flagged for a rounding error."""
+        near = [(office, self.loop.clearance(office.s)) for office in self.offices]
+        return [(office, d) for office, d in near if d < clearance - 1e-6]
+
     def units_at(self, s: float) -> float:
         """The position in office units of arc length ``s``: the inverse of :meth:`position_s`."""
         n, length = len(self.offices), self.loop.length
