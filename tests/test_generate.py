@@ -194,7 +194,11 @@ BAD = {
         ["--offices", "4", "--colours", "2", "--shape", "rectangel"],
         "--shape: unknown shape 'rectangel'; expected rectangle or L. Did you mean 'rectangle'?",
     ),
-    "doors": (["--offices", "4", "--colours", "2", "--doors", "in"], "--doors: got 'in', expected inside or outside"),
+    "doors": (["--offices", "4", "--colours", "2", "--doors", "in"], "--doors: got 'in', expected inside or outside."),
+    "doors misspelt": (
+        ["--offices", "4", "--colours", "2", "--doors", "outsid"],
+        "--doors: got 'outsid', expected inside or outside. Did you mean 'outside'?",
+    ),
     "more than any loop holds": (
         ["--offices", "69", "--colours", "4"],
         "--offices: too many offices for any rectangle of the generator; got 69, expected at most 68 "

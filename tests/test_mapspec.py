@@ -420,6 +420,13 @@ ERRORS = [
         id="doors",
     ),
     pytest.param(
+        "offices:\n",
+        "doors: insde\noffices:\n",
+        MapError,
+        "{f}:10: doors: expected 'inside' or 'outside'; got 'insde'. Did you mean 'inside'?",
+        id="doors-misspelt",
+    ),
+    pytest.param(
         "line:\n",
         "defaults:\n  camera:\n    rgb_nois: 3\nline:\n",
         ConfigError,

@@ -28,6 +28,7 @@ import numpy as np
 
 from mailsim.errors import UsageError, did_you_mean, param
 from mailsim.frozen import frozen
+from mailsim.world.mapspec import DOORS
 
 __all__ = [
     "CLEARANCE",
@@ -284,8 +285,8 @@ def check_parameters(n_offices: int, n_colours: int, shape: str, doors: str) -> 
     if spelled is None:
         hint = did_you_mean(shape, SHAPES)
         raise UsageError(f"{param('shape')}: unknown shape {shape!r}; expected {' or '.join(SHAPES)}.{hint}")
-    if doors not in ("inside", "outside"):
-        raise UsageError(f"{param('doors')}: got {doors!r}, expected inside or outside")
+    if doors not in DOORS:
+        raise UsageError(f"{param('doors')}: got {doors!r}, expected inside or outside.{did_you_mean(doors, DOORS)}")
     return spelled
 
 

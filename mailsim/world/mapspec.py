@@ -43,6 +43,8 @@ _REQUIRED_TOP = ("palette", "line", "offices")
 _LINE_KEYS = ("colour", "width", "corner_radius", "path")
 _OFFICE_KEYS = ("colour", "at", "length", "width")
 _SIZE_KEYS = ("length", "width")
+DOORS = ("inside", "outside")
+"""The sides of the loop a map's ``doors:`` may name."""
 _NAME = re.compile(r"^[a-z][a-z0-9_-]*$")
 
 POSITIVE, NONNEGATIVE = Number(lo=0.0, lo_open=True), Number(lo=0.0)
@@ -345,8 +347,10 @@ class _Validator:
         default_length = keep(lambda: self.number(size.get("length", 0.5), ("office_size", "length"), POSITIVE), 0.5)
         default_width = keep(lambda: self.number(size.get("width", 0.4), ("office_size", "width"), POSITIVE), 0.4)
         doors = top.get("doors", "inside")
-        if doors not in ("inside", "outside"):
-            self.note(self.fail(("doors",), f"expected 'inside' or 'outside'; got {_show(doors)}"))
+        if doors not in DOORS:
+            hint = did_you_mean(doors, DOORS) if isinstance(doors, str) else ""
+            got = f"{_show(doors)}.{hint}" if hint else _show(doors)
+            self.note(self.fail(("doors",), f"expected 'inside' or 'outside'; got {got}"))
         no_offices: tuple[Office, ...] = ()
         offices = keep(
             lambda: self.offices(top["offices"], palette, loop, width, default_length, default_width), no_offices
