@@ -81,6 +81,17 @@ def test_a_miss_names_the_bundled_maps(ref: str, tmp_path: Path, monkeypatch: py
     assert str(info.value) == MISSES[ref]
 
 
+def test_a_miss_beside_a_map_file_of_its_name_suggests_it(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "sub").mkdir()
+    for name in ("m.yaml", "sub/galbraith.yml", "lab-2020.yaml.yaml"):
+        (tmp_path / name).write_text(SMALL_MAP, encoding="utf-8")
+    for ref, meant in (("m", "m.yaml"), ("sub/galbraith", "sub/galbraith.yml"), ("lab-2020.yaml", "lab-2022")):
+        with pytest.raises(MapError) as info:
+            load_map(ref)
+        assert str(info.value).endswith(f"({LISTED}). Did you mean {meant!r}?"), ref
+
+
 _SWEEP_OUT = ("--set", "sim.max_time=1", "--out", "table.csv")
 COMMANDS: dict[str, tuple[tuple[str, ...], int]] = {
     "run": (("run", "--map", "{m}", "--deliver", "7", "--seed", "1", "--max-time", "1", "-q"), 1),  # times out

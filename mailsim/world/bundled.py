@@ -7,7 +7,8 @@ falls back to the ``maps/`` folder beside the ``mailsim`` package.
 
 A reference resolves the same way for every command: a path that exists is that file (whatever it is:
 :func:`mailsim.source.load_yaml` refuses what is not a regular file); otherwise a bare name, with or
-without ``.yaml``, is the bundled map of that name; otherwise it is an error that names the bundled maps.
+without ``.yaml``, is the bundled map of that name; otherwise it is an error that names the bundled maps
+(and suggests ``m.yaml`` for ``m`` when that file exists).
 """
 
 from __future__ import annotations
@@ -78,7 +79,9 @@ def resolve_map(ref: str | os.PathLike[str]) -> Path:
     stem = path.name
     for suffix in SUFFIXES:
         stem = stem.removesuffix(suffix)
-    match = closest(stem, maps)
+    # a map file beside the name (m.yaml for m) first: it is what a user who wrote --map m most likely meant
+    files = [] if path.name.endswith(SUFFIXES) else [f"{path}{s}" for s in SUFFIXES if Path(f"{path}{s}").is_file()]
+    match = files[0] if files else closest(stem, maps)
     hint = f" Did you mean {match!r}?" if match else ""
     listed = ", ".join(maps) if maps else "none are installed"
     raise MapError(
