@@ -604,6 +604,11 @@ BAD_INPUT: list[tuple[Options, str]] = [
         {"--vary": ["camera.rgb_noise=2,4"], "--set": ["camera.rgb_noise=3"]},
         "mailsim: error: --set camera.rgb_noise: also varied by --vary camera.rgb_noise; give it in one place",
     ),
+    (
+        {"--vary": ["controller.planner=loop,expected"], "--planner": ["likely"]},
+        "mailsim: error: --planner: controller.planner is also varied by --vary controller.planner; "
+        "give it in one place",
+    ),
     ({"--set": ["camera.rgb_noise=-1"]}, "mailsim: error: --set: camera.rgb_noise: expected a number >= 0; got -1"),
     (
         {"--episodes": ["0"]},

@@ -132,9 +132,10 @@ def prepare(
     user_sets = [*(parse_setting(text) for text in sets), *planner_setting(planner)]
     for setting in user_sets:
         if setting.key in grid.keys:
-            raise ConfigError(
-                f"{param('settings')} {setting.key}: also varied by {param('vary')} {setting.key}; give it in one place"
-            )
+            varied = f"{param('vary')} {setting.key}; give it in one place"
+            if setting.where != param("settings"):  # a flag that sets the key (--planner), named as run names it
+                raise ConfigError(f"{setting.where}: {setting.key} is also varied by {varied}")
+            raise ConfigError(f"{param('settings')} {setting.key}: also varied by {varied}")
     if max_time is not None and "sim.max_time" in grid.keys:
         raise ConfigError(
             f"{param('max_time')}: sim.max_time is also varied by {param('vary')} sim.max_time; give it in one place"
