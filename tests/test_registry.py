@@ -227,3 +227,24 @@ def test_a_shipped_planner_named_by_its_module_is_made_as_its_name_makes_it(cli:
                     "mailsim.plan.loop:LoopPlanner")  # fmt: skip
     assert by_module.code == by_name.code == 0, by_module.err
     assert json.loads(by_module.out)["deliveries"] == json.loads(by_name.out)["deliveries"]
+
+
+def test_a_planner_given_as_the_controller_is_pointed_to_planner(cli: Cli) -> None:
+    planner = f"{ROOT / 'examples' / 'closest_target.py'}:ClosestTarget"
+    result = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", planner)
+    assert (result.code, result.out) == (2, "")
+    assert result.err == (
+        f"mailsim: error: --controller {planner}: ClosestTarget is a planner (it has decide(situation), not "
+        f"act(reading, t)): run it with the seed controller as --planner {planner}\n"
+    )
+    assert cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--planner", planner, "-q").code == 0
+
+
+def test_a_controller_given_as_the_planner_is_pointed_to_controller(cli: Cli) -> None:
+    controller = f"{ROOT / 'examples' / 'eager_planner.py'}:EagerController"
+    result = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--planner", controller)
+    assert (result.code, result.out) == (2, "")
+    assert result.err == (
+        f"mailsim: error: --planner {controller}: EagerController is a controller (it has act(reading, t), not "
+        f"decide(situation)): run it as --controller {controller}\n"
+    )

@@ -284,7 +284,14 @@ def load_planner(spec: str) -> Callable[[PlanningContext], Planner]:
         raise ControllerError(f"unknown planner {spec!r}.{hint}", param="planner", value=spec)
     made = _import(spec, spec, param="planner")
     if isinstance(made, type):
-        if not callable(getattr(made, "decide", None)):
+        if _has(made, "act") and not _has(made, "decide"):
+            raise ControllerError(
+                f"{made.__name__} is a controller (it has act(reading, t), not decide(situation)): "
+                f"run it as {param('controller')} {spec}",
+                param="planner",
+                value=spec,
+            )
+        if not _has(made, "decide"):
             raise ControllerError(
                 f"{made.__name__} has no decide(situation); expected a planner class, made as {made.__name__}(ctx)",
                 param="planner",
@@ -321,6 +328,14 @@ def check_planner(config: Config, settings: Sequence[Setting]) -> None:
 
 def make_controller(factory: Factory, spec: str) -> Controller:
     """Call ``factory`` and check that it made a controller (an object with ``reset`` and ``act``)."""
+    if _is_planner(factory):  # made as Planner(ctx): calling it with nothing would fail for a reason beside the point
+        name = getattr(factory, "__name__", spec)
+        raise ControllerError(
+            f"{name} is a planner (it has decide(situation), not act(reading, t)): "
+            f"run it with the seed controller as {param('planner')} {spec}",
+            param="controller",
+            value=spec,
+        )
     try:
         controller = factory()
     except SystemExit as exc:  # its own exit(): a crash of its code, not the command's status
@@ -340,6 +355,15 @@ def make_controller(factory: Factory, spec: str) -> Controller:
             value=spec,
         )
     return controller
+
+
+def _is_planner(factory: object) -> bool:
+    """Whether ``factory`` is a planner class (``decide``, no ``act``), given where a controller goes."""
+    return isinstance(factory, type) and _has(factory, "decide") and not _has(factory, "act")
+
+
+def _has(cls: type, method: str) -> bool:
+    return callable(getattr(cls, method, None))
 
 
 def _where(exc: BaseException) -> str:
