@@ -8,6 +8,7 @@ and the summary picture by the marks it places. One demo episode serves every te
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 import subprocess
 import sys
@@ -25,11 +26,13 @@ from mailsim.episode import DeliveryRecord, EpisodeResult, Event, run_episode
 from mailsim.errors import OutputError, UsageError
 from mailsim.render import MapView, Replay, Summary, Timeline, draw_map, frame_times, render_gif, render_png
 from mailsim.render import replay as replay_module
-from mailsim.render.mapimage import world_to_image
+from mailsim.render.mapimage import Label, map_labels, overlap, world_to_image
 from mailsim.render.marks import BAD, BODY, CAMERA, GOOD, HEADING, INK, STATE_COLOURS, TRAIL
 from mailsim.render.panel import BARS_HEIGHT
 from mailsim.robot import AXLE_TO_CENTRE, FOOTPRINT
 from mailsim.sim import World
+from mailsim.world.bundled import bundled_maps
+from mailsim.world.generate import generate_map
 
 RGB = tuple[int, int, int]
 
@@ -524,6 +527,50 @@ def test_render_grid_shows_metres_a_scale_bar_and_office_points(
     x, y, _ = galbraith.spec.loop.at(galbraith.spec.offices[3].s)
     c, r = view.to_image(x, y)
     assert at(after, (c + 3, r)) == (40, 40, 40)  # the cross at office 3's centre
+
+
+@pytest.mark.parametrize("scale", [1.0, 0.5])
+@pytest.mark.parametrize("name", ["galbraith", "l-building", "generated"])
+def test_render_grid_writes_no_text_over_other_text(name: str, scale: float, tmp_path: Path) -> None:
+    # an office's [x, y] drawn to the right of its patch overprinted an id drawn there (galbraith 8, 9, 10),
+    # and the top edge's "0 m" the title
+    if name == "generated":
+        path = tmp_path / "m.yaml"
+        path.write_text(generate_map(offices=20, colours=5, seed=3, name="m"), encoding="utf-8")
+        world = World.load(path)
+    else:
+        world = World.load(bundled_maps()[name])
+    view = MapView.full(world, scale)
+    labels = map_labels(view, grid=True)
+    for a, b in itertools.combinations(labels, 2):
+        assert not overlap(a.box, b.box), (a.text, b.text)
+    w, h = view.size
+    for left, top, right, bottom in (label.box for label in labels):  # all inside the picture
+        assert min(left, top) >= 0
+        assert right <= w
+        assert bottom <= h
+    texts = [label.text for label in labels]
+    spec = world.spec
+    for office in spec.offices:  # every id and every centre is there
+        x, y, _ = spec.loop.at(office.s)
+        assert str(office.id) in texts
+        assert f"[{x:.2f}, {y:.2f}]" in texts
+    assert sum(t.endswith(" m") for t in texts) >= 6  # metres along both edges, and the scale bar's
+    assert np.array_equal(np.asarray(draw_map(world, scale=scale, grid=True)), _drawn(view, labels))
+
+
+def _drawn(view: MapView, labels: list[Label]) -> np.ndarray:
+    """The grid picture drawn from its parts: the floor, the grid's lines, then the labels over them."""
+    from PIL import ImageDraw
+
+    from mailsim.render.mapimage import draw_grid
+
+    image = view.floor_image()
+    draw = ImageDraw.Draw(image)
+    draw_grid(draw, view)
+    for label in labels:
+        label.draw(draw)
+    return np.asarray(image)
 
 
 def test_sigterm_while_rendering_leaves_no_file_and_exits_143(tmp_path: Path) -> None:
