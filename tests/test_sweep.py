@@ -733,6 +733,18 @@ def test_plot_has_one_panel_per_varied_key(tmp_path: Path) -> None:
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
 
 
+def test_the_plots_title_says_the_noise_and_what_every_cell_runs_with(tmp_path: Path, write_map: Any) -> None:
+    from mailsim.sweep.plan import prepare
+
+    race = {"targets": (7,), "episodes": 2, "out": tmp_path / "t.csv", "vary": ["controller.planner=loop,expected"]}
+    head = "deliver 7, 2 episodes per cell"
+    assert prepare(map_path="galbraith", **race).title() == f"galbraith: {head}, noise default"
+    given = prepare(map_path="galbraith", **race, noise="seed", sets=["camera.rgb_noise=3"], max_time=400)
+    assert given.title() == f"galbraith: {head}, noise seed\n--set camera.rgb_noise=3 --max-time 400.0"
+    noisy = write_map(GALBRAITH.read_text(encoding="utf-8") + "  camera: {rgb_noise: 2}\n", "noisy.yaml")
+    assert prepare(map_path=noisy, **race).title() == f"noisy.yaml: {head}, noise the map's"
+
+
 def test_plot_through_the_cli(cli: Cli, tmp_path: Path) -> None:
     png = tmp_path / "sweep.png"
     result = cli("sweep", *DEMO, *QUICK, "--episodes", "1", "--workers", "1", "--out", tmp_path / "t.csv",

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import json
 import math
+import statistics
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -15,6 +17,7 @@ from mailsim.cli.common import cli_message
 from mailsim.config import check_value, lookup, parse_setting
 from mailsim.errors import ConfigError, OutputError
 from mailsim.sweep.grid import Grid, format_value, parse_vary
+from mailsim.sweep.plot import draw_panel
 from mailsim.sweep.seeds import episode_seed, episode_sequence
 from mailsim.sweep.spec import check_same
 from mailsim.sweep.stats import CellStats, cell_stats, quantile, wilson
@@ -347,18 +350,75 @@ def test_plot_keeps_identical_series_and_points_at_one_visible(tmp_path: Path) -
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from mailsim.sweep.plot import draw_panel
+    from mailsim.sweep.plot import Point, draw_time_panel
 
-    same = [(2.0, 10, 10), (4.0, 10, 10)]  # two series, equal and at 1.0
-    fig, ax = plt.subplots()
+    same = [Point(2.0, 10, 10, time_mean_s=100.0), Point(4.0, 10, 10, time_mean_s=120.0)]  # equal, at 1.0
+    fig, (ax, bx) = plt.subplots(2, 1)
     try:
-        draw_panel(ax, "camera.rgb_noise", [("planner = a", same), ("planner = b", same)])
+        draw_panel(ax, "camera.rgb_noise", [("a", same), ("b", same)])
+        draw_time_panel(bx, "camera.rgb_noise", [("a", same), ("b", same)], legend="controller.planner")
         fig.canvas.draw()
         a, b = (c.lines[0].get_xdata() for c in ax.containers)  # each errorbar's data line
         assert all(x < y for x, y in zip(a, b, strict=True))  # side by side, not on top of each other
         assert ax.containers[0].lines[0].get_marker() != ax.containers[1].lines[0].get_marker()
-        legend = ax.get_legend().get_window_extent()
-        assert legend.y1 < ax.get_window_extent().y0  # below the plot: it covers no point
+        assert ax.get_legend() is None
+        legend = bx.get_legend()
+        assert legend.get_title().get_text() == "controller.planner"
+        assert legend.get_window_extent().y1 < bx.get_window_extent().y0  # below the plot: it covers no point
         assert ax.get_ylim()[1] > 1.02
+        assert list(bx.containers[0].lines[0].get_ydata()) == [100.0, 120.0]  # the time to finish
     finally:
         plt.close(fig)
+
+
+def _race() -> tuple[Any, list[CellStats]]:
+    grid = parse_vary(["controller.planner=loop,likely,expected,mine.py:Mine"])
+    cells = [
+        CellStats(10, 0, 10, 0, sim_time_mean_s=160.0, sim_time_sd_s=30.0),
+        CellStats(10, 3, 6, 1, sim_time_mean_s=120.0, sim_time_sd_s=20.0),  # 3 crashed
+        CellStats(10, 0, 0, 4),  # none finished
+        CellStats(10, 10, 0, 0),  # all crashed
+    ]
+    return grid, cells
+
+
+def test_a_planner_race_is_plotted_as_bars_of_success_and_of_time_with_its_crashes_marked() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from mailsim.sweep.plot import CRASHED, draw_time_panel, series
+
+    grid, cells = _race()
+    by, lines = series(grid, cells, 0)
+    assert (by, [label for label, _ in lines]) == ("", [""])
+    fig, (ax, bx) = plt.subplots(2, 1)
+    try:
+        draw_panel(ax, "controller.planner", lines)
+        draw_time_panel(bx, "controller.planner", lines)
+        for panel in (ax, bx):
+            assert not [line for line in panel.lines if line.get_linestyle() == "-"]  # no line joins planners
+            assert [t.get_text() for t in panel.get_xticklabels()] == ["loop", "likely", "expected", "mine.py:Mine"]
+            notes = [t.get_text() for t in panel.texts]
+            assert "3\ncrashed" in notes
+            assert "all 10\ncrashed" in notes
+            (cross,) = [line for line in panel.lines if line.get_marker() == "x"]
+            assert (list(cross.get_xdata()), cross.get_color()) == ([3.0], CRASHED)
+        assert [round(bar.get_height(), 3) for bar in ax.patches] == [1.0, round(6 / 7, 3), 0.0, 0.0]
+        assert [bar.get_height() for bar in bx.patches] == [160.0, 120.0, 0.0, 0.0]
+        assert "none\nfinished" in [t.get_text() for t in bx.texts]
+    finally:
+        plt.close(fig)
+
+
+def test_points_pool_the_cells_times_exactly() -> None:
+    from mailsim.sweep.plot import marginal
+
+    rows = [{"outcome": "success", "success": True, "wrong": 0, "sim_time_s": t, "error": ""} for t in (100.0, 140.0)]
+    more = [{"outcome": "success", "success": True, "wrong": 0, "sim_time_s": t, "error": ""} for t in (90.0, 150.0)]
+    grid = parse_vary(["camera.rgb_noise=1", "controller.confidence=0.8,0.9"])
+    (point,) = marginal(grid, [cell_stats(rows), cell_stats(more)], 0)
+    times = [100.0, 140.0, 90.0, 150.0]
+    assert point.time_mean_s == pytest.approx(statistics.fmean(times))
+    assert point.time_ci_s == pytest.approx(1.959963984540054 * statistics.stdev(times) / 2)

@@ -35,7 +35,7 @@ from mailsim.sweep.spec import check_same, read_sidecar, sidecar_path, write_sid
 from mailsim.sweep.stats import CellStats, cell_stats, wilson
 from mailsim.sweep.table import COLUMNS, TableFile
 from mailsim.sweep.worker import Row, Task
-from mailsim.task import RandomTargets, Targets
+from mailsim.task import Targets
 
 __all__ = [
     "BATCH_DEFAULT",
@@ -263,7 +263,7 @@ def run_sweep(
     summaries = _summaries(plan, table, seed)
     panels: tuple[str, ...] = ()
     if plan.plot is not None:
-        panels = tuple(plot_sweep(plan.plot, plan.grid, [c.stats for c in summaries], title=_title(plan)))
+        panels = tuple(plot_sweep(plan.plot, plan.grid, [c.stats for c in summaries], title=plan.title()))
     return SweepResult(
         spec=spec,
         out=table.out,
@@ -396,9 +396,3 @@ def _summaries(plan: Plan, table: TableFile, seed: int) -> list[CellSummary]:
         )
         for cell in range(plan.cells)
     ]
-
-
-def _title(plan: Plan) -> str:
-    targets = plan.job.targets
-    deliver = str(targets) if isinstance(targets, RandomTargets) else " ".join(map(str, targets))
-    return f"{Path(plan.job.map_name).name}: deliver {deliver}, {plan.episodes} episodes per cell"

@@ -28,6 +28,7 @@ from mailsim.errors import ConfigError, OutputError, UsageError, param
 from mailsim.files import check_output
 from mailsim.frozen import frozen
 from mailsim.layers import layered_settings, planner_setting
+from mailsim.presets import NOISE_KEYS
 from mailsim.sim import World
 from mailsim.source import read_text
 from mailsim.sweep.backends import BACKENDS, check_dask
@@ -77,6 +78,31 @@ class Plan:
 
     def spec(self, seed: int) -> dict[str, Any]:
         return {**self.spec_base, "seed": seed}
+
+    def title(self) -> str:
+        """What every cell shares, for the plot's title: the map, the targets, the episodes per cell and the
+        noise (``--noise``, else the defaults or the map's own), then any other option the cells all run with.
+
+        Random starts, the sweep's own default, go unsaid.
+        """
+        args = list(self.run_args)
+        given: list[str] = []
+        noise = "the map's" if any(s.key in NOISE_KEYS for s in self.world.spec.defaults) else "default"
+        i = 0
+        while i < len(args):
+            flag, value = args[i], args[i + 1]
+            i += 2
+            if flag == "--deliver":  # its values run to the next option
+                while i < len(args) and not args[i].startswith("--"):
+                    i += 1
+            elif flag == "--noise":
+                noise = value
+            elif (flag, value) != ("--start", "random") and flag != "--map":
+                given += [flag, value]
+        targets = self.job.targets
+        deliver = str(targets) if isinstance(targets, RandomTargets) else " ".join(map(str, targets))
+        head = f"{Path(self.job.map_name).name}: deliver {deliver}, {self.episodes} episodes per cell, noise {noise}"
+        return f"{head}\n{shlex.join(given)}" if given else head
 
     def reproduce(self, cell: int | None = None, seed: int | str = "SEED") -> str:
         """The ``mailsim run`` command that replays an episode of ``cell`` from its ``seed`` column."""

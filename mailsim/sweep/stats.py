@@ -8,6 +8,7 @@ over the episodes that ran to an outcome: an episode whose controller or simulat
 from __future__ import annotations
 
 import math
+import statistics
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import field
@@ -83,6 +84,8 @@ class CellStats:
     outcomes: dict[str, int] = field(default_factory=dict)
     sim_time_mean_s: float | None = None
     sim_time_p95_s: float | None = None
+    sim_time_sd_s: float | None = None
+    """the sample standard deviation of the successes' times (None under two), for intervals of the mean"""
 
     @property
     def n(self) -> int:
@@ -131,6 +134,8 @@ def cell_stats(rows: Iterable[Mapping[str, Any]]) -> CellStats:
     >>> s = cell_stats(rows)
     >>> s.episodes, s.errors, s.n, s.success_rate, s.wrong_rate, s.sim_time_mean_s, s.sim_time_p95_s
     (4, 1, 3, 0.6666666666666666, 0.3333333333333333, 250.0, 295.0)
+    >>> s.sim_time_sd_s  # of the two successes' 200 s and 300 s
+    70.710678119
     """
     episodes = errors = successes = wrong = 0
     outcomes: Counter[str] = Counter()
@@ -154,4 +159,5 @@ def cell_stats(rows: Iterable[Mapping[str, Any]]) -> CellStats:
         outcomes=dict(sorted(outcomes.items())),
         sim_time_mean_s=round(math.fsum(times) / len(times), 9) if times else None,
         sim_time_p95_s=quantile(times, 0.95) if times else None,
+        sim_time_sd_s=round(statistics.stdev(times), 9) if len(times) > 1 else None,
     )
