@@ -12,6 +12,8 @@ import pytest
 
 from mailsim.cli import main
 from mailsim.config import config_keys
+from mailsim.plan import PLANNERS
+from mailsim.presets import PRESETS
 
 BIN = Path(sys.executable).parent
 
@@ -40,6 +42,17 @@ CASES = {
     "map names for config": ("mailsim config --map l-", ["l-building"]),
     "a map file here": ("mailsim localize --map mi", ["mine.yaml"]),
     "map files in a folder": ("mailsim run --map sub/", ["sub/deep/", "sub/other.yml"]),
+    "a key to vary": ("mailsim sweep --vary camera.rgb", ["camera.rgb_noise="]),
+    "the planners to vary": (
+        "mailsim sweep --vary controller.planner=",
+        [f"controller.planner={p}" for p in PLANNERS],
+    ),
+    "the next planner": ("mailsim sweep --vary controller.planner=loop,ex", ["controller.planner=loop,expected"]),
+    "a planner to set": ("mailsim run --set controller.planner=li", ["controller.planner=likely"]),
+    "planners": ("mailsim run --planner ", list(PLANNERS)),
+    "a planner": ("mailsim sweep --planner ex", ["expected"]),
+    "noise presets and files": ("mailsim run --noise ", [*PRESETS, "mine.yaml", "sub/"]),
+    "a noise preset": ("mailsim ros --noise cou", ["course2020"]),
 }
 
 

@@ -14,7 +14,7 @@ from typing import Annotated, Any, TextIO
 
 import typer
 
-from mailsim.cli.complete import complete_map, complete_setting
+from mailsim.cli.complete import complete_map, complete_noise, complete_planner, complete_setting
 from mailsim.errors import MailsimError
 
 MapOption = Annotated[
@@ -42,6 +42,7 @@ NoiseOption = Annotated[
         "--noise",
         metavar="NAME|FILE",
         help="Noise preset (none, default, seed, harsh, course2020) or a YAML config file.",
+        autocompletion=complete_noise,
     ),
 ]
 SeedOption = Annotated[
@@ -81,6 +82,7 @@ PlannerOption = Annotated[
         metavar="NAME|module:Class",
         help="What to do at each office: loop (the report's rule), likely, expected, or module:Class "
         "(sets controller.planner).",
+        autocompletion=complete_planner,
     ),
 ]
 ControllerOption = Annotated[

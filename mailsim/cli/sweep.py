@@ -36,6 +36,7 @@ from mailsim.cli.common import (
     sigterm_as_interrupt,
     warn_unread_planner,
 )
+from mailsim.cli.complete import complete_vary
 from mailsim.config import setting_key
 from mailsim.errors import MailsimError
 from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, WorkerDied, run_sweep
@@ -70,7 +71,10 @@ def sweep(
     vary: Annotated[
         list[str] | None,
         typer.Option(
-            "--vary", metavar="KEY=V1,V2,...", help="Vary a config key over these values; repeatable (a grid)."
+            "--vary",
+            metavar="KEY=V1,V2,...",
+            help="Vary a config key over these values; repeatable (a grid).",
+            autocompletion=complete_vary,
         ),
     ] = None,
     workers: Annotated[
