@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import os
@@ -215,6 +216,52 @@ def test_no_help_text_is_lost_to_rich_markup() -> None:
     ]
     assert len(texts) > 50  # every command's docstring and every option's help were looked at
     assert [(name, text) for name, text in texts if re.search(r"(?<!\\)\[[^\]]*\]", text)] == []
+
+
+HELP_COMMANDS = [(), ("run",), ("ros",), ("localize",), ("render",), ("config",), ("sweep",), ("maps",)]
+HELP_COMMANDS += [("maps", name) for name in ("check", "list", "new")]
+
+
+def _broken_early(lines: list[str], width: int) -> list[str]:
+    """Lines of wrapped paragraphs (``lines``, each a paragraph's lines in ``width`` columns) that end where
+    the next line's first word would still have fitted: a line break the text carried, not the wrapping."""
+    return [
+        line
+        for line, following in itertools.pairwise(lines)
+        if line.strip() and following.strip() and len(line.rstrip()) + 1 + len(following.split()[0]) <= width
+    ]
+
+
+@pytest.mark.parametrize("columns", [80, 120])
+@pytest.mark.parametrize("command", HELP_COMMANDS, ids=" ".join)
+def test_help_text_wraps_at_the_terminal_width_only(
+    cli: Cli, monkeypatch: pytest.MonkeyPatch, command: tuple[str, ...], columns: int
+) -> None:
+    # rich keeps a docstring's line breaks: help broke mid-sentence ("130 on Ctrl-C and 143" / "on SIGTERM")
+    monkeypatch.setenv("COLUMNS", str(columns))
+    monkeypatch.delenv("TERMINAL_WIDTH", raising=False)
+    result = cli(*command, "--help")
+    assert result.code == 0
+    lines = result.out.splitlines()
+    assert max(map(len, lines)) <= columns
+    panel = next(i for i, line in enumerate(lines) if line.startswith("╭"))
+    described = lines[lines.index(next(line for line in lines if "Usage:" in line)) + 1 : panel]
+    assert _broken_early(described, columns - 1) == []  # one column of padding on the right
+    if "╭─ Commands" in result.out:  # each command's first paragraph, in the second column of its panel
+        rows = lines[next(i for i, line in enumerate(lines) if line.startswith("╭─ Commands")) + 1 :]
+        rows = rows[: next(i for i, line in enumerate(rows) if line.startswith("╰"))]
+        start = len(rows[0]) - len(rows[0][2:].split(None, 1)[1])  # where the first row's text begins
+        cells = [row[start:-2] for row in rows]
+        names = [row[2:start].strip() for row in rows]
+        for first, name in enumerate(names):
+            if name:
+                end = next((k for k in range(first + 1, len(rows)) if names[k]), len(rows))
+                assert _broken_early(cells[first:end], columns - start - 2) == [], name
+
+
+def test_ros_help_shows_the_nodes_own_arguments_in_its_usage(cli: Cli) -> None:
+    usage = next(line for line in cli("ros", "--help").out.splitlines() if "Usage:" in line)
+    assert usage.split() == ["Usage:", "mailsim", "ros", "[OPTIONS]", "{NODE.py...}", "[--", "ARGS]"]
 
 
 # --- bad input: one line on stderr, exit 2, nothing on stdout -----------------------------------------

@@ -184,6 +184,33 @@ def _interrupted(exc: BaseException | None) -> int:
     return 130
 
 
+def reflowed(text: str) -> str:
+    """``text`` with each paragraph on one line, for Typer's help: rich keeps a docstring's line breaks where
+    its lines were wrapped for the source, so that help broke mid-sentence wherever the terminal did not.
+
+    >>> reflowed("Run seeded episodes,\\n    one row each.\\n\\n    Exit 0 when done.")
+    'Run seeded episodes, one row each.\\n\\nExit 0 when done.'
+    """
+    paragraphs: list[list[str]] = [[]]
+    for line in text.splitlines():
+        if line.strip():
+            paragraphs[-1].append(line.strip())
+        elif paragraphs[-1]:
+            paragraphs.append([])
+    return "\n\n".join(" ".join(lines) for lines in paragraphs if lines)
+
+
+def _reflow_help(command: typer.core.TyperCommand | typer.core.TyperGroup) -> None:
+    """Reflow (see :func:`reflowed`) the help of ``command``, its options and every command under it."""
+    if command.help:
+        command.help = reflowed(command.help)
+    for option in command.params:
+        if getattr(option, "help", None):
+            option.help = reflowed(option.help)  # type: ignore[attr-defined]
+    for sub in getattr(command, "commands", {}).values():
+        _reflow_help(sub)
+
+
 def _startup_command(only: str | None, as_program: bool) -> typer.core.TyperGroup:
     """The click command of :func:`build_app` (``only``), built during :func:`~mailsim.cli.common.start_up`
     (frozen afterwards when ``as_program``, as everything start-up makes is from then on)."""
@@ -191,6 +218,7 @@ def _startup_command(only: str | None, as_program: bool) -> typer.core.TyperGrou
     with start_up():
         command = typer.main.get_command(build_app(only))
         _plain_flags(command)  # type: ignore[arg-type]
+        _reflow_help(command)  # type: ignore[arg-type]
     return command  # type: ignore[return-value]
 
 

@@ -7,7 +7,7 @@ this command runs: the nodes and their arguments become that controller's name.
 import shlex
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -102,5 +102,12 @@ def ros(
     )
 
 
+class _Command(typer.core.TyperCommand):
+    """``ros`` with its nodes' own arguments in the usage line: they follow ``--`` and no option names them."""
+
+    def collect_usage_pieces(self, ctx: Any) -> list[str]:  # click's Context: Typer's own since it vendored click
+        return [*super().collect_usage_pieces(ctx), "[-- ARGS]"]
+
+
 def register(app: typer.Typer) -> None:
-    app.command("ros")(ros)
+    app.command("ros", cls=_Command)(ros)

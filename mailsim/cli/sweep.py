@@ -123,6 +123,7 @@ def sweep(
     """Run seeded episodes over a grid of settings; stream a row per episode to --out; summarise each cell.
 
     Episodes start anywhere on the loop (start.at=random) unless --set or --vary give start.at.
+
     Exit 0 when the sweep completes, 2 on bad input, 3 when a worker process dies, 130 on Ctrl-C and 143
     on SIGTERM (then --resume finishes it).
     """
