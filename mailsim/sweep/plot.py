@@ -220,8 +220,8 @@ def draw_time_panel(ax: Any, key: str, lines: list[tuple[str, Points]], legend: 
         half = [p.time_ci_s or 0.0 for p in points]
         _draw_series(ax, lines, j, xs, means, [half, half], label)
         _mark_crashes(ax, points, xs, 0.0)
-        for x, p in zip(xs, points, strict=True):
-            if p.n and not p.successes:
+        for x, p in zip(xs, points, strict=True):  # an empty bar says so; a line's gap sits under a 0% success
+            if p.n and not p.successes and not _numeric(lines):
                 ax.annotate("none\nfinished", (x, 0.0), xytext=(0, 10), textcoords="offset points", ha="center",
                             va="bottom", fontsize=8, color="grey")  # fmt: skip
     _finish(ax, lines, legend=legend)
