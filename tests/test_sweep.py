@@ -753,6 +753,22 @@ def test_plot_through_the_cli(cli: Cli, tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_help_says_the_batch_default_of_this_install_and_of_the_other_gather(
+    cli: Cli, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from mailsim.camera import COMPILED
+    from mailsim.sweep import plan
+
+    monkeypatch.setenv("COLUMNS", "200")
+    said = " ".join(cli("sweep", "--help").out.split())
+    gather = "with the compiled camera gather; 16 with numpy's" if COMPILED else "with numpy's camera gather; 1 with"
+    assert f"Default: {plan.BATCH_DEFAULT} here, {gather}" in said
+    assert "[default: 1]" not in said
+    monkeypatch.setattr(plan, "COMPILED", False)
+    monkeypatch.setattr(plan, "BATCH_DEFAULT", 16)
+    assert plan.batch_default_said() == "16 here, with numpy's camera gather; 1 with the compiled one"
+
+
 def test_help_lists_the_options(cli: Cli) -> None:
     result = cli("sweep", "--help")
     assert result.code == 0

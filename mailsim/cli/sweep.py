@@ -41,6 +41,7 @@ from mailsim.config import setting_key
 from mailsim.errors import MailsimError
 from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, WorkerDied, run_sweep
 from mailsim.sweep.grid import format_value
+from mailsim.sweep.plan import batch_default_said
 from mailsim.sweep.worker import is_bad_input
 from mailsim.task import parse_targets
 
@@ -115,8 +116,9 @@ def sweep(
             "--batch",
             min=1,
             metavar="N",
-            help="Episodes a worker advances in lock-step (default 1 with the compiled camera gather, else 16); "
-            "the table is the same for any N.",
+            help="Episodes a worker advances in lock-step; the table is the same for any N. "
+            f"Default: {batch_default_said()}.",
+            show_default=False,
         ),
     ] = BATCH_DEFAULT,
 ) -> int:

@@ -39,7 +39,7 @@ from mailsim.sweep.worker import Job
 from mailsim.task import RandomTargets, Targets
 from mailsim.world.bundled import resolve_map
 
-__all__ = ["BATCH_DEFAULT", "Plan", "prepare"]
+__all__ = ["BATCH_DEFAULT", "Plan", "batch_default_said", "prepare"]
 
 START_DEFAULT = Setting("start.at", "random", "sweep default")
 
@@ -48,6 +48,14 @@ BATCH_DEFAULT = 1 if COMPILED else 16
 With the compiled camera gather a camera reads in one call, so a batch has nothing large left to share
 and its bookkeeping costs more than stepping the episodes one by one; with numpy's, 16 at a time share
 the gather's and the product's per-call overhead."""
+
+
+def batch_default_said() -> str:
+    """:data:`BATCH_DEFAULT` as ``--batch``'s help shows it: this install's, with the camera gather that makes it
+    so, and the other gather's."""
+    if COMPILED:
+        return f"{BATCH_DEFAULT} here, with the compiled camera gather; 16 with numpy's"
+    return f"{BATCH_DEFAULT} here, with numpy's camera gather; 1 with the compiled one"
 
 
 @frozen(eq=False)
