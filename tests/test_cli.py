@@ -42,6 +42,28 @@ def test_demo_succeeds_with_a_summary_and_the_seeds_log(cli: Cli) -> None:
     assert "most likely office 8, p = 0.297" in log[2]
 
 
+def test_the_summary_counts_in_words(cli: Cli, controllers: Path) -> None:
+    one = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1").out.splitlines()[-1]
+    assert one.startswith("success: delivered at the right office; 129.8 s simulated in ")  # not "all 1"
+    assert re.search(r" \([\d,]+x real time\), 6492 steps, 7/7 colours measured right$", one)
+    at_once = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", f"{controllers}:Unsaid")
+    last = at_once.out.splitlines()[-1]  # done at its first reading: no time simulated, no factor to say
+    assert re.fullmatch(r"FAILED: mail delivered at the wrong office; 0 s simulated in \d\.\d\d s, 0 steps", last)
+    brief = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", f"{controllers}:Prints")
+    assert re.search(r"; 0\.06 s simulated in \d\.\d\d s( \([\d.,]+x real time\))?, 3 steps$", brief.out)
+    assert "(0x real time)" not in brief.out
+
+
+def test_a_node_the_wall_guard_stopped_is_said_to_be_stopped_not_crashed(cli: Cli, tmp_path: Path) -> None:
+    node = tmp_path / "busy.py"
+    node.write_text("import rospy\nrospy.init_node('busy')\nwhile True:\n    pass\n", encoding="utf-8")
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--set", "ros.wall_guard=1")
+    assert result.code == 3
+    stop, last = result.err.splitlines()[-2:]
+    assert stop.startswith("mailsim: stopped node busy: thread 'MainThread' ran 1 s without waiting")
+    assert last == "mailsim: error: the node was stopped by ros.wall_guard (exit status 3)"
+
+
 def test_without_a_seed_one_is_drawn_printed_and_recorded(cli: Cli) -> None:
     result = cli(*DEMO, "--json", "--max-time", "1")
     seed = json.loads(result.out)["seed"]

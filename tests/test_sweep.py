@@ -753,6 +753,17 @@ def test_plot_through_the_cli(cli: Cli, tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_the_summary_counts_in_words(cli: Cli, tmp_path: Path) -> None:
+    crash = tmp_path / "crash.py"
+    crash.write_text("class Crash:\n    def reset(self, ctx): pass\n    def act(self, reading, t): raise ValueError\n")
+    args = ("--episodes", "1", "--seed", "1", "--workers", "1", "--out", tmp_path / "t.csv", "-q")
+    result = cli("sweep", *DEMO, *QUICK, *args, "--controller", f"{crash}:Crash")
+    assert result.code == 0, result.err
+    assert result.out.splitlines()[-1].startswith("1 episode in 1 cell, complete: 1 run now, 0 already in ")
+    assert ", 1 error, " in result.out
+    assert "mailsim: warning: 1 episode crashed; its message is in the error column" in result.err
+
+
 def test_help_says_the_batch_default_of_this_install_and_of_the_other_gather(
     cli: Cli, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -175,6 +175,11 @@ def missing_requirement(exc: ModuleNotFoundError) -> str | None:
     return REQUIREMENTS.get((exc.name or "").split(".")[0])
 
 
+STOPPED_NODE = "mailsim: stopped node "
+"""How the report of a ROS node that mailsim stopped begins (a thread of it ran ``ros.wall_guard`` wall-clock
+seconds without waiting): the node did not crash, and the last line says so."""
+
+
 def _interrupted(exc: BaseException | None) -> int:
     """Say how the command was stopped: 143 for SIGTERM, 130 for Ctrl-C (128 + the signal's number)."""
     if isinstance(exc, Terminated):
@@ -265,7 +270,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _interrupted(exc)
     except ControllerCrash as exc:  # the controller's own failure: its report, not mailsim's traceback
         print(exc.report, file=sys.stderr)
-        print("mailsim: error: the controller crashed (exit status 3)", file=sys.stderr)
+        what = (
+            "the node was stopped by ros.wall_guard"
+            if exc.report.startswith(STOPPED_NODE)
+            else "the controller crashed"
+        )
+        print(f"mailsim: error: {what} (exit status 3)", file=sys.stderr)
         return 3
     except ModuleNotFoundError as exc:
         requirement = missing_requirement(exc)

@@ -191,6 +191,15 @@ def cli_message(error: MailsimError) -> str:
     return error.render(FLAGS)
 
 
+def counted(n: int, noun: str) -> str:
+    """``n`` and ``noun``, plural unless one.
+
+    >>> counted(1, "cell"), counted(18, "cell"), counted(0, "error")
+    ('1 cell', '18 cells', '0 errors')
+    """
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def err(line: str) -> None:
     """One line on stderr."""
     print(line, file=sys.stderr, flush=True)

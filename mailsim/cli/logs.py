@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+
+from mailsim.cli.common import counted
 from mailsim.episode import DeliveryRecord, EpisodeResult, Event
 
 
@@ -105,12 +108,33 @@ def summary_lines(result: EpisodeResult) -> list[str]:
     for d in result.deliveries:
         if d.target not in result.targets:
             rows.append(f"{d.target:>6}  {d.office!s:>12}  {_believed(d)}  {d.t:7.2f}  not a target")
-    verdict = VERDICTS[result.outcome].format(targets=len(result.targets), max_time=result.config.sim.max_time)
+    if result.outcome == "success" and len(result.targets) == 1:
+        verdict = "success: delivered at the right office"
+    else:
+        verdict = VERDICTS[result.outcome].format(targets=len(result.targets), max_time=result.config.sim.max_time)
     rows.extend(repeats(result))
     rows.append("")
     rows.append(
-        f"{verdict}{end_reason(result)}; {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.2f} s "
-        f"({result.real_time_factor:,.0f}x real time), {result.steps} steps"
+        f"{verdict}{end_reason(result)}; {_seconds(result.sim_time_s)} s simulated in {result.wall_time_s:.2f} s"
+        f"{_speed(result)}, {counted(result.steps, 'step')}"
         + (f", {result.measurements_correct}/{n} colours measured right" if (n := len(result.measurements)) else "")
     )
     return rows
+
+
+def _seconds(t: float) -> str:
+    """Simulated seconds to a tenth, or two figures under a second (0.02 s, not 0.0 s).
+
+    >>> _seconds(230.86), _seconds(0.02), _seconds(0.0)
+    ('230.9', '0.02', '0')
+    """
+    return f"{t:.1f}" if t >= 0.95 else f"{t:.2g}"
+
+
+def _speed(result: EpisodeResult) -> str:
+    """`` (795x real time)``, two figures under ten; nothing for an episode that simulated no time or ran too
+    quickly to time, whose factor would say nothing (0x, or infinite)."""
+    factor = result.real_time_factor
+    if not result.sim_time_s or not math.isfinite(factor):
+        return ""
+    return f" ({factor:,.0f}x real time)" if factor >= 10 else f" ({factor:.2g}x real time)"

@@ -31,6 +31,7 @@ from mailsim.cli.common import (
     PlannerOption,
     SetOption,
     cli_message,
+    counted,
     err,
     print_json,
     sigterm_as_interrupt,
@@ -177,7 +178,8 @@ def sweep(
     finally:
         bar.close()
     if result.errors:
-        err(f"mailsim: warning: {result.errors} episodes crashed; their messages are in the error column of {out}")
+        theirs = "its message is" if result.errors == 1 else "their messages are"
+        err(f"mailsim: warning: {counted(result.errors, 'episode')} crashed; {theirs} in the error column of {out}")
     note = "" if len(result.cells) == 1 else " (in cell 0; --json gives each cell's command)"
     err(f"mailsim: replay an episode from its seed with: {result.cells[0].reproduce}{note}")
     if json_out:
@@ -212,8 +214,8 @@ def summary_lines(result: SweepResult) -> list[str]:
     lines = ["  ".join(f"{v:>{w}}" for v, w in zip(row, widths, strict=True)) for row in [head, *body]]
     state = "complete" if result.complete else "INCOMPLETE"
     lines.append(
-        f"\n{result.episodes} episodes in {len(result.cells)} cells, {state}: {result.ran} run now, "
-        f"{result.resumed} already in {result.out}, {result.errors} errors, {result.wall_time_s:.1f} s"
+        f"\n{counted(result.episodes, 'episode')} in {counted(len(result.cells), 'cell')}, {state}: {result.ran} run "
+        f"now, {result.resumed} already in {result.out}, {counted(result.errors, 'error')}, {result.wall_time_s:.1f} s"
     )
     return lines
 
