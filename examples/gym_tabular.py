@@ -2,8 +2,10 @@
 in the full simulation (``mailsim/MailDelivery-v0``).
 
     pip install "mailsim[gym,plot]"
-    python examples/gym_tabular.py --plot docs/images/gym_tabular.png     # the README's figures
-    python examples/gym_tabular.py --episodes 2000 --eval 10             # a quick look
+    python examples/gym_tabular.py            # train 20,000 episodes, evaluate 50 a policy
+    python examples/gym_tabular.py --quick    # 2,000 and 10
+    python examples/gym_tabular.py --eval 200 --plot docs/images/gym_tabular.png   # the README's figures
+    python examples/gym_tabular.py --train-in full --episodes 1000 --eval 0        # training, in full
 
 The task: Galbraith, `default` noise, one random target and a random start per episode. The agent's state
 is a small summary of what the environment shows it: how many offices ahead the target is from the office
@@ -12,11 +14,11 @@ and the direction: 11 x 5 x 2 = 110 states, 3 actions, never two U-turns in a ro
 environment's: minus the simulated seconds, +100 for the right delivery, -1000 for a wrong one.
 
 Training runs in the surrogate, which replays office-to-office transitions sampled from the full
-simulation (seconds for thousands of episodes, where the full simulation takes about a second an
-episode). Then the greedy policy, the loop rule and the `expected` planner are each run on the same
-evaluation episodes (the same seeds: starts, targets and noise) in the full simulation; the planners
-answer through the environment's ``situation``, which gives their ``mailsim run`` episodes to the bit.
-The loop rule is also run in the surrogate, on as many episodes, to show how close the surrogate is.
+simulation (about a millisecond an episode, where the full simulation takes a tenth of a second or more).
+Then the greedy policy, the loop rule and the `expected` planner are each run on the same evaluation
+episodes (the same seeds: starts, targets and noise) in the full simulation; the planners answer through
+the environment's ``situation``, which gives their ``mailsim run`` episodes to the bit. The three are also
+run in the surrogate, on as many episodes, to show how close the surrogate is.
 """
 
 from __future__ import annotations
@@ -24,6 +26,8 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import shutil
+import textwrap
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -75,13 +79,22 @@ def state(obs: dict[str, np.ndarray]) -> int:
     return (ahead * (len(BANDS) + 1) + band) * 2 + direction
 
 
+TRAINING_ENVS = {
+    "surrogate": ("mailsim/MailDeliverySurrogate-v0", {"targets": 1}),
+    "full": ("mailsim/MailDelivery-v0", {"targets": 1, "noise": "default"}),
+}
+"""Where training may run: the surrogate, or the full simulation it replays (the same task and noise)."""
+
+
 def train(
-    episodes: int, seed: int, *, epsilon: float = 0.3, optimism: float = 100.0
+    episodes: int, seed: int, *, epsilon: float = 0.3, optimism: float = 100.0, where: str = "surrogate"
 ) -> tuple[np.ndarray, list[float], list[bool], float]:
-    """Q-learning in the surrogate (undiscounted; epsilon-greedy with epsilon falling to 0.01 over the
-    first 80% of the episodes; each pair's step size 1/n^0.6 after its n-th visit, at least 0.02); the
-    table, each training episode's simulated time and success, and the wall seconds it took."""
-    env = gym.make("mailsim/MailDeliverySurrogate-v0", targets=1)
+    """Q-learning in the surrogate, or ``where="full"`` in the full simulation (undiscounted; epsilon-greedy
+    with epsilon falling to 0.01 over the first 80% of the episodes; each pair's step size 1/n^0.6 after its
+    n-th visit, at least 0.02); the table, each training episode's simulated time and success, and the wall
+    seconds it took."""
+    env_id, kwargs = TRAINING_ENVS[where]
+    env = gym.make(env_id, **kwargs)
     rng = np.random.default_rng(seed)
     # Every value starts at the right delivery's bonus, more than any episode can earn after paying its
     # seconds: untried actions look best until tried, which explores.
@@ -200,8 +213,10 @@ def summary(r: dict[str, Any], loop: dict[str, Any] | None) -> dict[str, Any]:
     return out
 
 
-def plot(times: list[float], wins: list[bool], lines: dict[str, float], path: str) -> None:
-    """The training curve in the surrogate: time to finish and success rate (moving means), with the
+def plot(
+    times: list[float], wins: list[bool], lines: dict[str, float], path: str, where: str = "the surrogate"
+) -> None:
+    """The training curve (in ``where``): time to finish and success rate (moving means), with the
     full-simulation evaluation means."""
     import matplotlib
 
@@ -212,13 +227,13 @@ def plot(times: list[float], wins: list[bool], lines: dict[str, float], path: st
     x = np.arange(window, len(times) + 1)
     smooth = np.convolve(times, np.ones(window) / window, mode="valid")
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(7, 5.5), dpi=110, sharex=True)
-    ax.plot(x, smooth, color="C0", label=f"Q-learning while training in the surrogate (mean of {window})")
+    ax.plot(x, smooth, color="C0", label=f"Q-learning while training in {where} (mean of {window})")
     styles = {"q-learning": ("C0", "--"), "loop": ("k", ":"), "expected": ("grey", "-.")}
     for name, value in lines.items():
         colour, style = styles.get(name, ("C3", "-"))
         ax.axhline(value, linestyle=style, color=colour, label=f"{name}, evaluated in the full simulation")
     ax.set_ylabel("simulated s per episode")
-    ax.set_ylim(0, max(400, *lines.values()) * 1.1)
+    ax.set_ylim(0, max([400.0, *lines.values()]) * 1.1)
     ax.set_title("MailDelivery, Galbraith, one random target, default noise")
     ax.legend(fontsize=7, loc="upper right")
     bx.plot(x, np.convolve(np.asarray(wins, float), np.ones(window) / window, mode="valid"), color="C0")
@@ -228,23 +243,76 @@ def plot(times: list[float], wins: list[bool], lines: dict[str, float], path: st
     fig.savefig(path)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--episodes", type=int, default=20000, help="training episodes (in the surrogate)")
-    parser.add_argument("--eval", type=int, default=200, help="full-simulation evaluation episodes per policy")
-    parser.add_argument("--seed", type=int, default=0, help="training seed (evaluation uses seed + 1's sequence)")
-    parser.add_argument("--plot", help="write the learning curve to this PNG (needs matplotlib)")
-    parser.add_argument("--json", help="write the figures to this JSON file")
-    parser.add_argument(
-        "--baselines", help="keep the loop rule's and expected's evaluation runs in this JSON file, and reuse them"
-    )
-    args = parser.parse_args()
+QUICK = {"episodes": 2000, "eval": 10}
+"""``--quick``: enough training to see the table learn, enough evaluation to see it run."""
+TIMED = {
+    "load": "load average 2-3",
+    "runs": {"default": "52 s", "quick": "7 s", "readme": "2 minutes", "full": "3 minutes (20,000: about an hour)"},
+}
+"""How long the examples below took (wall time), and how busy the machine was."""
 
-    q, times, wins, wall = train(args.episodes, args.seed)
+
+class _Help(argparse.RawDescriptionHelpFormatter):
+    """The description and the examples as written; each option's default after its help, where it has one."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if action.default is not None and action.default is not False and action.default != argparse.SUPPRESS:
+            text += " (default: %(default)s)"
+        return text
+
+
+EXAMPLES = """\
+examples (times on a shared 2-core AMD EPYC virtual machine, {load}):
+  python examples/gym_tabular.py
+      train 20,000 episodes, evaluate 50 a policy: {default}
+  python examples/gym_tabular.py --quick
+      2,000 and 10: {quick}
+  python examples/gym_tabular.py --eval 200 --plot docs/images/gym_tabular.png
+      the README's figures: {readme}
+  python examples/gym_tabular.py --train-in full --episodes 1000 --eval 0
+      training in the full simulation instead, timed: {full}"""
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command line: the module docstring's first paragraph, the options with their defaults, examples."""
+    width = min(shutil.get_terminal_size().columns, 100) - 2
+    summary = textwrap.fill(" ".join(__doc__.split("\n\n")[0].replace("``", "").split()), width)
+    examples = EXAMPLES.format(load=TIMED["load"], **TIMED["runs"])
+    out = argparse.ArgumentParser(prog="gym_tabular.py", description=summary, epilog=examples, formatter_class=_Help)
+    out.add_argument("--episodes", type=int, default=20000, metavar="N", help="training episodes")
+    out.add_argument("--eval", type=int, default=50, metavar="N", help="evaluation episodes a policy (0: none)")
+    out.add_argument("--quick", action="store_true", help=f"train {QUICK['episodes']:,} and evaluate {QUICK['eval']}")
+    out.add_argument("--train-in", choices=list(TRAINING_ENVS), default="surrogate", help="where training runs")
+    out.add_argument("--seed", type=int, default=0, help="training seed (evaluation: seed + 1's sequence)")
+    out.add_argument("--plot", metavar="PNG", help="write the learning curve to this PNG (needs matplotlib)")
+    out.add_argument("--json", metavar="FILE", help="write the figures to this JSON file")
+    out.add_argument(
+        "--baselines",
+        metavar="FILE",
+        help="keep the loop rule's and expected's evaluation runs in FILE, and reuse them",
+    )
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = parser().parse_args(argv)
+    if args.quick:
+        args.episodes, args.eval = QUICK["episodes"], QUICK["eval"]
+
+    q, times, wins, wall = train(args.episodes, args.seed, where=args.train_in)
+    where = "the surrogate" if args.train_in == "surrogate" else "the full simulation"
     print(
-        f"trained {args.episodes} episodes in the surrogate in {wall:.1f} s wall "
+        f"trained {args.episodes} episodes in {where} in {wall:.1f} s wall "
         f"({1000 * wall / args.episodes:.2f} ms an episode)"
     )
+    if args.eval < 1:  # training alone
+        if args.plot:
+            plot(times, wins, {}, args.plot, where)
+        if args.json:
+            with open(args.json, "w", encoding="utf-8") as f:
+                json.dump({"train_wall_s": wall, "train_times": times, "train_success": wins, "q": q.tolist()}, f)
+        return
     eval_seed = args.seed + 1  # a different root: evaluation episodes are not training episodes
     runs, walls = baselines(args.eval, eval_seed, args.baselines)
     t0 = time.perf_counter()
@@ -277,7 +345,7 @@ def main() -> None:
             f"success {r['success']:.1%} [{lo:.1%}, {hi:.1%}]"
         )
     if args.plot:
-        plot(times, wins, {name: r["mean_s"] for name, r in results.items()}, args.plot)
+        plot(times, wins, {name: r["mean_s"] for name, r in results.items()}, args.plot, where)
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
             json.dump(

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
 import runpy
+import subprocess
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -84,3 +87,43 @@ def test_a_planner_of_ones_own_races_the_shipped_ones_in_one_sweep(
     assert [c["values"]["controller.planner"] for c in cells] == ["loop", mine]
     assert all(c["episodes"] == 2 for c in cells)
     assert cells[1]["success_rate"] == 1.0
+
+
+def _help(script: str) -> str:
+    done = subprocess.run(
+        [sys.executable, str(EXAMPLES / script), "--help"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "COLUMNS": "100"},
+    )
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def test_the_gym_examples_say_what_they_do_and_their_defaults_on_help() -> None:
+    random_agent = _help("gym_random.py")
+    assert random_agent.startswith("usage: gym_random.py [-h] [--episodes N] [--seed SEED]")
+    assert "MailDelivery-v0: return" not in random_agent  # --help runs no episode
+    assert "--episodes N  episodes of each environment (default: 3)" in random_agent
+    tabular = _help("gym_tabular.py")
+    described = " ".join(tabular.split("options:")[0].split())
+    assert described.endswith(  # the whole sentence, where it stopped at the docstring's first line break
+        "Tabular Q-learning of the planner, numpy only: trained on mailsim/MailDeliverySurrogate-v0, evaluated "
+        "in the full simulation (mailsim/MailDelivery-v0)."
+    )
+    said = " ".join(tabular.split())
+    for option in ("--episodes N training episodes (default: 20000)", "(default: 50)", "--quick train 2,000"):
+        assert option in said
+    assert "python examples/gym_tabular.py --eval 200 --plot docs/images/gym_tabular.png" in tabular
+
+
+def test_gym_tabular_runs_for_minutes_at_most_without_arguments(capsys: pytest.CaptureFixture[str]) -> None:
+    tabular = runpy.run_path(str(EXAMPLES / "gym_tabular.py"))
+    defaults = tabular["parser"]().parse_args([])
+    assert (defaults.episodes, defaults.eval, defaults.train_in) == (20000, 50, "surrogate")
+    assert tabular["QUICK"] == {"episodes": 2000, "eval": 10}
+    tabular["main"](["--episodes", "30", "--eval", "0", "--train-in", "full"])  # training alone, in full
+    out = capsys.readouterr().out
+    assert out.startswith("trained 30 episodes in the full simulation in ")
+    assert "evaluated" not in out
