@@ -60,7 +60,7 @@ def test_a_controller_that_never_says_done_is_told_so_and_finishes_at_its_last_d
     result = run(cli, f"{mine}:Once", "--start", "1", "--max-time", "5")
     assert result.code == 0
     assert result.out.splitlines()[-1].startswith(
-        "success: all 1 delivered at the right offices; the controller never said done, so the episode ran to "
+        "success: delivered at the right office; the controller never said done, so the episode ran to "
         "sim.max_time; finished at its last delivery, 0.5 s; 5.0 s simulated"
     )
     assert result.out.splitlines()[-1].endswith(" 250 steps")  # it measured no colour: no "0/0 colours measured"

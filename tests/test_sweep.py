@@ -168,7 +168,7 @@ def test_table_summary_on_stdout(cli: Cli, tmp_path: Path) -> None:
     assert lines[0].split() == ["cell", "episodes", "errors", "success", "95%", "CI", "wrong", "t", "mean", "(s)",
                                 "t", "p95", "(s)"]  # fmt: skip
     assert lines[1].split()[:4] == ["0", "2", "0", "0.0%"]
-    assert "2 episodes in 1 cells, complete: 2 run now" in result.out
+    assert "2 episodes in 1 cell, complete: 2 run now" in result.out
     bar, *_ = result.err.splitlines()  # the progress bar: count, rate, ETA and errors
     assert re.fullmatch(r"sweep \S+ 2/2 [0-9.]+ ep/s \S+ ETA \S+ 0 errors", bar), bar
     quiet = cli(
@@ -519,7 +519,12 @@ def test_a_crashing_controller_makes_error_rows_and_the_sweep_goes_on(cli: Cli, 
     assert doc["errors"] == len(errors)
     assert doc["cells"][0]["errors"] == len(errors)
     assert doc["cells"][0]["n"] == 8 - len(errors)
-    assert f"mailsim: warning: {len(errors)} episodes crashed" in result.err
+    crashed = (
+        "1 episode crashed; its message is"
+        if len(errors) == 1
+        else f"{len(errors)} episodes crashed; their messages are"
+    )
+    assert f"mailsim: warning: {crashed} in the error column of" in result.err
 
 
 CONTRACT_BREAKER = """\
