@@ -48,6 +48,10 @@ CASES = {
         [f"controller.planner={p}" for p in PLANNERS],
     ),
     "the next planner": ("mailsim sweep --vary controller.planner=loop,ex", ["controller.planner=loop,expected"]),
+    "the planners not yet listed": (
+        "mailsim sweep --vary controller.planner=likely,",
+        ["controller.planner=likely,loop", "controller.planner=likely,expected"],
+    ),
     "a planner to set": ("mailsim run --set controller.planner=li", ["controller.planner=likely"]),
     "planners": ("mailsim run --planner ", list(PLANNERS)),
     "a planner": ("mailsim sweep --planner ex", ["expected"]),

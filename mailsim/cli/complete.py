@@ -1,7 +1,8 @@
 """Shell completion of option values: bundled map names and map files after ``--map``, config keys after
 ``--set`` and ``--vary`` (and the planners after ``controller.planner=``), the planners after ``--planner``,
 the noise presets and YAML files after ``--noise``. Typer's own machinery (``mailsim --install-completion``)
-calls these on every TAB.
+calls these on every TAB. bash splits a word at ``=``, and click then completes nothing after it: the values
+after ``KEY=`` are offered in zsh and fish, the keys in every shell.
 
 What only a completion needs (the planners, the presets) is imported when it is asked for, not at every start.
 """
@@ -62,8 +63,8 @@ def complete_vary(incomplete: str) -> Offers:
     if not eq:
         return complete_setting(incomplete)
     given, comma, last = values.rpartition(",")
-    head = f"{key}={given}{comma}"
-    return [(f"{head}{name}", doc) for name, doc in _values(key) if name.startswith(last)]
+    head, listed = f"{key}={given}{comma}", given.split(",")
+    return [(f"{head}{name}", doc) for name, doc in _values(key) if name.startswith(last) and name not in listed]
 
 
 def complete_planner(incomplete: str) -> Offers:
