@@ -104,7 +104,9 @@ def sweep(
     plot: Annotated[
         Path | None,
         typer.Option(
-            "--plot", metavar="FILE.png", help="Plot success rate against each varied key (needs matplotlib)."
+            "--plot",
+            metavar="FILE.png",
+            help="Plot the success rate and the time to finish against each varied key (needs matplotlib).",
         ),
     ] = None,
     max_time: MaxTimeOption = None,
