@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import os
@@ -20,6 +21,8 @@ from mailsim import __version__
 from mailsim.episode import check_targets
 from mailsim.errors import OutputError, UsageError
 from mailsim.sim import World
+from mailsim.world.bundled import bundled_maps
+from mailsim.world.generate import generate_map
 from mailsim.world.mapspec import load_map
 
 Cli = Callable[..., CliResult]
@@ -37,6 +40,28 @@ def test_demo_succeeds_with_a_summary_and_the_seeds_log(cli: Cli) -> None:
     assert sum("delivering mail for office" in line for line in log) == 3
     assert "measured orange" in log[2]
     assert "most likely office 8, p = 0.297" in log[2]
+
+
+def test_the_summary_counts_in_words(cli: Cli, controllers: Path) -> None:
+    one = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1").out.splitlines()[-1]
+    assert one.startswith("success: delivered at the right office; 129.8 s simulated in ")  # not "all 1"
+    assert re.search(r" \([\d,]+x real time\), 6492 steps, 7/7 colours measured right$", one)
+    at_once = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", f"{controllers}:Unsaid")
+    last = at_once.out.splitlines()[-1]  # done at its first reading: no time simulated, no factor to say
+    assert re.fullmatch(r"FAILED: mail delivered at the wrong office; 0 s simulated in \d\.\d\d s, 0 steps", last)
+    brief = cli("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--controller", f"{controllers}:Prints")
+    assert re.search(r"; 0\.06 s simulated in \d\.\d\d s( \([\d.,]+x real time\))?, 3 steps$", brief.out)
+    assert "(0x real time)" not in brief.out
+
+
+def test_a_node_the_wall_guard_stopped_is_said_to_be_stopped_not_crashed(cli: Cli, tmp_path: Path) -> None:
+    node = tmp_path / "busy.py"
+    node.write_text("import rospy\nrospy.init_node('busy')\nwhile True:\n    pass\n", encoding="utf-8")
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--set", "ros.wall_guard=1")
+    assert result.code == 3
+    stop, last = result.err.splitlines()[-2:]
+    assert stop.startswith("mailsim: stopped node busy: thread 'MainThread' ran 1 s without waiting")
+    assert last == "mailsim: error: the node was stopped by ros.wall_guard (exit status 3)"
 
 
 def test_without_a_seed_one_is_drawn_printed_and_recorded(cli: Cli) -> None:
@@ -213,6 +238,52 @@ def test_no_help_text_is_lost_to_rich_markup() -> None:
     ]
     assert len(texts) > 50  # every command's docstring and every option's help were looked at
     assert [(name, text) for name, text in texts if re.search(r"(?<!\\)\[[^\]]*\]", text)] == []
+
+
+HELP_COMMANDS = [(), ("run",), ("ros",), ("localize",), ("render",), ("config",), ("sweep",), ("maps",)]
+HELP_COMMANDS += [("maps", name) for name in ("check", "list", "new")]
+
+
+def _broken_early(lines: list[str], width: int) -> list[str]:
+    """Lines of wrapped paragraphs (``lines``, each a paragraph's lines in ``width`` columns) that end where
+    the next line's first word would still have fitted: a line break the text carried, not the wrapping."""
+    return [
+        line
+        for line, following in itertools.pairwise(lines)
+        if line.strip() and following.strip() and len(line.rstrip()) + 1 + len(following.split()[0]) <= width
+    ]
+
+
+@pytest.mark.parametrize("columns", [80, 120])
+@pytest.mark.parametrize("command", HELP_COMMANDS, ids=" ".join)
+def test_help_text_wraps_at_the_terminal_width_only(
+    cli: Cli, monkeypatch: pytest.MonkeyPatch, command: tuple[str, ...], columns: int
+) -> None:
+    # rich keeps a docstring's line breaks: help broke mid-sentence ("130 on Ctrl-C and 143" / "on SIGTERM")
+    monkeypatch.setenv("COLUMNS", str(columns))
+    monkeypatch.delenv("TERMINAL_WIDTH", raising=False)
+    result = cli(*command, "--help")
+    assert result.code == 0
+    lines = result.out.splitlines()
+    assert max(map(len, lines)) <= columns
+    panel = next(i for i, line in enumerate(lines) if line.startswith("╭"))
+    described = lines[lines.index(next(line for line in lines if "Usage:" in line)) + 1 : panel]
+    assert _broken_early(described, columns - 1) == []  # one column of padding on the right
+    if "╭─ Commands" in result.out:  # each command's first paragraph, in the second column of its panel
+        rows = lines[next(i for i, line in enumerate(lines) if line.startswith("╭─ Commands")) + 1 :]
+        rows = rows[: next(i for i, line in enumerate(rows) if line.startswith("╰"))]
+        start = len(rows[0]) - len(rows[0][2:].split(None, 1)[1])  # where the first row's text begins
+        cells = [row[start:-2] for row in rows]
+        names = [row[2:start].strip() for row in rows]
+        for first, name in enumerate(names):
+            if name:
+                end = next((k for k in range(first + 1, len(rows)) if names[k]), len(rows))
+                assert _broken_early(cells[first:end], columns - start - 2) == [], name
+
+
+def test_ros_help_shows_the_nodes_own_arguments_in_its_usage(cli: Cli) -> None:
+    usage = next(line for line in cli("ros", "--help").out.splitlines() if "Usage:" in line)
+    assert usage.split() == ["Usage:", "mailsim", "ros", "[OPTIONS]", "{NODE.py...}", "[--", "ARGS]"]
 
 
 # --- bad input: one line on stderr, exit 2, nothing on stdout -----------------------------------------
@@ -703,6 +774,34 @@ def test_maps_check_warns_where_the_line_would_read_as_an_office(cli: Cli, write
         "a larger line.corner_radius (or a thinner line) avoids it"
     )
     assert cli("maps", "check", GALBRAITH).err == ""
+
+
+@pytest.mark.parametrize(("at", "said"), [("3.1", "sits 0.10 m into a curve"), ("2.9", "is 0.10 m from a curve")])
+def test_maps_check_warns_of_an_office_too_near_a_curve(cli: Cli, tmp_path: Path, at: str, said: str) -> None:
+    # a generated map with office 1 moved 0.8 m along its side, into (or up to) the corner's fillet, which
+    # starts 0.5 m before the corner: the seed controller loses the line there (docs/maps.md: at least 0.7 m)
+    text = generate_map(offices=8, colours=3, seed=3, name="m")
+    assert "{colour: green,  at: [2.3, 0]}" in text
+    path = tmp_path / "m.yaml"
+    path.write_text(text.replace("at: [2.3, 0]}", f"at: [{at}, 0]}}"), encoding="utf-8")
+    result = cli("maps", "check", path)
+    assert result.code == 0
+    assert result.out.startswith(f"ok  {path}: m, 8 offices")
+    (warning,) = result.err.splitlines()
+    assert warning.startswith(f"mailsim: warning: {path}: office 1 at [{float(at):.2f}, 0.0")
+    assert f"] {said} of the line, where the report's timings need at least 0.7 m" in warning
+    assert "0.7 m from a curve" in (ROOT / "docs" / "maps.md").read_text(encoding="utf-8")
+
+
+def test_maps_check_finds_the_bundled_and_generated_maps_clear_of_the_curves(
+    cli: Cli, write_map: Callable[..., Path]
+) -> None:
+    result = cli("maps", "check", *bundled_maps())
+    assert (result.code, result.err) == (0, "")
+    assert load_map(write_map(SMALL_MAP)).near_bends(0.7) == []  # offices exactly 0.7 m from a curve pass
+    for shape, offices in (("rectangle", 8), ("rectangle", 20), ("L", 16)):
+        generated = write_map(generate_map(offices=offices, colours=4, seed=1, shape=shape))
+        assert load_map(generated).near_bends(0.7) == [], (shape, offices)
 
 
 def test_maps_check_reports_every_problem_of_a_file(cli: Cli, write_map: Callable[..., Path]) -> None:

@@ -168,7 +168,7 @@ def test_table_summary_on_stdout(cli: Cli, tmp_path: Path) -> None:
     assert lines[0].split() == ["cell", "episodes", "errors", "success", "95%", "CI", "wrong", "t", "mean", "(s)",
                                 "t", "p95", "(s)"]  # fmt: skip
     assert lines[1].split()[:4] == ["0", "2", "0", "0.0%"]
-    assert "2 episodes in 1 cells, complete: 2 run now" in result.out
+    assert "2 episodes in 1 cell, complete: 2 run now" in result.out
     bar, *_ = result.err.splitlines()  # the progress bar: count, rate, ETA and errors
     assert re.fullmatch(r"sweep \S+ 2/2 [0-9.]+ ep/s \S+ ETA \S+ 0 errors", bar), bar
     quiet = cli(
@@ -519,7 +519,12 @@ def test_a_crashing_controller_makes_error_rows_and_the_sweep_goes_on(cli: Cli, 
     assert doc["errors"] == len(errors)
     assert doc["cells"][0]["errors"] == len(errors)
     assert doc["cells"][0]["n"] == 8 - len(errors)
-    assert f"mailsim: warning: {len(errors)} episodes crashed" in result.err
+    crashed = (
+        "1 episode crashed; its message is"
+        if len(errors) == 1
+        else f"{len(errors)} episodes crashed; their messages are"
+    )
+    assert f"mailsim: warning: {crashed} in the error column of" in result.err
 
 
 CONTRACT_BREAKER = """\
@@ -603,6 +608,11 @@ BAD_INPUT: list[tuple[Options, str]] = [
     (
         {"--vary": ["camera.rgb_noise=2,4"], "--set": ["camera.rgb_noise=3"]},
         "mailsim: error: --set camera.rgb_noise: also varied by --vary camera.rgb_noise; give it in one place",
+    ),
+    (
+        {"--vary": ["controller.planner=loop,expected"], "--planner": ["likely"]},
+        "mailsim: error: --planner: controller.planner is also varied by --vary controller.planner; "
+        "give it in one place",
     ),
     ({"--set": ["camera.rgb_noise=-1"]}, "mailsim: error: --set: camera.rgb_noise: expected a number >= 0; got -1"),
     (
@@ -728,12 +738,51 @@ def test_plot_has_one_panel_per_varied_key(tmp_path: Path) -> None:
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
 
 
+def test_the_plots_title_says_the_noise_and_what_every_cell_runs_with(tmp_path: Path, write_map: Any) -> None:
+    from mailsim.sweep.plan import prepare
+
+    race = {"targets": (7,), "episodes": 2, "out": tmp_path / "t.csv", "vary": ["controller.planner=loop,expected"]}
+    head = "deliver 7, 2 episodes per cell"
+    assert prepare(map_path="galbraith", **race).title() == f"galbraith: {head}, noise default"
+    given = prepare(map_path="galbraith", **race, noise="seed", sets=["camera.rgb_noise=3"], max_time=400)
+    assert given.title() == f"galbraith: {head}, noise seed\n--set camera.rgb_noise=3 --max-time 400.0"
+    noisy = write_map(GALBRAITH.read_text(encoding="utf-8") + "  camera: {rgb_noise: 2}\n", "noisy.yaml")
+    assert prepare(map_path=noisy, **race).title() == f"noisy.yaml: {head}, noise the map's"
+
+
 def test_plot_through_the_cli(cli: Cli, tmp_path: Path) -> None:
     png = tmp_path / "sweep.png"
     result = cli("sweep", *DEMO, *QUICK, "--episodes", "1", "--workers", "1", "--out", tmp_path / "t.csv",
                  "--plot", png, "-q")  # fmt: skip
     assert result.code == 0, result.err
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_summary_counts_in_words(cli: Cli, tmp_path: Path) -> None:
+    crash = tmp_path / "crash.py"
+    crash.write_text("class Crash:\n    def reset(self, ctx): pass\n    def act(self, reading, t): raise ValueError\n")
+    args = ("--episodes", "1", "--seed", "1", "--workers", "1", "--out", tmp_path / "t.csv", "-q")
+    result = cli("sweep", *DEMO, *QUICK, *args, "--controller", f"{crash}:Crash")
+    assert result.code == 0, result.err
+    assert result.out.splitlines()[-1].startswith("1 episode in 1 cell, complete: 1 run now, 0 already in ")
+    assert ", 1 error, " in result.out
+    assert "mailsim: warning: 1 episode crashed; its message is in the error column" in result.err
+
+
+def test_help_says_the_batch_default_of_this_install_and_of_the_other_gather(
+    cli: Cli, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from mailsim.camera import COMPILED
+    from mailsim.sweep import plan
+
+    monkeypatch.setenv("COLUMNS", "200")
+    said = " ".join(cli("sweep", "--help").out.split())
+    gather = "with the compiled camera gather; 16 with numpy's" if COMPILED else "with numpy's camera gather; 1 with"
+    assert f"Default: {plan.BATCH_DEFAULT} here, {gather}" in said
+    assert "[default: 1]" not in said
+    monkeypatch.setattr(plan, "COMPILED", False)
+    monkeypatch.setattr(plan, "BATCH_DEFAULT", 16)
+    assert plan.batch_default_said() == "16 here, with numpy's camera gather; 1 with the compiled one"
 
 
 def test_help_lists_the_options(cli: Cli) -> None:

@@ -14,7 +14,7 @@ from typing import Annotated, Any, TextIO
 
 import typer
 
-from mailsim.cli.complete import complete_map, complete_setting
+from mailsim.cli.complete import complete_map, complete_noise, complete_planner, complete_setting
 from mailsim.errors import MailsimError
 
 MapOption = Annotated[
@@ -42,6 +42,7 @@ NoiseOption = Annotated[
         "--noise",
         metavar="NAME|FILE",
         help="Noise preset (none, default, seed, harsh, course2020) or a YAML config file.",
+        autocompletion=complete_noise,
     ),
 ]
 SeedOption = Annotated[
@@ -81,6 +82,7 @@ PlannerOption = Annotated[
         metavar="NAME|module:Class",
         help="What to do at each office: loop (the report's rule), likely, expected, or module:Class "
         "(sets controller.planner).",
+        autocompletion=complete_planner,
     ),
 ]
 ControllerOption = Annotated[
@@ -187,6 +189,15 @@ def cli_message(error: MailsimError) -> str:
     '--deliver: expected at least one office id'
     """
     return error.render(FLAGS)
+
+
+def counted(n: int, noun: str) -> str:
+    """``n`` and ``noun``, plural unless one.
+
+    >>> counted(1, "cell"), counted(18, "cell"), counted(0, "error")
+    ('1 cell', '18 cells', '0 errors')
+    """
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def err(line: str) -> None:

@@ -31,15 +31,18 @@ from mailsim.cli.common import (
     PlannerOption,
     SetOption,
     cli_message,
+    counted,
     err,
     print_json,
     sigterm_as_interrupt,
     warn_unread_planner,
 )
+from mailsim.cli.complete import complete_vary
 from mailsim.config import setting_key
 from mailsim.errors import MailsimError
 from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, WorkerDied, run_sweep
 from mailsim.sweep.grid import format_value
+from mailsim.sweep.plan import batch_default_said
 from mailsim.sweep.worker import is_bad_input
 from mailsim.task import parse_targets
 
@@ -70,7 +73,10 @@ def sweep(
     vary: Annotated[
         list[str] | None,
         typer.Option(
-            "--vary", metavar="KEY=V1,V2,...", help="Vary a config key over these values; repeatable (a grid)."
+            "--vary",
+            metavar="KEY=V1,V2,...",
+            help="Vary a config key over these values; repeatable (a grid).",
+            autocompletion=complete_vary,
         ),
     ] = None,
     workers: Annotated[
@@ -98,7 +104,9 @@ def sweep(
     plot: Annotated[
         Path | None,
         typer.Option(
-            "--plot", metavar="FILE.png", help="Plot success rate against each varied key (needs matplotlib)."
+            "--plot",
+            metavar="FILE.png",
+            help="Plot the success rate and the time to finish against each varied key (needs matplotlib).",
         ),
     ] = None,
     max_time: MaxTimeOption = None,
@@ -111,14 +119,16 @@ def sweep(
             "--batch",
             min=1,
             metavar="N",
-            help="Episodes a worker advances in lock-step (default 1 with the compiled camera gather, else 16); "
-            "the table is the same for any N.",
+            help="Episodes a worker advances in lock-step; the table is the same for any N. "
+            f"Default: {batch_default_said()}.",
+            show_default=False,
         ),
     ] = BATCH_DEFAULT,
 ) -> int:
     """Run seeded episodes over a grid of settings; stream a row per episode to --out; summarise each cell.
 
     Episodes start anywhere on the loop (start.at=random) unless --set or --vary give start.at.
+
     Exit 0 when the sweep completes, 2 on bad input, 3 when a worker process dies, 130 on Ctrl-C and 143
     on SIGTERM (then --resume finishes it).
     """
@@ -170,7 +180,8 @@ def sweep(
     finally:
         bar.close()
     if result.errors:
-        err(f"mailsim: warning: {result.errors} episodes crashed; their messages are in the error column of {out}")
+        theirs = "its message is" if result.errors == 1 else "their messages are"
+        err(f"mailsim: warning: {counted(result.errors, 'episode')} crashed; {theirs} in the error column of {out}")
     note = "" if len(result.cells) == 1 else " (in cell 0; --json gives each cell's command)"
     err(f"mailsim: replay an episode from its seed with: {result.cells[0].reproduce}{note}")
     if json_out:
@@ -205,8 +216,8 @@ def summary_lines(result: SweepResult) -> list[str]:
     lines = ["  ".join(f"{v:>{w}}" for v, w in zip(row, widths, strict=True)) for row in [head, *body]]
     state = "complete" if result.complete else "INCOMPLETE"
     lines.append(
-        f"\n{result.episodes} episodes in {len(result.cells)} cells, {state}: {result.ran} run now, "
-        f"{result.resumed} already in {result.out}, {result.errors} errors, {result.wall_time_s:.1f} s"
+        f"\n{counted(result.episodes, 'episode')} in {counted(len(result.cells), 'cell')}, {state}: {result.ran} run "
+        f"now, {result.resumed} already in {result.out}, {counted(result.errors, 'error')}, {result.wall_time_s:.1f} s"
     )
     return lines
 

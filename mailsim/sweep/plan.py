@@ -28,6 +28,7 @@ from mailsim.errors import ConfigError, OutputError, UsageError, param
 from mailsim.files import check_output
 from mailsim.frozen import frozen
 from mailsim.layers import layered_settings, planner_setting
+from mailsim.presets import NOISE_KEYS
 from mailsim.sim import World
 from mailsim.source import read_text
 from mailsim.sweep.backends import BACKENDS, check_dask
@@ -38,7 +39,7 @@ from mailsim.sweep.worker import Job
 from mailsim.task import RandomTargets, Targets
 from mailsim.world.bundled import resolve_map
 
-__all__ = ["BATCH_DEFAULT", "Plan", "prepare"]
+__all__ = ["BATCH_DEFAULT", "Plan", "batch_default_said", "prepare"]
 
 START_DEFAULT = Setting("start.at", "random", "sweep default")
 
@@ -47,6 +48,14 @@ BATCH_DEFAULT = 1 if COMPILED else 16
 With the compiled camera gather a camera reads in one call, so a batch has nothing large left to share
 and its bookkeeping costs more than stepping the episodes one by one; with numpy's, 16 at a time share
 the gather's and the product's per-call overhead."""
+
+
+def batch_default_said() -> str:
+    """:data:`BATCH_DEFAULT` as ``--batch``'s help shows it: this install's, with the camera gather that makes it
+    so, and the other gather's."""
+    if COMPILED:
+        return f"{BATCH_DEFAULT} here, with the compiled camera gather; 16 with numpy's"
+    return f"{BATCH_DEFAULT} here, with numpy's camera gather; 1 with the compiled one"
 
 
 @frozen(eq=False)
@@ -77,6 +86,31 @@ class Plan:
 
     def spec(self, seed: int) -> dict[str, Any]:
         return {**self.spec_base, "seed": seed}
+
+    def title(self) -> str:
+        """What every cell shares, for the plot's title: the map, the targets, the episodes per cell and the
+        noise (``--noise``, else the defaults or the map's own), then any other option the cells all run with.
+
+        Random starts, the sweep's own default, go unsaid.
+        """
+        args = list(self.run_args)
+        given: list[str] = []
+        noise = "the map's" if any(s.key in NOISE_KEYS for s in self.world.spec.defaults) else "default"
+        i = 0
+        while i < len(args):
+            flag, value = args[i], args[i + 1]
+            i += 2
+            if flag == "--deliver":  # its values run to the next option
+                while i < len(args) and not args[i].startswith("--"):
+                    i += 1
+            elif flag == "--noise":
+                noise = value
+            elif (flag, value) != ("--start", "random") and flag != "--map":
+                given += [flag, value]
+        targets = self.job.targets
+        deliver = str(targets) if isinstance(targets, RandomTargets) else " ".join(map(str, targets))
+        head = f"{Path(self.job.map_name).name}: deliver {deliver}, {self.episodes} episodes per cell, noise {noise}"
+        return f"{head}\n{shlex.join(given)}" if given else head
 
     def reproduce(self, cell: int | None = None, seed: int | str = "SEED") -> str:
         """The ``mailsim run`` command that replays an episode of ``cell`` from its ``seed`` column."""
@@ -132,9 +166,10 @@ def prepare(
     user_sets = [*(parse_setting(text) for text in sets), *planner_setting(planner)]
     for setting in user_sets:
         if setting.key in grid.keys:
-            raise ConfigError(
-                f"{param('settings')} {setting.key}: also varied by {param('vary')} {setting.key}; give it in one place"
-            )
+            varied = f"{param('vary')} {setting.key}; give it in one place"
+            if setting.where != param("settings"):  # a flag that sets the key (--planner), named as run names it
+                raise ConfigError(f"{setting.where}: {setting.key} is also varied by {varied}")
+            raise ConfigError(f"{param('settings')} {setting.key}: also varied by {varied}")
     if max_time is not None and "sim.max_time" in grid.keys:
         raise ConfigError(
             f"{param('max_time')}: sim.max_time is also varied by {param('vary')} sim.max_time; give it in one place"

@@ -43,6 +43,8 @@ _REQUIRED_TOP = ("palette", "line", "offices")
 _LINE_KEYS = ("colour", "width", "corner_radius", "path")
 _OFFICE_KEYS = ("colour", "at", "length", "width")
 _SIZE_KEYS = ("length", "width")
+DOORS = ("inside", "outside")
+"""The sides of the loop a map's ``doors:`` may name."""
 _NAME = re.compile(r"^[a-z][a-z0-9_-]*$")
 
 POSITIVE, NONNEGATIVE = Number(lo=0.0, lo_open=True), Number(lo=0.0)
@@ -175,6 +177,14 @@ class MapSpec:
             if lo > hi:
                 spans.append((hi, lo))
         return spans
+
+    def near_bends(self, clearance: float) -> list[tuple[Office, float]]:
+        """The offices whose centres are less than ``clearance`` metres along the line from a bend of it,
+        each with that distance (negative: the centre is on a fillet, that far from its nearer end; see
+        :meth:`~mailsim.world.geometry.Loop.clearance`). Distances within a micrometre of ``clearance`` pass,
+        so that an office placed exactly at it is not flagged for a rounding error."""
+        near = [(office, self.loop.clearance(office.s)) for office in self.offices]
+        return [(office, d) for office, d in near if d < clearance - 1e-6]
 
     def units_at(self, s: float) -> float:
         """The position in office units of arc length ``s``: the inverse of :meth:`position_s`."""
@@ -337,8 +347,10 @@ class _Validator:
         default_length = keep(lambda: self.number(size.get("length", 0.5), ("office_size", "length"), POSITIVE), 0.5)
         default_width = keep(lambda: self.number(size.get("width", 0.4), ("office_size", "width"), POSITIVE), 0.4)
         doors = top.get("doors", "inside")
-        if doors not in ("inside", "outside"):
-            self.note(self.fail(("doors",), f"expected 'inside' or 'outside'; got {_show(doors)}"))
+        if doors not in DOORS:
+            hint = did_you_mean(doors, DOORS) if isinstance(doors, str) else ""
+            got = f"{_show(doors)}.{hint}" if hint else _show(doors)
+            self.note(self.fail(("doors",), f"expected 'inside' or 'outside'; got {got}"))
         no_offices: tuple[Office, ...] = ()
         offices = keep(
             lambda: self.offices(top["offices"], palette, loop, width, default_length, default_width), no_offices
