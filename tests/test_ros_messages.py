@@ -93,3 +93,105 @@ def test_a_default_the_table_adds_is_of_a_field_the_typestore_has() -> None:
         assert set(defaults) <= {field for field, _ in fielddefs[name][1]}, name
     table = _table(msggen.Stores.ROS2_JAZZY)
     assert "float64 w 1.0" in table["geometry_msgs/msg/Quaternion"].split("\n")
+
+
+# ROS 1: genpy's classes
+
+ROS1_EVERY_CLASS = """
+import json
+from _mailsim_ros.message import from_wire, get, to_wire, wrong_field
+from _mailsim_ros.msgdefs_ros1 import DEFINITIONS
+problems = []
+for name in DEFINITIONS:
+    cls = get(name)
+    msg = cls()
+    if cls._type != name or cls.__name__ != name.split("/")[1] or cls.__module__ != name.split("/")[0] + ".msg":
+        problems.append(f"{name}: named {cls._type} {cls.__module__}.{cls.__name__}")
+    if len(cls.__slots__) != len(cls._slot_types):
+        problems.append(f"{name}: {cls.__slots__} for {cls._slot_types}")
+    back = from_wire(json.loads(json.dumps(to_wire(msg))))
+    if type(back) is not cls or back != msg or wrong_field(msg) is not None:
+        problems.append(f"{name}: {back!r} came back for {msg!r}, {wrong_field(msg)}")
+    if cls(*[getattr(msg, slot) for slot in cls.__slots__]) != msg:
+        problems.append(f"{name}: positional fields")
+print(json.dumps(problems))
+"""
+
+
+def test_ros1_every_class_constructs_compares_and_crosses_the_wire() -> None:
+    assert _run("ros1", ROS1_EVERY_CLASS) == []
+
+
+def test_ros1_classes_are_genpy_s() -> None:
+    got = _run(
+        "ros1",
+        """
+        import json
+        from std_msgs.msg import Float64MultiArray, Header, String
+        from geometry_msgs.msg import PoseWithCovariance, Twist, TwistStamped, Vector3
+        from _mailsim_ros.message import get, wrong_field
+        stamped = TwistStamped()
+        print(json.dumps([
+            TwistStamped.__slots__, TwistStamped._slot_types, TwistStamped._has_header, Twist._has_header,
+            Header._slot_types, PoseWithCovariance._slot_types, len(PoseWithCovariance().covariance),
+            str(String("hi")), repr(Twist(Vector3(0.1, 0, 0))), str(Float64MultiArray(data=[1.0])),
+            String("a") == String(data="a"), String("a") != String("b"), Header().stamp.to_nsec(),
+            wrong_field(Twist(linear=0.1)), get("visualization_msgs/Marker").ARROW, get("rosgraph_msgs/Log").ERROR,
+        ]))
+        """,
+    )
+    assert got == [
+        ["header", "twist"],
+        ["std_msgs/Header", "geometry_msgs/Twist"],
+        True,
+        False,
+        ["uint32", "time", "string"],
+        ["geometry_msgs/Pose", "float64[36]"],
+        36,
+        'data: "hi"',
+        "linear: \n  x: 0.1\n  y: 0\n  z: 0\nangular: \n  x: 0.0\n  y: 0.0\n  z: 0.0",
+        "layout: \n  dim: []\n  data_offset: 0\ndata: [1.0]",
+        True,
+        True,
+        0,
+        "field linear must be a geometry_msgs/Vector3, got float 0.1",  # Vector3's class not yet made
+        0,
+        8,
+    ]
+
+
+def test_ros1_packages_make_their_classes_when_first_used_and_list_them_all() -> None:
+    got = _run(
+        "ros1",
+        """
+        import json, sys
+        import std_msgs.msg, geometry_msgs.msg
+        before = sorted(n for n in vars(geometry_msgs.msg) if not n.startswith("_"))
+        from geometry_msgs.msg import *
+        print(json.dumps([before, "Twist" in vars(geometry_msgs.msg), "Inertia" in dir(geometry_msgs.msg),
+                          len(std_msgs.msg.__all__), Twist is geometry_msgs.msg.Twist, "numpy" in sys.modules]))
+        """,
+    )
+    assert got == [[], True, True, 32, True, False]
+
+
+def test_ros1_a_name_a_package_lacks_stops_the_node() -> None:
+    got = _run(
+        "ros1",
+        """
+        import json
+        import geometry_msgs.msg
+        from _mailsim_ros.unsupported import Unsupported
+        try:
+            geometry_msgs.msg.Odometry
+        except Unsupported as exc:
+            said = str(exc)
+        try:
+            geometry_msgs.msg.Twst
+        except AttributeError as exc:
+            typo = str(exc)
+        print(json.dumps([said, typo]))
+        """,
+    )
+    assert got[0].startswith("geometry_msgs.msg.Odometry is not simulated by mailsim (mailsim simulates rospy, ")
+    assert got[1].startswith("module 'geometry_msgs.msg' has no attribute 'Twst'")

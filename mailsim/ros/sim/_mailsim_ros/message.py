@@ -1,16 +1,22 @@
 """Messages as genpy makes them: slots with types, positional or keyword fields, genpy's defaults.
 
-A message type is declared by its ROS name and fields (``("data", "string")``); :func:`message`
-builds the class. Messages cross process boundaries as plain JSON-ready values (:func:`to_wire`,
+Every ROS 1 message type is in the definitions table (:data:`_mailsim_ros.msgdefs_ros1.DEFINITIONS`);
+:func:`get` makes a type's class from it the first time it is asked for (:func:`message` builds it), and
+:func:`package` gives a simulated ``pkg.msg`` module its classes that way, so that a node's process makes
+only the classes it uses. Messages cross process boundaries as plain JSON-ready values (:func:`to_wire`,
 :func:`from_wire`), tagged with their type.
 """
 
 from __future__ import annotations
 
+from sys import intern
+
+from .lazy import message_module
+from .msgdefs_ros1 import DEFINITIONS
 from .rostime import Duration, Time
 
 TYPES = {}
-"""Every declared message class by its ROS type name, e.g. ``std_msgs/String``."""
+"""Every message class made so far by its ROS type name, e.g. ``std_msgs/String``."""
 
 INTEGER = {"int8", "int16", "int32", "int64", "uint8", "uint16", "uint32", "uint64", "byte", "char"}
 FLOAT = {"float32", "float64"}
@@ -38,7 +44,11 @@ def _default(slot_type):
         return Time()
     if slot_type == "duration":
         return Duration()
-    return TYPES[slot_type]()
+    try:
+        cls = TYPES[slot_type]
+    except KeyError:  # a type whose class is not made yet
+        cls = get(slot_type)
+    return cls()
 
 
 class Message:
@@ -106,13 +116,15 @@ class Message:
             setattr(self, name, value)
 
 
-def message(type_name, fields, module):
-    """Declare the message class ``type_name`` (``pkg/Name``) with ``fields`` of (name, type)."""
+def message(type_name, fields, module, constants=()):
+    """Declare the message class ``type_name`` (``pkg/Name``) with ``fields`` of (name, type) and
+    ``constants`` of (name, value), its class attributes."""
     names = tuple(name for name, _ in fields)
     cls = type(
         type_name.split("/")[1],
         (Message,),
         {
+            **dict(constants),
             "__slots__": names,
             "_type": type_name,
             "_slot_types": [t for _, t in fields],
@@ -122,6 +134,43 @@ def message(type_name, fields, module):
     )
     TYPES[type_name] = cls
     return cls
+
+
+def get(type_name):
+    """The class of the message type ``type_name`` (``std_msgs/String``), made from the definitions table
+    the first time; KeyError for a type the table does not have."""
+    cls = TYPES.get(type_name)
+    if cls is None:
+        text = DEFINITIONS[type_name]
+        fields, constants = [], []
+        for line in text.split("\n") if text else ():
+            kind, _, rest = line.partition(" ")
+            name, equals, value = rest.partition("=")
+            if equals:
+                constants.append((name, _constant(kind, value)))
+            else:  # interned, as names in source are: attribute caches and dicts find those fastest
+                fields.append((intern(name), intern(kind)))
+        cls = message(intern(type_name), fields, type_name.split("/")[0] + ".msg", constants)
+    return cls
+
+
+def _constant(kind, text):
+    """A constant's value, as genpy has it, from its text in the table."""
+    if kind in INTEGER:
+        return int(text)
+    if kind in FLOAT:
+        return float(text)
+    if kind == "bool":
+        return text == "True"
+    return text
+
+
+def package(module, namespace):
+    """``__getattr__`` and ``__dir__`` for the simulated message module ``module`` (``std_msgs.msg``), whose
+    globals are ``namespace``: each of the package's classes is made when the node first uses it."""
+    prefix = module.split(".")[0] + "/"
+    names = [key[len(prefix) :] for key in DEFINITIONS if key.startswith(prefix)]
+    return message_module(module, namespace, names, lambda name: get(prefix + name))
 
 
 def wrong_field(msg, path=""):
@@ -161,7 +210,9 @@ def _wrong(value, slot_type, where):
         return None
     cls = TYPES.get(slot_type)
     if cls is None:
-        return None
+        if slot_type not in DEFINITIONS:
+            return None
+        cls = get(slot_type)
     if not isinstance(value, cls):
         return _got(where, f"a {slot_type}", value)
     return wrong_field(value, where + ".")
@@ -208,7 +259,10 @@ def from_wire(data):
     kind = type(data)
     if kind is dict:
         if "_t" in data:
-            cls = TYPES[data["_t"]]
+            try:
+                cls = TYPES[data["_t"]]
+            except KeyError:  # a type whose class is not made yet
+                cls = get(data["_t"])
             msg = cls.__new__(cls)  # every field is set here: what __init__ would do with them all as keywords
             for name in cls.__slots__:
                 field = data[name]

@@ -53,7 +53,7 @@ class _Finder:
         if top in SIM_PACKAGES:
             if path is not None and _PathFinder.find_spec(fullname, path) is None:  # std_msgs.srv, rospy.impl
                 parent, _, last = fullname.rpartition(".")
-                typo = _typo_of(last, vars(sys.modules[parent])) if parent in sys.modules else None
+                typo = _typo_of(last, dir(sys.modules[parent])) if parent in sys.modules else None
                 if typo is not None:  # from std_msgs.msg import Strng
                     raise ImportError(f"cannot import name {last!r} from {parent!r}. Did you mean: {typo!r}?")
                 unsupported(f"import {fullname}", CLIENT.MODULE_INSTEAD.get(fullname.split(".")[1]))
