@@ -1,0 +1,1 @@
+"""builtin_interfaces, simulated by mailsim."""

@@ -1,0 +1,1 @@
+"""nav_msgs, simulated by mailsim."""

@@ -1,0 +1,1 @@
+"""rcl_interfaces, simulated by mailsim."""

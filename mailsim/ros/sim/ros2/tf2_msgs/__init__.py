@@ -1,0 +1,1 @@
+"""tf2_msgs, simulated by mailsim."""

@@ -1,0 +1,1 @@
+"""visualization_msgs, simulated by mailsim."""
