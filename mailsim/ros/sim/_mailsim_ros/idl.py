@@ -15,13 +15,18 @@ simulated ``pkg.msg`` module its classes that way. A class behaves as the one ro
 - a metaclass per class (``Metaclass_String``) with rclpy's type-support attributes, which
   ``__import_type_support__`` sets (to the type's name: there is no C type support here).
 
+Unlike rosidl's, the classes are not in modules of their own (``std_msgs.msg._string``, which their
+``__module__`` names, as rosidl's do): pickle and copy find them by their type's name instead.
+
 numpy is imported when the first class with a numeric fixed-size array is made (``PoseWithCovariance``,
-``Odometry``, ``Imu``, ``CameraInfo``, ...); where the node's Python has none, making it raises
-ModuleNotFoundError naming the class, as rosidl's module would fail to import.
+``Imu``, ``CameraInfo``, ...; an ``Odometry`` makes its pose's when constructed); where the node's Python has
+none, making it raises ModuleNotFoundError naming the class, as rosidl's module would fail to import.
 
 Messages cross process boundaries as JSON-ready dicts tagged with their type (:func:`to_wire`,
 :func:`from_wire`), as ROS 1's do: ``{'_t': 'std_msgs/msg/String', 'data': 'x'}``, a numeric sequence or
-array as a list, an octet as an int, a nested message as its own dict.
+array as a list, an octet as an int, a nested message as its own dict. :func:`wrong_field` names the first
+field whose value rclpy could not convert for the middleware (with field checks off, anything can be
+assigned).
 """
 
 from __future__ import annotations
