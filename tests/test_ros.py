@@ -609,3 +609,19 @@ def test_a_sweep_runs_a_node_as_its_controller(cli: Callable[..., CliResult], tm
     assert result.code == 0, result.err
     rows = [json.loads(line) for line in out.read_text(encoding="utf-8").splitlines()]
     assert [row["outcome"] for row in rows] == ["timeout", "timeout"]
+
+
+def test_ros_takes_run_s_replay_options(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    from PIL import Image
+
+    node = _node(tmp_path, "stand.py", "import rospy\nrospy.init_node('stand')\nrospy.spin()\n")
+    out = tmp_path / "stand.gif"
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "2", "-q"]
+    result = cli("ros", node, *args, "--render", out, "--fps", "5", "--speedup", "4")
+    assert result.code == 1, result.err  # the time ran out with the mail left
+    assert f"mailsim: wrote {out} (4 frames at 5 fps, 4x)" in result.err
+    with Image.open(out) as gif:
+        assert gif.info["duration"] == 200  # 5 fps
+    refused = cli("ros", node, *args, "--fps", "5")
+    assert refused.code == 2
+    assert refused.err == "mailsim: error: --fps 5: only used with --render OUT.gif or OUT.mp4 (a replay)\n"

@@ -64,6 +64,16 @@ RenderOption = Annotated[
         help="Also draw the episode: a summary picture (.png) or a replay (.gif; .mp4 with the video extra).",
     ),
 ]
+FpsOption = Annotated[
+    float | None,
+    typer.Option("--fps", min=0.1, max=60, help="Frames per second of a replay (default 10).", show_default=False),
+]
+SpeedupOption = Annotated[
+    float | None,
+    typer.Option(
+        "--speedup", min=0.1, help="Simulated seconds per second of a replay (default 20).", show_default=False
+    ),
+]
 QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="No log lines on stderr.")]
 DeliverOption = Annotated[
     list[str],

@@ -14,6 +14,7 @@ import typer
 from mailsim.cli import run as run_cmd
 from mailsim.cli.common import (
     DeliverOption,
+    FpsOption,
     JsonOption,
     MapOption,
     MaxTimeOption,
@@ -22,6 +23,7 @@ from mailsim.cli.common import (
     RenderOption,
     SeedOption,
     SetOption,
+    SpeedupOption,
     StartOption,
 )
 from mailsim.config import check_value, lookup, setting_key
@@ -70,6 +72,8 @@ def ros(
         ),
     ] = None,
     render: RenderOption = None,
+    fps: FpsOption = None,
+    speedup: SpeedupOption = None,
     quiet: QuietOption = False,
     node_args: Annotated[str, typer.Option(NODE_ARGS, hidden=True)] = "",
 ) -> int:
@@ -98,6 +102,8 @@ def ros(
         max_time=max_time,
         controller=node_spec([str(n) for n in nodes], shlex.split(node_args)),
         render=render,
+        fps=fps,
+        speedup=speedup,
         quiet=quiet,
     )
 

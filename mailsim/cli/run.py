@@ -5,13 +5,14 @@ import traceback
 from collections.abc import Sequence
 from contextlib import AbstractContextManager, nullcontext, redirect_stdout
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING
 
 import typer
 
 from mailsim.cli.common import (
     ControllerOption,
     DeliverOption,
+    FpsOption,
     JsonOption,
     MapOption,
     MaxTimeOption,
@@ -21,6 +22,7 @@ from mailsim.cli.common import (
     RenderOption,
     SeedOption,
     SetOption,
+    SpeedupOption,
     StartOption,
     err,
     print_json,
@@ -51,16 +53,8 @@ def run(
     controller: ControllerOption = "seed",
     planner: PlannerOption = None,
     render: RenderOption = None,
-    fps: Annotated[
-        float | None,
-        typer.Option("--fps", min=0.1, max=60, help="Frames per second of a replay (default 10).", show_default=False),
-    ] = None,
-    speedup: Annotated[
-        float | None,
-        typer.Option(
-            "--speedup", min=0.1, help="Simulated seconds per second of a replay (default 20).", show_default=False
-        ),
-    ] = None,
+    fps: FpsOption = None,
+    speedup: SpeedupOption = None,
     quiet: QuietOption = False,
 ) -> int:
     """Run one episode: follow the line, localize, deliver; exit 0 if every delivery was right, else 1."""
