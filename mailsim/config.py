@@ -346,10 +346,23 @@ class RosConfig:
     )
     stand_speed: float = _key(0.01, Number(lo=0.0), "a delivery manoeuvre is made standing: |v| at most this", "m/s")
     deliver_turn: float = _key(
-        math.pi / 4, Number(lo=0.0, lo_open=True), "a delivery turns in place at least this far, then back", "rad"
+        math.pi / 4,
+        Number(lo=0.0, lo_open=True),
+        "a delivery turns in place at least this far to one side, then back",
+        "rad",
     )
+    back_turn: float = _key(
+        math.pi / 4,
+        Number(lo=0.0, lo_open=True),
+        "a delivery's turn back, from its largest turn, is at least this",
+        "rad",
+    )
+    # The course's 2022-style nodes turn -135 deg and back +98 deg, ending 37 deg off the line, and re-find it.
     back_within: float = _key(
-        math.pi / 12, Number(lo=0.0), "the turn back ends within this of the heading the robot stood with", "rad"
+        math.pi / 3,
+        Number(lo=0.0),
+        "a delivery's turn back ends within this of the heading the robot stood with (then it re-finds the line)",
+        "rad",
     )
     settle_time: float = _key(
         2.0, Number(lo=0.0), "after the last target's delivery, end the episode once this has passed", "s"

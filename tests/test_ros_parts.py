@@ -9,6 +9,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+import pytest
 from support import CliResult
 
 from mailsim.messages import Action, Delivery, Pose
@@ -18,28 +19,57 @@ from mailsim.sim import World
 DT = 0.02
 
 
-def _detect(commands: list[tuple[float, float, float]]) -> list[tuple[float, str]]:
-    """(v, w, seconds) segments through a detector; the (at, side) of each manoeuvre it recognised."""
-    detector = ManoeuvreDetector(stand_speed=0.01, min_turn=math.pi / 4, back_within=math.pi / 12)
+def _detect(commands: list[tuple[float, float, float]]) -> list[tuple[float, str, int]]:
+    """(v, w, seconds) segments through a detector with the default keys; the (at, side, end in degrees) of each
+    manoeuvre it recognised."""
+    detector = ManoeuvreDetector(stand_speed=0.01, min_turn=math.pi / 4, back_turn=math.pi / 4, back_within=math.pi / 3)
     found, t = [], 0.0
     for v, w, seconds in commands:
         for _ in range(round(seconds / DT)):
             m = detector.update(t, v, w, DT)
             if m is not None:
-                found.append((round(m.at, 6), m.side))
+                found.append((round(m.at, 6), m.side, round(math.degrees(m.end))))
             t += DT
     return found
 
 
-def test_a_turn_in_place_and_back_is_a_delivery_either_way() -> None:
-    turn = math.pi / 12  # the report's 6 s quarter turns
-    assert _detect([(0.1, 0, 2), (0, -turn, 6), (0, turn, 6), (0.1, 0, 2)]) == [(8.0, "right")]
+QUARTER = math.pi / 12  # the report's 6 s quarter turns
 
 
-def test_a_u_turn_a_small_turn_or_a_turn_while_driving_is_none() -> None:
-    assert _detect([(0, math.pi / 4, 4), (0.1, 0, 2)]) == []  # half a turn, not back
-    assert _detect([(0, math.pi / 12, 2), (0, -math.pi / 12, 2)]) == []  # 30 degrees only
-    assert _detect([(0.1, math.pi / 12, 6), (0.1, -math.pi / 12, 6)]) == []  # driving, not standing
+@pytest.mark.parametrize(
+    ("commands", "found"),
+    [
+        # the report's: 90 deg in and back, then on along the line
+        ([(0.1, 0, 2), (0, QUARTER, 6), (0, -QUARTER, 6), (0.1, 0, 2)], [(8.0, "left", 0)]),
+        ([(0.1, 0, 2), (0, -QUARTER, 6), (0, QUARTER, 6), (0.1, 0, 2)], [(8.0, "right", 0)]),  # away from the doors
+        # a 2022-style turn: -pi/8 for 4 s held 2 s more (-135 deg), +pi/8 for 4.35 s (+98 deg), 37 deg off
+        ([(0.1, 0, 2), (0, -math.pi / 8, 6), (0, math.pi / 8, 4.36), (0.1, 0.2, 2)], [(8.0, "right", -37)]),
+        # the last delivery, after which the node stands still: the turn back ended when the turning stopped
+        ([(0, QUARTER, 6), (0, -QUARTER, 6), (0, 0, 10)], [(6.0, "left", 0)]),
+        # turned back past the heading it stood with, by less than back_within
+        ([(0, QUARTER, 6), (0, -QUARTER, 8), (0.1, 0, 1)], [(6.0, "left", -30)]),
+    ],
+)
+def test_a_turn_in_place_and_back_to_near_the_line_is_a_delivery(
+    commands: list[tuple[float, float, float]], found: list[tuple[float, str, int]]
+) -> None:
+    assert _detect(commands) == found
+
+
+@pytest.mark.parametrize(
+    "commands",
+    [
+        [(0, math.pi / 4, 4), (0.1, 0, 2)],  # a U-turn: half a turn, then driving off the other way
+        [(0, math.pi / 4, 4), (0, -math.pi / 24, 2), (0.1, 0, 2)],  # a U-turn, squared up by 15 deg
+        [(0, math.pi / 4, 60)],  # spinning in place for ever
+        [(0, QUARTER, 2), (0, -QUARTER, 2), (0.1, 0, 1)] * 3,  # wiggles of 30 deg
+        [(0.1, QUARTER, 6), (0.1, -QUARTER, 6)],  # a turn while driving, not standing
+        [(0, QUARTER, 6), (0, -QUARTER, 2), (0.1, 0, 2)],  # 90 deg in, 30 back (less than back_turn), 60 off
+        [(0, -math.pi / 8, 6), (0, math.pi / 8, 3), (0.1, 0, 2)],  # -135 deg, 68 back, but 68 off (past back_within)
+    ],
+)
+def test_a_u_turn_a_spin_a_wiggle_or_a_turn_while_driving_is_none(commands: list[tuple[float, float, float]]) -> None:
+    assert _detect(commands) == []
 
 
 def test_the_footprint_names_the_office_it_covers_most(galbraith: World) -> None:

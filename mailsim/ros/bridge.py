@@ -213,7 +213,7 @@ class RosNodes:
         """some node published on cmd_vel"""
         self.warned: set[str] = set()
         self.detector = ManoeuvreDetector(
-            stand_speed=cfg.stand_speed, min_turn=cfg.deliver_turn, back_within=cfg.back_within
+            stand_speed=cfg.stand_speed, min_turn=cfg.deliver_turn, back_turn=cfg.back_turn, back_within=cfg.back_within
         )
         self.claims, self.last_claim = 0, math.inf
         self.frame = 0
@@ -248,7 +248,10 @@ class RosNodes:
             self.claims += 1
             self.last_claim = t
             self._remark(
-                t, "INFO", f"delivery manoeuvre recognised: turned {math.degrees(found.turn):+.0f} deg and back"
+                t,
+                "INFO",
+                f"delivery manoeuvre recognised: turned {math.degrees(found.turn):+.0f} deg, then back to "
+                f"{math.degrees(found.end):+.0f} deg",
             )
         done = not self.running or (self.claims >= self.n_targets and t - self.last_claim >= self.cfg.settle_time - EPS)
         return Action(v, w, deliver, done)
