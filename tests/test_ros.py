@@ -37,7 +37,7 @@ _QUICK_RUNS: dict[str, CliResult] = {}
 
 def _quick_run(era: str, cli: Callable[..., CliResult]) -> CliResult:
     if era not in _QUICK_RUNS:
-        _QUICK_RUNS[era] = cli("ros", *NODES[era], *QUICK, "--", "_targets:=7")
+        _QUICK_RUNS[era] = cli("ros", *NODES[era], *QUICK)
     return _QUICK_RUNS[era]
 
 
@@ -59,7 +59,7 @@ def test_each_era_s_node_delivers_at_the_right_office(era: str, cli: Callable[..
 
 def test_the_same_node_and_seed_give_the_same_json(cli: Callable[..., CliResult]) -> None:
     runs = []
-    for result in (_quick_run("2020", cli), cli("ros", *NODES["2020"], *QUICK, "--", "_targets:=7")):
+    for result in (_quick_run("2020", cli), cli("ros", *NODES["2020"], *QUICK)):
         data = json.loads(result.out)
         del data["wall_time_s"]
         runs.append(json.dumps(data, sort_keys=True))
@@ -625,3 +625,26 @@ def test_ros_takes_run_s_replay_options(cli: Callable[..., CliResult], tmp_path:
     refused = cli("ros", node, *args, "--fps", "5")
     assert refused.code == 2
     assert refused.err == "mailsim: error: --fps 5: only used with --render OUT.gif or OUT.mp4 (a replay)\n"
+
+
+TARGETS_NODE = """\
+import rospy
+rospy.init_node("targets")
+targets = rospy.get_param("/targets")
+targets.remove(targets[0])  # a copy, as rospy's comes from the parameter server each time
+rospy.loginfo("%r %r %r", rospy.get_param("/targets"), rospy.get_param("targets"), rospy.get_param_names())
+"""
+
+
+@pytest.mark.parametrize("deliver", [["7", "9", "0"], ["random:2"]])
+def test_the_targets_are_the_global_parameter_targets(
+    deliver: list[str], cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    node = _node(tmp_path, "targets.py", TARGETS_NODE)
+    args = ["--map", "galbraith", "--deliver", *deliver, "--seed", "1", "--max-time", "0.1", "--json"]
+    data = json.loads(cli("ros", node, *args).out)
+    targets = data["targets"]
+    assert targets == [7, 9, 0] if deliver[0] == "7" else len(targets) == 2  # random:2: two drawn from the seed
+    [line] = [t for t in _log_texts(data) if t.startswith("[INFO]")]
+    assert line.endswith(f"]: {targets!r} {targets!r} ['/targets']")
+

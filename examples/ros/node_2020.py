@@ -6,7 +6,7 @@ line callback, which blocks: 3 s rolling into an office, 3 s standing, a 12 s de
 Rate(50).sleep() after every command. The main thread reads the keyboard through termios until Ctrl-C;
 a finally block stops the robot.
 
-    mailsim ros examples/ros/node_2020.py --map galbraith --deliver 7 9 0 -- _targets:=7,9,0
+    mailsim ros examples/ros/node_2020.py --map galbraith --deliver 7 9 0
 """
 
 import math
@@ -120,7 +120,7 @@ if __name__ == "__main__":
     colour_map = [3, 1, 0, 3, 1, 2, 0, 2, 1, 0, 3]
     colour_codes = [[72, 255, 72], [255, 174, 0], [145, 145, 255], [255, 255, 0]]
     rospy.init_node("mail_robot_2020")
-    targets = [int(t) for t in str(rospy.get_param("~targets", "7,9,0")).split(",")]
+    targets = rospy.get_param("/targets")  # the offices to deliver to: mailsim sets it from --deliver
     robot = MailRobot(colour_map, colour_codes, targets)
     rospy.sleep(0.5)
     try:

@@ -4,7 +4,7 @@
 The callbacks only store the latest reading; a `while not rospy.is_shutdown()` loop in main does the
 driving, and blocks in it (rospy.sleep) to stand at offices and to deliver.
 
-    mailsim ros examples/ros/node_2021.py --map galbraith --deliver 7 9 0 -- _targets:=7,9,0
+    mailsim ros examples/ros/node_2021.py --map galbraith --deliver 7 9 0
 """
 
 import math
@@ -89,7 +89,7 @@ class Robot:
 
 if __name__ == "__main__":
     rospy.init_node("mail_robot_2021")
-    robot = Robot([int(t) for t in str(rospy.get_param("~targets", "7,9,0")).split(",")])
+    robot = Robot(rospy.get_param("/targets"))  # the offices to deliver to: mailsim sets it from --deliver
     rate = rospy.Rate(20)
     try:
         while not rospy.is_shutdown():

@@ -4,7 +4,7 @@
 The node object is made before rospy.init_node, and a Rate(10) main loop runs a state machine that never
 blocks: each state ends at a time on the ROS clock.
 
-    mailsim ros examples/ros/node_2022.py --map galbraith --deliver 7 9 0 -- _targets:=7,9,0
+    mailsim ros examples/ros/node_2022.py --map galbraith --deliver 7 9 0
 """
 
 import math
@@ -94,7 +94,7 @@ node = MailNode()
 
 if __name__ == "__main__":
     rospy.init_node("mail_robot_2022", anonymous=True)
-    node.targets = [int(t) for t in str(rospy.get_param("~targets", "7,9,0")).split(",")]
+    node.targets = rospy.get_param("/targets")  # the offices to deliver to: mailsim sets it from --deliver
     rospy.on_shutdown(lambda: node.send(0, 0))
     rate = rospy.Rate(10)
     while not rospy.is_shutdown():

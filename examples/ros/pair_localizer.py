@@ -44,5 +44,5 @@ class Localizer:
 
 if __name__ == "__main__":
     rospy.init_node("localizer")
-    Localizer([int(t) for t in str(rospy.get_param("~targets", "7,9,0")).split(",")])
+    Localizer(rospy.get_param("/targets"))  # the offices to deliver to: mailsim sets it from --deliver
     rospy.spin()

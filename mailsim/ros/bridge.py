@@ -224,7 +224,9 @@ class RosNodes:
         clock = {"wall": WALL_EPOCH, "gazebo": cfg.launch_delay, "mode": cfg.clock}
         for path in self.paths:  # each node's random numbers drawn from the controller's stream
             seed = int(ctx.rng.integers(2**32))
-            proc = NodeProcess(path, self.args, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead)
+            proc = NodeProcess(
+                path, self.args, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead, targets=ctx.targets
+            )
             self.procs.append(proc)
         for i, proc in enumerate(self.procs):
             self._take(i, proc.receive())

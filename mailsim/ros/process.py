@@ -53,6 +53,8 @@ class NodeProcess:
         clock: what its clocks read at its start (``wall``, ``gazebo``) and which of them is ROS time
             (``mode``): see ``_mailsim_ros.world.Clock``.
         ahead: take a process started ahead of time for the same launch, if one waits (see :class:`_Spares`).
+        targets: the offices the episode delivers to, which the client library gives the node as a parameter
+            (rospy's global ``/targets``).
     """
 
     def __init__(
@@ -66,6 +68,7 @@ class NodeProcess:
         clock: dict[str, Any] | None = None,
         *,
         ahead: bool = True,
+        targets: Sequence[int] = (),
     ) -> None:
         self.path, self.guard, self.python = path, guard, python
         self._answered = False
@@ -77,7 +80,8 @@ class NodeProcess:
         self.channel = Channel(self._r, self._w)
         self.alive = True
         clock = clock or {"wall": WALL_EPOCH, "gazebo": 0.0, "mode": "robot"}
-        start = {"guard": guard, "poll_step": poll_step, "seed": seed, "args": list(args), "clock": clock}
+        start = {"guard": guard, "poll_step": poll_step, "seed": seed, "args": list(args), "clock": clock,
+                 "targets": [int(t) for t in targets]}  # fmt: skip
         self.channel.write({"op": Op.START, **start})
 
     def send(self, op: Op, **fields: Any) -> Reply:

@@ -66,6 +66,7 @@ def main():
     world.CLOCK.set(start["clock"])
     seed = int(start["seed"])
     GRAPH.pid = 1000 + seed % 4_000_000  # a process id for anonymous names, as Linux's go: the same run to run
+    GRAPH.targets = [int(t) for t in start.get("targets", ())]
     NODE_FILES.add(path)
     runtime = Runtime(channel, float(start["guard"]))
     sys.argv = [path, *start["args"]]

@@ -73,6 +73,9 @@ class Graph:
         """the node's exit status once its main ended"""
         self.pid = 1
         """what the process's id reads as (an anonymous name's suffix): one per node, from its seed"""
+        self.targets = []
+        """the offices the episode delivers to, which each client library gives its nodes as a parameter (rospy's
+        global ``/targets``)"""
         self.shut_down = False
         """the client library has shut down (a ``KeyboardInterrupt`` out of the node's main is then no failure)"""
         self.at_end = []

@@ -66,7 +66,8 @@ class Op(str, enum.Enum):
     """mailsim's commands, each answered by one :class:`Reply`."""
 
     START = "start"
-    """the node's start: ``args``, ``guard``, ``poll_step``, ``seed``, ``clock`` (answered once it first waits)"""
+    """the node's start: ``args``, ``guard``, ``poll_step``, ``seed``, ``clock``, ``targets`` (answered once it
+    first waits)"""
     ADVANCE = "advance"
     """``now`` is the time; ``msgs`` arrive; the node may run until ``until``"""
     INPUT = "input"

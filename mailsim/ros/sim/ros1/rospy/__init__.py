@@ -6,6 +6,7 @@ Anything of rospy's that is not here (services, actions, ...) stops the node wit
 from __future__ import annotations
 
 import contextlib
+import copy
 import signal as _signal
 import sys
 
@@ -466,9 +467,11 @@ _missing = object()
 
 
 def get_param(param_name, default=_missing):
+    """The parameter's value: a copy of it, as rospy's comes from the parameter server each time."""
     key = NODE.resolve(param_name)
     if key in NODE.params:
-        return NODE.params[key]
+        value = NODE.params[key]
+        return value if type(value) in (int, float, str, bool) else copy.deepcopy(value)
     if default is _missing:
         raise KeyError(param_name)
     return default

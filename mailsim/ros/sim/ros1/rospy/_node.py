@@ -69,7 +69,8 @@ class RosNode:
         self.remaps = {}
         self.mappings = {}
         """the ``name:=value`` arguments as written (rospy's ``remap_name`` looks names up in them)"""
-        self.params = {}
+        self.params = {"/targets": list(GRAPH.targets)}
+        """the parameter server, as this node sees it: mailsim's ``/targets``, the node's own ``_param:=value``"""
         self.subs = {}
         self.once = set()
         self.throttle = {}
