@@ -84,17 +84,21 @@ class EpisodeResult:
     delivery_confidence: float | None = None
     """the belief at which the controller said it delivers (its ``delivery_confidence``), or None
     when it did not say; pictures draw this threshold and no other"""
+    done_is_finish: bool = True
+    """the controller's ``done`` marks when it finished its task; False for one whose ``done`` comes later
+    (its ``done_is_finish = False``: the ROS bridge's, ``ros.settle_time`` after a node's last delivery)"""
 
     @property
     def finish_time_s(self) -> float | None:
         """When the task was finished, simulated seconds; None unless the episode succeeded.
 
         The time the controller said done; for a controller that never says done (the episode ran to
-        ``sim.max_time``), the time of its last delivery.
+        ``sim.max_time``), or whose done is not when it finished (:attr:`done_is_finish`), the time of its
+        last delivery.
         """
         if not self.success:
             return None
-        if self.ended is EndReason.DONE:
+        if self.ended is EndReason.DONE and self.done_is_finish:
             return self.sim_time_s
         return max(d.t for d in self.deliveries if d.correct)
 
@@ -380,6 +384,9 @@ class Episode:
         self._lost: Event | None = None
         self.controller = controller
         self._delivery_confidence: float | None = None
+        scored = getattr(controller, "scored", None)
+        self._scored: Callable[[DeliveryRecord], None] | None = scored if callable(scored) else None
+        self._done_is_finish = getattr(controller, "done_is_finish", True) is not False
         if controller is not None:
             try:
                 controller.reset(self.context)
@@ -527,6 +534,8 @@ class Episode:
             nearest = min(candidates, key=lambda i: (_loop_gap(s, spec.offices[i].s, spec.loop.length), i))
             record = task.score(claim, self.world.footprint_office(pose), t, target=nearest)
         self._log.add(Event(t, EventKind.DELIVERED, record.fields()))
+        if self._scored is not None:
+            self._scored(record)
         return task.reward(record)
 
     def result(self) -> EpisodeResult:
@@ -559,6 +568,7 @@ class Episode:
             trajectory=np.asarray(poses, dtype=float).reshape(-1, 3),
             dt=sim.dt,
             delivery_confidence=self._told_confidence(),
+            done_is_finish=self._done_is_finish,
             ended=EndReason.LEFT_MAP if sim.off_map else EndReason.DONE if self._finished else EndReason.TIME_LIMIT,
         )
         return self._result

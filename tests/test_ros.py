@@ -48,6 +48,10 @@ def test_each_era_s_node_delivers_at_the_right_office(era: str, cli: Callable[..
     data = json.loads(result.out)  # stdout holds exactly the one JSON object
     assert data["outcome"] == "success"
     assert [(d["target"], d["office"], d["turn"]) for d in data["deliveries"]] == [(7, 7, "left")]
+    # the episode ends ros.settle_time after the last delivery; the node finished at that delivery
+    assert data["end_reason"] == "done"
+    assert data["finish_time_s"] == data["deliveries"][-1]["t"]
+    assert data["sim_time_s"] == pytest.approx(data["finish_time_s"] + 2.0, abs=0.03)
     assert data["controller"].startswith("ros:")
     assert data["config"]["ros"]["camera_rate"] == 8.0
     logs = _log_texts(data)
@@ -648,3 +652,21 @@ def test_the_targets_are_the_global_parameter_targets(
     [line] = [t for t in _log_texts(data) if t.startswith("[INFO]")]
     assert line.endswith(f"]: {targets!r} {targets!r} ['/targets']")
 
+
+def test_a_delivery_at_an_office_that_is_not_a_target_is_warned_of(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    source = (EXAMPLES / "node_2021.py").read_text(encoding="utf-8")
+    hard_coded = source.replace('rospy.get_param("/targets")', "[7, 9, 0]")  # as students wrote it
+    assert hard_coded != source
+    node = _node(tmp_path, "hard_coded.py", hard_coded)
+    args = ["--map", "galbraith", "--deliver", "9", "--seed", "1", "--max-time", "135", "--json"]
+    result = cli("ros", node, *args)
+    assert result.code == 1
+    data = json.loads(result.out)
+    assert [(d["target"], d["office"], d["correct"]) for d in data["deliveries"]] == [(9, 7, False)]
+    warnings = [e["text"] for e in data["events"] if e["kind"] == "log" and e["level"] == "WARN"]
+    assert warnings == [
+        "mail_robot_2021 delivered at office 7, which is not a target (9); mailsim gives the nodes the targets as "
+        "the global parameter /targets (rospy.get_param('/targets'))"
+    ]

@@ -82,8 +82,12 @@ class Controller(Protocol):
     """Anything with ``reset`` and ``act``; register it by name or pass ``module:Class``.
 
     Optional, found by name: ``close()``, called when an episode ends however it ends (release what
-    ``reset`` acquired); and a class attribute ``reusable = True``, saying that ``reset`` starts a
-    new episode from scratch, so that a sweep worker may keep one instance for all its episodes.
+    ``reset`` acquired); a class attribute ``reusable = True``, saying that ``reset`` starts a
+    new episode from scratch, so that a sweep worker may keep one instance for all its episodes;
+    ``scored(record)``, told each of its deliveries as the episode scored it (a
+    :class:`~mailsim.task.DeliveryRecord`, ground truth included), after the step that claimed it; and a class
+    attribute ``done_is_finish = False``, saying that its ``done`` comes after it finished (the ROS bridge's, a
+    settle time after a node's last delivery), so that its time to finish is its last delivery's.
     """
 
     def reset(self, ctx: ControllerContext) -> None:

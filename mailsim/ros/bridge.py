@@ -27,7 +27,7 @@ import shlex
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from mailsim.config import RosConfig, check_value, lookup, parse_setting, setting_key
 from mailsim.control.base import Controller, ControllerContext, Recorder
@@ -174,12 +174,25 @@ scheme = Scheme(make, files=_sources, early=started_early, sections=("ros",))
 """``ros:``: ROS nodes as the controller, registered under the ``mailsim.schemes`` entry point ``ros``."""
 
 
+class Scored(Protocol):
+    """What the bridge reads of a scored delivery (a :class:`~mailsim.task.DeliveryRecord`, a layer above)."""
+
+    @property
+    def office(self) -> int | None: ...
+
+    @property
+    def t(self) -> float: ...
+
+
 class RosNodes:
     """The nodes in ``paths``, run with ``args``, as one controller (see the module's description).
 
     ``ahead``: a node's process may be one started ahead, during an earlier episode of the same node file
     (see :class:`~mailsim.ros.process.NodeProcess`); the run is the same either way, only its start is quicker.
     """
+
+    done_is_finish = False
+    """Its ``done`` comes ``ros.settle_time`` after a node's last delivery: the node finished at that delivery."""
 
     def __init__(self, paths: Sequence[Path], args: Sequence[str] = (), *, ahead: bool = True) -> None:
         self.paths, self.args, self.ahead = list(paths), list(args), ahead
@@ -191,7 +204,7 @@ class RosNodes:
         self.close()
         cfg: RosConfig = ctx.config.ros
         self.cfg, self.dt, self.recorder = cfg, ctx.config.sim.dt, ctx.recorder
-        self.n_targets = len(ctx.targets)
+        self.n_targets, self.targets = len(ctx.targets), tuple(ctx.targets)
         python = interpreter(cfg.python)
         self.names: list[dict[int, str]] = [{} for _ in self.paths]
         """each process's nodes' names by their number in it"""
@@ -211,6 +224,8 @@ class RosNodes:
         self.last_cmd = 0.0
         self.driven = False
         """some node published on cmd_vel"""
+        self.driver = 0
+        """the process whose node published the cmd_vel the robot drives by"""
         self.warned: set[str] = set()
         self.detector = ManoeuvreDetector(
             stand_speed=cfg.stand_speed, min_turn=cfg.deliver_turn, back_turn=cfg.back_turn, back_within=cfg.back_within
@@ -257,6 +272,18 @@ class RosNodes:
             )
         done = not self.running or (self.claims >= self.n_targets and t - self.last_claim >= self.cfg.settle_time - EPS)
         return Action(v, w, deliver, done)
+
+    def scored(self, record: Scored) -> None:
+        """A delivery the episode scored (a :class:`~mailsim.task.DeliveryRecord`): one at an office that is not a
+        target says where the node's are."""
+        if record.office is not None and record.office not in self.targets:
+            targets = " ".join(str(t) for t in self.targets)
+            self._remark(
+                record.t,
+                "WARN",
+                f"{self._name(self.driver)} delivered at office {record.office}, which is not a target ({targets}); "
+                "mailsim gives the nodes the targets as the global parameter /targets (rospy.get_param('/targets'))",
+            )
 
     def close(self) -> None:
         """Shut the nodes down as a person would (Ctrl-C, SIGINT), give them ``ros.grace``, end them."""
@@ -400,7 +427,7 @@ class RosNodes:
             if kind is Publish:
                 if record.topic == CMD_VEL and record.type in TWISTS:
                     self.v, self.w, others = velocity(record.msg)
-                    self.last_cmd, self.driven = stamp, True
+                    self.last_cmd, self.driven, self.driver = stamp, True, i
                     if others and "others" not in self.warned:
                         self.warned.add("others")
                         self._remark(
