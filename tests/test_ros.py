@@ -670,3 +670,56 @@ def test_a_delivery_at_an_office_that_is_not_a_target_is_warned_of(
         "mail_robot_2021 delivered at office 7, which is not a target (9); mailsim gives the nodes the targets as "
         "the global parameter /targets (rospy.get_param('/targets'))"
     ]
+
+
+PING = """\
+import rospy
+from std_msgs.msg import Int32
+rospy.init_node("{name}")
+pub = rospy.Publisher("{out}", Int32, queue_size=10)
+rospy.Subscriber("{into}", Int32, lambda msg: pub.publish(msg.data + 1))
+rospy.sleep(0.5)
+if "{name}" == "ping":
+    pub.publish(0)
+rospy.spin()
+"""
+
+
+def test_nodes_answering_each_other_at_one_instant_are_stopped_in_one_line(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    ping = _node(tmp_path, "ping.py", PING.format(name="ping", out="ping", into="pong"))
+    pong = _node(tmp_path, "pong.py", PING.format(name="pong", out="pong", into="ping"))
+    result = cli("ros", ping, pong, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "5")
+    assert result.code == 3
+    assert result.err.splitlines()[-2:-1] == [
+        "mailsim: stopped nodes ping and pong: they published to each other 1000 times at 0.50 s without waiting "
+        "on ROS time, so simulated time could not move: ping (ping -> pong), pong (pong -> ping)"
+    ]
+    assert "no node published on cmd_vel" not in result.err  # the stop says why
+
+
+ECHO = """\
+import rospy
+from std_msgs.msg import Int32
+rospy.init_node("echo")
+ping = rospy.Publisher("ping", Int32, queue_size=10)
+pong = rospy.Publisher("pong", Int32, queue_size=10)
+rospy.Subscriber("ping", Int32, lambda msg: pong.publish(msg.data + 1))
+rospy.Subscriber("pong", Int32, lambda msg: ping.publish(msg.data + 1))
+rospy.sleep(0.5)
+ping.publish(0)
+rospy.spin()
+"""
+
+
+def test_callbacks_answering_each_other_in_one_node_are_stopped(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "echo.py", ECHO)
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "5", "--set", "ros.wall_guard=1"]
+    result = cli("ros", node, *args)
+    assert result.code == 3
+    assert re.search(
+        r"mailsim: stopped node echo: its threads \(callback /ping, callback /pong\) ran 1 s at 0\.50 s handing each "
+        r"other the turn without waiting on ROS time \(a callback answering another's messages with its own\?\)\n",
+        result.err,
+    ), result.err

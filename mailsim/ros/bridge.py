@@ -55,6 +55,9 @@ __all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_nod
 
 EPS = 1e-9
 CTRL_C = b"\x03"
+MAX_ROUNDS = 1000
+"""Rounds of messages routed between node processes at one instant before the nodes are stopped: a relay through
+a launch file's nodes takes a round per node, nodes that answer each other's every message never end."""
 
 
 def node_spec(files: Sequence[str], args: Sequence[str] = ()) -> str:
@@ -219,6 +222,8 @@ class RosNodes:
         """some process is still running"""
         self.queue: list[tuple[float, int, int, Any]] = []
         self.routed: list[list[list[Any]]] = [[] for _ in self.paths]
+        self.flows: dict[tuple[int, str, int], int] = {}
+        """messages routed between processes in this round of an instant, by (from, topic, to)"""
         self.seq = 0
         self.v = self.w = 0.0
         self.last_cmd = 0.0
@@ -337,7 +342,9 @@ class RosNodes:
             self.next_frame = math.ceil(self.frame / self.cfg.camera_rate / self.dt - 1e-6) * self.dt
         single = len(self.procs) == 1
         until = self.next_frame if single else t
+        rounds = 0
         while True:
+            self.flows.clear()
             for i, proc in enumerate(self.procs):
                 if self.state[i] is not State.RUNNING:
                     continue
@@ -345,8 +352,24 @@ class RosNodes:
                 self._take(i, proc.send(Op.ADVANCE, now=t, until=until, msgs=msgs))
             if single or not any(self.routed[i] for i in range(len(self.procs)) if self.state[i] is State.RUNNING):
                 break
+            rounds += 1
+            if rounds >= MAX_ROUNDS:
+                self._endless(t, rounds)
         nexts = [r for r in self.next_wake if r is not None]
         self.next_contact = min([self.next_frame, *nexts])
+
+    def _endless(self, t: float, rounds: int) -> None:
+        """Stop nodes that kept answering each other's messages at one instant: simulated time could not move."""
+        busiest = sorted(self.flows.items(), key=lambda item: (-item[1], item[0]))
+        flows = ", ".join(f"{topic.lstrip('/')} ({self._name(i)} -> {self._name(j)})" for (i, topic, j), _ in busiest)
+        for i in range(len(self.procs)):
+            if self.state[i] is State.RUNNING:
+                self._set_state(i, State.BUSY)  # stopped, as a node holding the clock is: ended, not asked to quit
+        raise ControllerCrash(
+            f"mailsim: stopped nodes {' and '.join(sorted({self._name(i) for i in range(len(self.procs))}))}: they "
+            f"published to each other {rounds} times at {t:.2f} s without waiting on ROS time, so simulated time "
+            f"could not move: {flows}"
+        )
 
     def _take(self, i: int, reply: Reply) -> None:
         """Act on a node's reply: bookkeeping now, velocities and log lines when their time comes."""
@@ -367,6 +390,7 @@ class RosNodes:
                     for j, subs in enumerate(self.subs):
                         if j != i and subs.get(record.topic) == record.type:
                             self.routed[j].append([record.topic, record.type, record.msg])
+                            self.flows[(i, record.topic, j)] = self.flows.get((i, record.topic, j), 0) + 1
                 self.seq += 1
                 stamp = float(record.t)
                 if queue and stamp < queue[-1][0]:

@@ -63,8 +63,10 @@ class Runtime:
         self.channel, self.guard = channel, guard
         self.lock = threading.Lock()
         self.busy = False
+        self.replies = 0
 
     def reply(self):
+        self.replies += 1
         out, GRAPH.out = GRAPH.out, []
         reply = Reply(SCHED.now, SCHED.next_deadline(), out, GRAPH.state, GRAPH.failure, GRAPH.exited)
         with self.lock:
@@ -107,20 +109,36 @@ class Runtime:
             os._exit(0)
 
     def watch(self):
-        """The wall-clock guard: a thread that holds the turn ``guard`` seconds is reported, with where it is."""
-        last, held = -1, 0.0
+        """The wall-clock guard: a thread that holds the turn ``guard`` seconds is reported, with where it is; so are
+        threads that hand the turn to each other for as long without the clock moving (answering each other's
+        messages at one instant)."""
+        last, held, replies, busy = -1, 0.0, -1, 0.0
         while True:
             _real_sleep(0.25)
             task, progress = SCHED.current, SCHED.progress
+            if task is None or self.replies != replies:
+                replies, busy = self.replies, 0.0
+            else:
+                busy += 0.25
             if task is None or progress != last:
                 last, held = progress, 0.0
-                continue
-            held += 0.25
+                if busy < self.guard:
+                    continue
+            else:
+                held += 0.25
             if held >= self.guard:
                 text = f"thread {task.name!r} ran {self.guard:g} s without waiting, at {where(task)}"
-                out, GRAPH.out = GRAPH.out, []  # what it logged before it held on: the lines that explain it
-                reply = Reply(SCHED.now, None, out, State.BUSY, Failure(text), None)
-                with self.lock:
-                    self.busy = True
-                    self.channel.write(reply.wire())
-                return
+            elif busy >= self.guard:
+                names = ", ".join(sorted(t.name for t in list(SCHED.tasks.values()) if t is not SCHED.main))
+                text = (
+                    f"its threads ({names}) ran {self.guard:g} s at {SCHED.now:.2f} s handing each other the turn "
+                    "without waiting on ROS time (a callback answering another's messages with its own?)"
+                )
+            else:
+                continue
+            out, GRAPH.out = GRAPH.out, []  # what it logged before it held on: the lines that explain it
+            reply = Reply(SCHED.now, None, out, State.BUSY, Failure(text), None)
+            with self.lock:
+                self.busy = True
+                self.channel.write(reply.wire())
+            return
