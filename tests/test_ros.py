@@ -723,3 +723,25 @@ def test_callbacks_answering_each_other_in_one_node_are_stopped(cli: Callable[..
         r"other the turn without waiting on ROS time \(a callback answering another's messages with its own\?\)\n",
         result.err,
     ), result.err
+
+
+@pytest.mark.parametrize(
+    ("twist", "field"),
+    [("Twist(Vector3(0.1, 0, 0), Vector3(0, 0, w))", "angular.z = nan"),
+     ("TwistStamped(twist=Twist(Vector3(float('inf'), 0, 0), Vector3()))", "twist.linear.x = inf")],
+)  # fmt: skip
+def test_a_velocity_that_is_not_a_number_names_the_publish_call(
+    twist: str, field: str, cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    source = (
+        "import rospy\nfrom geometry_msgs.msg import Twist, TwistStamped, Vector3\nrospy.init_node('drive')\n"
+        f"pub = rospy.Publisher('cmd_vel', {twist.split('(')[0]}, queue_size=1)\nw = float('nan')\nrospy.sleep(1)\n"
+        f"pub.publish({twist})\nrospy.spin()\n"
+    )
+    node = _node(tmp_path, "drive.py", source)
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "3")
+    assert result.code == 3
+    assert result.err.splitlines()[-1] == (
+        f"mailsim: error: {node}:7: drive published cmd_vel with {field}; mailsim drives the robot with finite "
+        "numbers, linear.x in m/s and angular.z in rad/s (exit status 3)"
+    )

@@ -32,7 +32,7 @@ from typing import Any, Protocol
 from mailsim.config import RosConfig, check_value, lookup, parse_setting, setting_key
 from mailsim.control.base import Controller, ControllerContext, Recorder
 from mailsim.control.registry import Scheme
-from mailsim.errors import ControllerCrash, ControllerError, MailsimError
+from mailsim.errors import ContractError, ControllerCrash, ControllerError, MailsimError
 from mailsim.messages import Action, CameraReading, Delivery
 from mailsim.ros.manoeuvre import ManoeuvreDetector
 from mailsim.ros.process import WALL_EPOCH, NodeProcess, started_ahead
@@ -451,6 +451,8 @@ class RosNodes:
             if kind is Publish:
                 if record.topic == CMD_VEL and record.type in TWISTS:
                     self.v, self.w, others = velocity(record.msg)
+                    if not (math.isfinite(self.v) and math.isfinite(self.w)):
+                        self._not_finite(i, record)
                     self.last_cmd, self.driven, self.driver = stamp, True, i
                     if others and "others" not in self.warned:
                         self.warned.add("others")
@@ -462,6 +464,16 @@ class RosNodes:
             elif kind is Print:
                 self.recorder.log(stamp, self._name(i), record.stream, record.text)
         del queue[:k]
+
+    def _not_finite(self, i: int, record: Publish) -> None:
+        """A velocity on cmd_vel that is NaN or infinite: named by its field and the node's publish call."""
+        field, value = ("linear.x", self.v) if not math.isfinite(self.v) else ("angular.z", self.w)
+        if record.type == "geometry_msgs/TwistStamped":
+            field = "twist." + field
+        raise ContractError(
+            f"{record.where or self.paths[i]}: {self._name(i, record.node)} published cmd_vel with {field} = {value}; "
+            "mailsim drives the robot with finite numbers, linear.x in m/s and angular.z in rad/s"
+        )
 
     def _remark(self, t: float, level: str, text: str) -> None:
         recorder: Recorder = self.recorder

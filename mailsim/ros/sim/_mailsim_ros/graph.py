@@ -120,7 +120,10 @@ class Graph:
         inbox.notify("unregistered")
 
     def publish(self, node, topic, type_name, wire, latch=False, reliable=True, where=None):
-        """``wire`` goes to mailsim, and to the process's own inboxes of ``type_name`` on ``topic``."""
+        """``wire`` goes to mailsim, and to the process's own inboxes of ``type_name`` on ``topic``. A velocity that
+        is not a finite number goes with the ``file:line`` of the publish call, which mailsim names."""
+        if where is None and topic == CMD_VEL and not _finite(wire):
+            where = caller(1)
         self.emit(Publish(SCHED.now, node, topic, type_name, wire, where))
         if latch:
             self.latched[topic] = (type_name, wire)
@@ -162,6 +165,21 @@ class Graph:
         """The node's main ended, by itself or by failing: the clock moves no further on its own."""
         return self.state is not State.RUNNING
 
+
+def _finite(value):
+    """Whether every number in a wire message is finite (no NaN, no infinity)."""
+    kind = type(value)
+    if kind is float:
+        return value - value == 0.0
+    if kind is dict:
+        return all(_finite(v) for v in value.values())
+    if kind is list:
+        return all(_finite(v) for v in value)
+    return True
+
+
+CMD_VEL = "/cmd_vel"
+"""The topic mailsim drives the robot from."""
 
 GRAPH = Graph()
 
