@@ -44,6 +44,7 @@ from mailsim.ros.sim._mailsim_ros.protocol import (
     Op,
     Print,
     Publish,
+    Raised,
     Reply,
     State,
     Subscribe,
@@ -232,6 +233,8 @@ class RosNodes:
         self.driver = 0
         """the process whose node published the cmd_vel the robot drives by"""
         self.warned: set[str] = set()
+        self.raised: dict[tuple[int, int, str], tuple[int, float, Raised]] = {}
+        """how often each node's callback raised, from when, and the first time's record"""
         self.detector = ManoeuvreDetector(
             stand_speed=cfg.stand_speed, min_turn=cfg.deliver_turn, back_turn=cfg.back_turn, back_within=cfg.back_within
         )
@@ -313,6 +316,7 @@ class RosNodes:
                         f"{self._name(i)} had not exited {self.cfg.grace:g} s after Ctrl-C and SIGINT; ended it",
                     )
             self._flush(math.inf)
+            self._sum_up_raised(t_end)
             self._warn_unpublished(t_end)
             self._warn_undriven(t_end)
         finally:
@@ -403,7 +407,9 @@ class RosNodes:
         self._set_state(i, reply.state)
         failure = reply.failure or Failure("")
         if reply.state is State.UNSUPPORTED:
-            raise ControllerError(f"{failure.where or self.paths[i]}: {failure.text}")
+            where = failure.where or str(self.paths[i])
+            # a failure whose text begins with its place is a sentence about it ("node.py:3 imports cv2, which ...")
+            raise ControllerError(failure.text if failure.text.startswith(where + " ") else f"{where}: {failure.text}")
         if reply.state.stopped:
             self._flush(math.inf)  # what the node logged up to its failure: the lines that explain it
         if reply.state is State.CRASHED:
@@ -463,7 +469,30 @@ class RosNodes:
                 self.recorder.log(stamp, self._name(i, record.node), record.level, record.line)
             elif kind is Print:
                 self.recorder.log(stamp, self._name(i), record.stream, record.text)
+            elif kind is Raised:
+                self._raised(stamp, i, record)
         del queue[:k]
+
+    def _raised(self, t: float, i: int, record: Raised) -> None:
+        """A node's callback raised (its log said so): counted, and what mailsim knows of it said once."""
+        key = (i, record.node, record.callback)
+        count, first_t, first = self.raised.get(key, (0, t, record))
+        self.raised[key] = (count + 1, first_t, first)
+        if record.hint is not None and record.hint not in self.warned:
+            self.warned.add(record.hint)
+            self._remark(t, "WARN", record.hint.removeprefix("mailsim: "))
+
+    def _sum_up_raised(self, t: float) -> None:
+        """One line for each callback that raised more than once: its log shows each time, this the count."""
+        for (i, node, callback), (count, first_t, first) in sorted(self.raised.items(), key=lambda kv: kv[1][1]):
+            if count > 1:
+                where = f", {first.where}" if first.where else ""
+                self._remark(
+                    t,
+                    "WARN",
+                    f"{self._name(i, node)}: callback {callback} raised {count} times (first at {first_t:.2f} s: "
+                    f"{first.error}{where})",
+                )
 
     def _not_finite(self, i: int, record: Publish) -> None:
         """A velocity on cmd_vel that is NaN or infinite: named by its field and the node's publish call."""

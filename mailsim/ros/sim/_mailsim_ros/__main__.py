@@ -15,7 +15,7 @@ import runpy
 import sys
 import threading
 
-from . import world
+from . import faults, world
 from .graph import GRAPH, NODE_FILES
 from .protocol import Channel, Op, State
 from .runtime import Runtime
@@ -46,7 +46,11 @@ def _run(path):
     except KeyboardInterrupt:
         return 0 if GRAPH.shut_down else 130
     except BaseException as exc:
-        GRAPH.fail(State.CRASHED, _traceback(exc), exc)
+        missing = faults.missing_module(exc)
+        if missing is not None:  # bad input: an interpreter without a module the node imports
+            GRAPH.fail(State.UNSUPPORTED, missing, exc)
+        else:
+            GRAPH.fail(State.CRASHED, faults.crash_text(exc, _traceback(exc)), exc)
     return 0
 
 

@@ -16,8 +16,14 @@ INTEGER = {"int8", "int16", "int32", "int64", "uint8", "uint16", "uint32", "uint
 FLOAT = {"float32", "float64"}
 
 
-_NUMERIC = FLOAT | INTEGER | {"bool"}
-"""Field types an int serialises as (a float too, as struct packs an int as a double)."""
+_RANGES = {
+    **{f"int{b}": (-(2 ** (b - 1)), 2 ** (b - 1) - 1) for b in (8, 16, 32, 64)},
+    **{f"uint{b}": (0, 2**b - 1) for b in (8, 16, 32, 64)},
+    "byte": (-128, 127),
+    "char": (0, 255),
+    "bool": (0, 255),
+}
+"""What each integer field type's struct code packs (genpy packs a bool as an unsigned byte)."""
 
 _SCALAR_DEFAULTS = {**dict.fromkeys(INTEGER, 0), **dict.fromkeys(FLOAT, 0.0), "string": "", "bool": False}
 """The (immutable) default of each scalar field type."""
@@ -52,23 +58,23 @@ class Message:
     _slot_types = []
 
     def __init__(self, *args, **kwds):
+        # genpy.Message.__init__'s rules and words; a field given as None takes its default, as genpy's
+        # generated classes give it
         slots, slot_types = self.__slots__, self._slot_types
+        if args and kwds:
+            raise TypeError("Message constructor may only use args OR keywords, not both")
         if args:
-            if kwds:
-                raise TypeError(f"{self._type}: give fields either positionally or by keyword, not both")
-            n = len(args)
-            if n > len(slots):
-                raise TypeError(f"{self._type} takes {len(slots)} fields, got {n}")
-            for name, value in zip(slots, args):
-                setattr(self, name, value)
-            for name, slot_type in zip(slots[n:], slot_types[n:]):
-                setattr(self, name, _default(slot_type))
+            if len(args) != len(slots):
+                raise TypeError(f"Invalid number of arguments, args should be {list(slots)} args are{args}")
+            for name, slot_type, value in zip(slots, slot_types, args):
+                setattr(self, name, _default(slot_type) if value is None else value)
         elif kwds:
             for name in kwds:
                 if name not in slots:
-                    raise AttributeError(f"{self._type} has no field {name!r}; its fields: {', '.join(slots)}")
+                    raise AttributeError(f"{name} is not an attribute of {type(self).__name__}")
             for name, slot_type in zip(slots, slot_types):
-                setattr(self, name, kwds[name] if name in kwds else _default(slot_type))
+                value = kwds.get(name)
+                setattr(self, name, _default(slot_type) if value is None else value)
         else:
             for name, slot_type in zip(slots, slot_types):
                 setattr(self, name, _default(slot_type))
@@ -136,24 +142,32 @@ def wrong_field(msg, path=""):
 
 def _wrong(value, slot_type, where):
     kind = type(value)  # the common cases first, without the calls below: a float or an int where one goes
-    if (kind is float and slot_type in FLOAT) or (kind is int and slot_type in _NUMERIC):
+    if (kind is float and slot_type in FLOAT) or (kind is int and slot_type in FLOAT):
         return None
     if slot_type in FLOAT:  # struct's "d" and "f": a number, or anything with __float__ (numpy's scalars)
         ok = not isinstance(value, (str, bytes)) and hasattr(value, "__float__")
         return None if ok else _got(where, "a float", value)
-    if slot_type in INTEGER or slot_type == "bool":  # struct's integer codes: anything with __index__
-        return None if hasattr(value, "__index__") else _got(where, "an integer", value)
+    if slot_type in INTEGER or slot_type == "bool":  # struct's integer codes: anything with __index__, in range
+        if not hasattr(value, "__index__"):
+            return _got(where, "an integer", value)
+        lo, hi = _RANGES[slot_type]
+        number = value.__index__()
+        if not lo <= number <= hi:
+            return f"field {where} must be an integer from {lo} to {hi} ({slot_type}), got {number}"
+        return None
     if slot_type == "string":
         return None if isinstance(value, (str, bytes)) else _got(where, "a str", value)
     if slot_type in ("time", "duration"):
         kind = Time if slot_type == "time" else Duration
         return None if isinstance(value, kind) else _got(where, f"a rospy.{kind.__name__}", value)
     if slot_type.endswith("]"):
-        element = slot_type[: slot_type.index("[")]
+        element, _, size = slot_type[:-1].partition("[")
         if isinstance(value, (bytes, bytearray)) and element in ("uint8", "char", "byte"):
             return None
         if not hasattr(value, "__len__") or isinstance(value, (str, dict)):
             return _got(where, f"a list of {element}", value)
+        if size and len(value) != int(size):  # genpy's "Expecting 36 items but found 35 when writing ..."
+            return f"field {where} must hold {size} items ({slot_type}), got {len(value)}"
         for k, item in enumerate(value):
             problem = _wrong(item, element, f"{where}[{k}]")
             if problem is not None:

@@ -34,6 +34,7 @@ __all__ = [
     "Op",
     "Print",
     "Publish",
+    "Raised",
     "Reply",
     "State",
     "Subscribe",
@@ -151,6 +152,21 @@ class Log(NamedTuple):
     line: str
 
 
+class Raised(NamedTuple):
+    """A callback of a node raised (and the client library logged it, as its own does)."""
+
+    t: float
+    node: int
+    callback: str
+    """its name: ``MailRobot.colour_callback``, ``<lambda>``"""
+    error: str
+    """the exception's type and the first line of its message"""
+    where: str | None
+    """``file:line`` in the node's own code where it raised, if known"""
+    hint: str | None = None
+    """one line on what the error is, when mailsim knows more than the traceback says (numpy's removed behaviours)"""
+
+
 class Print(NamedTuple):
     """The process wrote a line of text on ``stream`` (``stdout`` or ``stderr``)."""
 
@@ -167,6 +183,7 @@ KINDS = {
     "pub": Publish,
     "log": Log,
     "print": Print,
+    "raised": Raised,
 }
 """Each record's kind as the wire names it."""
 

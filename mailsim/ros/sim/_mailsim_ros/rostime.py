@@ -16,7 +16,9 @@ class _TVal:
 
     def __init__(self, secs=0, nsecs=0):
         if isinstance(secs, float):
-            self._ns = round(secs * 1e9) + int(nsecs)
+            if nsecs != 0:
+                raise ValueError("if secs is a float, nsecs cannot be set")
+            self._ns = round(secs * 1e9)
         else:
             self._ns = int(secs) * 1_000_000_000 + int(nsecs)
 
@@ -70,6 +72,11 @@ class Time(_TVal):
     """A point in ROS time."""
 
     __slots__ = ()
+
+    def __init__(self, secs=0, nsecs=0):
+        super().__init__(secs, nsecs)
+        if self._ns < 0:
+            raise TypeError("time values must be positive")
 
     to_time = _TVal.to_sec
     """genpy's other name for :meth:`to_sec` on a Time"""

@@ -10,9 +10,11 @@ import copy
 import signal as _signal
 import sys
 
+from _mailsim_ros import faults as _faults
 from _mailsim_ros.graph import GRAPH as _GRAPH
 from _mailsim_ros.graph import caller as _caller
-from _mailsim_ros.graph import describe, format_exc
+from _mailsim_ros.graph import format_exc
+from _mailsim_ros.message import Message as _Message
 from _mailsim_ros.message import wrong_field as _wrong_field
 from _mailsim_ros.rostime import Duration as _Duration
 from _mailsim_ros.rostime import Time as _Time
@@ -114,11 +116,20 @@ class Duration(_Duration):
 
 def init_node(name, argv=None, anonymous=False, log_level=None, disable_rostime=False, disable_rosout=False,
               disable_signals=False, xmlrpc_port=0, tcpros_port=0):  # fmt: skip
-    """Name the node; ``name:=value`` and ``_param:=value`` of ``argv`` (default ``sys.argv``) apply."""
-    if NODE.initialized:
-        raise ROSException("rospy.init_node() has already been called with different arguments: " + str(name))
-    if "/" in str(name).strip("/"):
+    """Name the node; ``name:=value`` and ``_param:=value`` of ``argv`` (default ``sys.argv``) apply. A second
+    call with the same arguments does nothing, as rospy's does."""
+    given = (name, sys.argv if argv is None else argv, anonymous, log_level, disable_rostime, disable_signals)
+    if not name:
+        raise ValueError("name must not be empty")
+    if "/" in name:
         raise ValueError("namespaces are not allowed in node names")
+    if NODE.init_args is not None:
+        if NODE.init_args != given:
+            raise ROSException(
+                "rospy.init_node() has already been called with different arguments: " + str(NODE.init_args)
+            )
+        return
+    NODE.init_args = given
     base = "/" + str(name).strip("/")
     if anonymous:
         base += f"_{_GRAPH.pid}_1600000000000"  # rospy adds _<pid>_<ms>: here a pid of the node's own seed
@@ -138,7 +149,7 @@ def init_node(name, argv=None, anonymous=False, log_level=None, disable_rostime=
     for key, value in mappings:  # remappings, resolved now that the name is known
         if not key.startswith("_"):
             NODE.mappings[key] = value
-            NODE.remaps[NODE.resolve(key)] = NODE.resolve(value)
+            NODE.remaps[NODE.resolve(key, remap=False)] = NODE.resolve(value, remap=False)
     NODE.named(name)
     if not NODE.disable_signals:
         _chain[_signal.SIGINT] = _signal.signal(_signal.SIGINT, _ros_signal)
@@ -253,6 +264,8 @@ def on_shutdown(h):
 
 def spin():
     """Wait until the node is shut down; callbacks run on their own threads meanwhile."""
+    if not NODE.initialized:
+        raise ROSInitException("client code must call rospy.init_node() first")
     while not NODE.shutdown:
         SCHED.wait()
 
@@ -260,13 +273,21 @@ def spin():
 # --- time ---------------------------------------------------------------------------------------
 
 
+def _time_initialized():
+    """ROS time is there once the node is: before ``init_node`` rospy refuses to read it."""
+    if not NODE.initialized:
+        raise ROSInitException("time is not initialized. Have you called init_node()?")
+
+
 def get_time():
     """ROS time, seconds: the robot's wall clock, or the simulated Gazebo's (``ros.clock``)."""
+    _time_initialized()
     SCHED.poll()
     return _CLOCK.ros0 + SCHED.now
 
 
 def get_rostime():
+    _time_initialized()
     SCHED.poll()
     return Time(0, _CLOCK.ros_ns(SCHED.now))
 
@@ -300,11 +321,13 @@ class Rate:
     """Sleep so that a loop runs at ``hz`` in simulated time (rospy's own catch-up rule)."""
 
     def __init__(self, hz, reset=False):
+        _time_initialized()  # rospy's Rate reads ROS time as it is made
         self.last_time = SCHED.now
         self.sleep_dur = 1.0 / hz
         self._reset = reset
 
     def remaining(self):
+        _time_initialized()
         return Duration.from_sec(self._remaining(SCHED.now))
 
     def _remaining(self, now):
@@ -332,23 +355,37 @@ class TimerEvent:
 
 
 class Timer:
-    """Call ``callback(TimerEvent)`` every ``period`` (a Duration) of simulated time, on its own thread."""
+    """Call ``callback(TimerEvent)`` every ``period`` (a Duration) of simulated time, on its own thread.
+
+    As rospy's Timer thread: a period that is not a Duration, ROS time not initialized, or a callback that raises
+    ends the thread with its traceback, as Python prints a thread's exception, and the timer fires no more.
+    """
 
     def __init__(self, period, callback, oneshot=False, reset=False):
-        self._period = _seconds(period)
-        self._callback, self._oneshot = callback, oneshot
+        self._period, self._callback, self._oneshot = period, callback, oneshot
         self._shutdown = False
-        SCHED.spawn("timer", self._run)
+        self._task = SCHED.spawn("timer", self._run)
 
     def shutdown(self):
         self._shutdown = True
 
     def _run(self):
+        try:
+            self._fire()
+        except Exception as exc:
+            if _faults.fail_if_missing(exc):
+                return
+            sys.stderr.write(f"Exception in thread {self._task.name}:\n{format_exc()}")
+            _faults.raised(0, self._callback, exc)
+
+    def _fire(self):
+        period = self._period.to_sec()  # rospy's Timer takes a Duration: a float has no to_sec
+        _time_initialized()
         start = SCHED.now
         last_expected = last_real = last_duration = None
         n = 1
         while not self._shutdown and not NODE.shutdown:
-            expected = start + n * self._period
+            expected = start + n * period
             try:
                 _sleep_until(expected)
             except ROSInterruptException:
@@ -356,18 +393,48 @@ class Timer:
             if self._shutdown:
                 return
             now = Time(0, _CLOCK.ros_ns(SCHED.now))
-            event = TimerEvent(last_expected, last_real, Time(0, _CLOCK.ros_ns(expected)), now, last_duration)
-            try:
-                self._callback(event)
-            except Exception:
-                logerr("bad callback: %s\n%s", describe(self._callback), format_exc())
-            last_expected, last_real, last_duration = Time(0, _CLOCK.ros_ns(expected)), now, 0.0
-            n += 1
+            self._callback(TimerEvent(last_expected, last_real, Time(0, _CLOCK.ros_ns(expected)), now, last_duration))
             if self._oneshot:
                 return
+            last_expected, last_real, last_duration = Time(0, _CLOCK.ros_ns(expected)), now, 0.0
+            n += 1
 
 
 # --- topics -------------------------------------------------------------------------------------
+
+
+def _topic(name, data_class):
+    """rospy's Topic checks of a name and a message class, in its words; the name resolved (before ``init_node``
+    with the command line's remappings, as rospy resolves it)."""
+    if not name or not isinstance(name, str):
+        raise ValueError("topic name is not a non-empty string")
+    if data_class is None:
+        raise ValueError("topic parameter 'data_class' is not initialized")
+    if not isinstance(data_class, type):
+        raise ValueError(f"data_class [{data_class}] is not a class")
+    if not issubclass(data_class, _Message):
+        raise ValueError(f"data_class [{data_class.__class__.__name__}] is not a message data class")
+    if not NODE.initialized and name.startswith("~"):
+        raise ValueError("~name topics cannot be created before init_node() has been called")
+    return NODE.resolve(name)
+
+
+def _message(data_class, args, kwds):
+    """rospy's ``args_kwds_to_message``: the message itself, or one made of the fields given."""
+    if args and kwds:
+        raise TypeError("publish() can be called with arguments or keywords, but not both.")
+    if kwds:
+        return data_class(**kwds)
+    if len(args) == 1:
+        arg = args[0]
+        if isinstance(arg, _Message):
+            if type(arg)._type == data_class._type:
+                return arg
+            if not data_class._slot_types:
+                raise TypeError(f"expected [] but got [{arg._type}]")
+            if arg._type != data_class._slot_types[0]:
+                raise TypeError(f"expected [{data_class._slot_types[0]}] but got [{arg._type}]")
+    return data_class(*args)
 
 
 class Publisher:
@@ -375,24 +442,28 @@ class Publisher:
 
     def __init__(self, name, data_class, subscriber_listener=None, tcp_nodelay=False, latch=False, headers=None,
                  queue_size=None):  # fmt: skip
-        self.name = self.resolved_name = NODE.resolve(name)
+        self.name = self.resolved_name = _topic(name, data_class)
         self.data_class, self.latch = data_class, latch
-        self.type = getattr(data_class, "_type", "")
-        if not self.type:
-            raise ROSException(f"Publisher {name!r}: data_class {data_class!r} is not a message class")
+        self.type = data_class._type
+        if queue_size is None:
+            import warnings
+
+            warnings.warn(
+                "The publisher should be created with an explicit keyword argument 'queue_size'. Please see "
+                "http://wiki.ros.org/rospy/Overview/Publishers%20and%20Subscribers for more information.",
+                SyntaxWarning,
+                stacklevel=2,
+            )
+        self._registered = True
         NODE.advertise(self.resolved_name, data_class, latch, _caller())
 
     def publish(self, *args, **kwds):
         """``publish(msg)``, or the message's fields: ``publish(str(i))`` for a String."""
-        if len(args) == 1 and not kwds and isinstance(args[0], self.data_class):
-            msg = args[0]
-        elif len(args) == 1 and not kwds and hasattr(args[0], "_type"):
-            raise ROSSerializationException(f"expected a {self.type} on {self.resolved_name}, got a {args[0]._type}")
-        else:
-            try:
-                msg = self.data_class(*args, **kwds)
-            except (TypeError, AttributeError) as exc:
-                raise ROSSerializationException(str(exc)) from None
+        if not self._registered:
+            raise ROSException("publish() to an unregistered() handle")
+        if not NODE.initialized:
+            raise ROSException("ROS node has not been initialized yet. Please call init_node() first")
+        msg = _message(self.data_class, args, kwds)
         # rospy serialises a message for the topic's subscribers, and so fails on one genpy cannot serialise:
         # mailsim's (cmd_vel) and the node's own; a topic nothing reads is not serialised at all
         connected = self.resolved_name == "/cmd_vel" or NODE.subs.get(self.resolved_name)
@@ -405,7 +476,7 @@ class Publisher:
         return 1
 
     def unregister(self):
-        pass
+        self._registered = False
 
 
 class Subscriber:
@@ -413,18 +484,26 @@ class Subscriber:
 
     def __init__(self, name, data_class, callback=None, callback_args=None, queue_size=None, buff_size=65536,
                  tcp_nodelay=False):  # fmt: skip
-        self.name = self.resolved_name = NODE.resolve(name)
+        self.name = self.resolved_name = _topic(name, data_class)
         self.data_class = data_class
-        self.type = getattr(data_class, "_type", "")
-        if not self.type:
-            raise ROSException(f"Subscriber {name!r}: data_class {data_class!r} is not a message class")
+        self.type = data_class._type
+        if queue_size == 0:
+            raise ROSException("queue size may not be set to zero")
+        if queue_size is not None and type(queue_size) is not int:
+            raise ROSException("queue size must be an integer")
+        if type(buff_size) is not int:
+            raise ROSException("buffer size must be an integer")
+        if buff_size <= 0:
+            raise ROSException("buffer size must be a positive integer")
         self.callback = callback
         self._sub = NODE.subscribe(
             self.resolved_name, data_class, callback or (lambda msg: None), callback_args, queue_size, _caller()
         )
 
     def unregister(self):
-        NODE.unsubscribe(self._sub)
+        if self._sub is not None:
+            NODE.unsubscribe(self._sub)
+            self._sub = None
 
     def get_num_connections(self):
         return 1

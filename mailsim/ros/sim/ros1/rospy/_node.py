@@ -8,6 +8,9 @@ hooks. Each subscriber gets a thread of its own that takes its messages one at a
 
 from __future__ import annotations
 
+import sys
+
+from _mailsim_ros import faults
 from _mailsim_ros.graph import GRAPH, Inbox, describe, format_exc
 from _mailsim_ros.message import from_wire, to_wire
 from _mailsim_ros.protocol import State
@@ -50,9 +53,12 @@ class Subscription:
             except Unsupported as exc:
                 GRAPH.fail(State.UNSUPPORTED, str(exc), exc)
                 return
-            except Exception:
+            except Exception as exc:
+                if faults.fail_if_missing(exc):
+                    return
                 if not node.shutdown:  # during shutdown rospy only writes it to its log file
                     node.log("ERROR", f"bad callback: {describe(self.callback)}\n{format_exc()}")
+                    faults.raised(NODE_NUMBER, self.callback, exc)
 
 
 class RosNode:
@@ -74,6 +80,12 @@ class RosNode:
         self.subs = {}
         self.once = set()
         self.throttle = {}
+        self.init_args = None
+        """what ``init_node`` was called with, once it was"""
+        self.pending = []
+        """topics made before ``init_node``: rospy registers them with the master once the node is, so no message
+        reaches them before"""
+        self._argv_remaps = None
 
     # --- names ------------------------------------------------------------------------------------
 
@@ -87,17 +99,40 @@ class RosNode:
             full = name
         else:
             full = self.namespace.rstrip("/") + "/" + name
-        return self.remaps.get(full, full) if remap else full
+        if not remap:
+            return full
+        remaps = self.remaps if self.initialized else self.argv_remaps()
+        return remaps.get(full, full)
+
+    def argv_remaps(self):
+        """The command line's remappings before ``init_node``, as rospy reads them when it is imported (resolved
+        in the node's namespace; a name is not yet known)."""
+        if self._argv_remaps is None:
+            self._argv_remaps = {}
+            for arg in sys.argv[1:]:
+                parts = [part.strip() for part in str(arg).split(":=")]
+                if len(parts) == 2 and parts[0] and parts[1] and not parts[0].startswith("_"):
+                    self._argv_remaps[self.resolve(parts[0], remap=False)] = self.resolve(parts[1], remap=False)
+        return self._argv_remaps
 
     def named(self, name):
         self.name = name
         self.initialized = True
         GRAPH.name_node(NODE_NUMBER, name)
+        pending, self.pending = self.pending, []
+        for register in pending:
+            register()
 
     # --- topics -----------------------------------------------------------------------------------
 
+    def _when_initialized(self, register):
+        if self.initialized:
+            register()
+        else:
+            self.pending.append(register)
+
     def advertise(self, topic, data_class, latch, where):
-        GRAPH.advertise(NODE_NUMBER, topic, data_class._type, latch, where)
+        self._when_initialized(lambda: GRAPH.advertise(NODE_NUMBER, topic, data_class._type, latch, where))
 
     def publish(self, topic, data_class, msg, latch):
         GRAPH.publish(NODE_NUMBER, topic, data_class._type, to_wire(msg), latch)
@@ -105,7 +140,7 @@ class RosNode:
     def subscribe(self, topic, data_class, callback, callback_args, queue_size, where):
         sub = Subscription(self, topic, data_class, callback, callback_args, queue_size)
         self.subs.setdefault(topic, []).append(sub)
-        GRAPH.subscribe(sub.inbox, where)
+        self._when_initialized(lambda: sub.inbox.alive and GRAPH.subscribe(sub.inbox, where))
         return sub
 
     def unsubscribe(self, sub):
