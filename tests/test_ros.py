@@ -745,3 +745,23 @@ def test_a_velocity_that_is_not_a_number_names_the_publish_call(
         f"mailsim: error: {node}:7: drive published cmd_vel with {field}; mailsim drives the robot with finite "
         "numbers, linear.x in m/s and angular.z in rad/s (exit status 3)"
     )
+
+
+@pytest.mark.parametrize(("read", "what"), [("input('Which office? ')", "input()"), ("sys.stdin.readline()", None)])
+def test_a_node_waiting_for_keyboard_input_is_told_nobody_will_type(
+    read: str, what: str | None, cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    source = (
+        f"import sys\nimport rospy\nrospy.init_node('ask')\nrospy.sleep(1)\nanswer = {read}\nprint('got', answer)\n"
+    )
+    node = _node(tmp_path, "ask.py", source)
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "3", "--json")
+    assert result.code == 1  # it waited, in simulated time, while the episode ran out; it was never stopped
+    warnings = [e["text"] for e in json.loads(result.out)["events"] if e["kind"] == "log" and e["level"] == "WARN"]
+    assert warnings[0] == (
+        f"ask: thread 'MainThread' waits for keyboard input at {node}:5 ({what or read}), which nobody will type: "
+        "a node's stdin under mailsim is a terminal nobody types at, but for the Ctrl-C that ends the episode (read "
+        "keys with select and a timeout, as the course's nodes do)"
+    )
+    assert "ask had not exited 5 s after Ctrl-C and SIGINT; ended it" in warnings  # as on a terminal, Ctrl-C is no line
+    assert "ran 10 s without waiting" not in result.err

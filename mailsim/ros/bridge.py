@@ -41,6 +41,7 @@ from mailsim.ros.sim._mailsim_ros.protocol import (
     Failure,
     Init,
     Log,
+    Note,
     Op,
     Print,
     Publish,
@@ -471,6 +472,8 @@ class RosNodes:
                 self.recorder.log(stamp, self._name(i), record.stream, record.text)
             elif kind is Raised:
                 self._raised(stamp, i, record)
+            elif kind is Note:
+                self._remark(stamp, "WARN", f"{self._name(i)}: {record.text}")
         del queue[:k]
 
     def _raised(self, t: float, i: int, record: Raised) -> None:

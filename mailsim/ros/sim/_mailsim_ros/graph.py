@@ -22,7 +22,7 @@ from __future__ import annotations
 import sys
 from collections import deque
 
-from .protocol import Advertise, Failure, Init, Log, Print, Publish, State, Subscribe, Unsubscribe, record
+from .protocol import Advertise, Failure, Init, Log, Note, Print, Publish, State, Subscribe, Unsubscribe, record
 from .sched import SCHED
 
 
@@ -144,6 +144,10 @@ class Graph:
 
     def print_text(self, stream, text):
         self.emit(Print(SCHED.now, stream, text))
+
+    def note(self, text):
+        """mailsim should say ``text`` of the node (what it waits for, say)."""
+        self.emit(Note(SCHED.now, text))
 
     # --- ending ----------------------------------------------------------------------------------
 

@@ -31,6 +31,7 @@ __all__ = [
     "Failure",
     "Init",
     "Log",
+    "Note",
     "Op",
     "Print",
     "Publish",
@@ -167,6 +168,13 @@ class Raised(NamedTuple):
     """one line on what the error is, when mailsim knows more than the traceback says (numpy's removed behaviours)"""
 
 
+class Note(NamedTuple):
+    """mailsim should say ``text`` of the process's node (a warning in mailsim's own words)."""
+
+    t: float
+    text: str
+
+
 class Print(NamedTuple):
     """The process wrote a line of text on ``stream`` (``stdout`` or ``stderr``)."""
 
@@ -184,6 +192,7 @@ KINDS = {
     "log": Log,
     "print": Print,
     "raised": Raised,
+    "note": Note,
 }
 """Each record's kind as the wire names it."""
 

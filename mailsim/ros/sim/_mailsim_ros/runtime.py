@@ -56,6 +56,14 @@ def where(task):
     return f"{shown.f_code.co_filename}:{shown.f_lineno} in {shown.f_code.co_name}"
 
 
+def _cpu(task):
+    """The CPU time ``task``'s thread has used, seconds, or None where it cannot be read."""
+    try:
+        return time.clock_gettime(time.pthread_getcpuclockid(task.thread.ident))
+    except (AttributeError, OSError, TypeError, ValueError):
+        return None
+
+
 class Runtime:
     """Answers mailsim over ``channel`` whenever the node's threads all wait, and takes its next command."""
 
@@ -112,7 +120,7 @@ class Runtime:
         """The wall-clock guard: a thread that holds the turn ``guard`` seconds is reported, with where it is; so are
         threads that hand the turn to each other for as long without the clock moving (answering each other's
         messages at one instant)."""
-        last, held, replies, busy = -1, 0.0, -1, 0.0
+        last, held, replies, busy, cpu0 = -1, 0.0, -1, 0.0, None
         while True:
             _real_sleep(0.25)
             task, progress = SCHED.current, SCHED.progress
@@ -121,13 +129,16 @@ class Runtime:
             else:
                 busy += 0.25
             if task is None or progress != last:
-                last, held = progress, 0.0
+                last, held, cpu0 = progress, 0.0, _cpu(task)
                 if busy < self.guard:
                     continue
             else:
                 held += 0.25
             if held >= self.guard:
                 text = f"thread {task.name!r} ran {self.guard:g} s without waiting, at {where(task)}"
+                cpu = _cpu(task)
+                if cpu is not None and cpu0 is not None:  # how much of it was computing, not waiting outside ROS
+                    text += f" (using {cpu - cpu0:.1f} s of CPU)"
             elif busy >= self.guard:
                 names = ", ".join(sorted(t.name for t in list(SCHED.tasks.values()) if t is not SCHED.main))
                 text = (

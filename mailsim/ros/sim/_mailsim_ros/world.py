@@ -217,6 +217,82 @@ def deliver_sigint():
     SCHED.wake_all("signal", [main])
 
 
+# --- the keyboard --------------------------------------------------------------------------------
+
+NOBODY_TYPES = (
+    "which nobody will type: a node's stdin under mailsim is a terminal nobody types at, but for the Ctrl-C that "
+    "ends the episode (read keys with select and a timeout, as the course's nodes do)"
+)
+
+
+class _Stdin:
+    """The node's stdin, the terminal mailsim gives it: a read that would block waits in simulated time for keys
+    to be typed, as ``select`` does, and says once where it waits (nobody types but mailsim's Ctrl-C at the end);
+    everything else is the terminal's own."""
+
+    def __init__(self, stream):
+        self._stream = stream
+        self._said = set()
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+    def __iter__(self):
+        return self
+
+    def __next__(self):
+        line = self.readline()
+        if not line:
+            raise StopIteration
+        return line
+
+    def _wait(self, what):
+        if SCHED.task() is None or _real_select([0], [], [], 0)[0]:
+            return
+        from .graph import caller
+
+        where = caller(2) or "an unknown place"
+        if where not in self._said:
+            self._said.add(where)
+            thread = SCHED.task().name
+            GRAPH.note(f"thread {thread!r} waits for keyboard input at {where} ({what}), {NOBODY_TYPES}")
+        while not _real_select([0], [], [], 0)[0]:
+            SCHED.wait(None, register=lambda t: SCHED.input_waiters.append((t, t.version)))
+
+    def read(self, size=-1):
+        self._wait("sys.stdin.read()")
+        return self._stream.read(size)
+
+    def readline(self, size=-1):
+        self._wait("sys.stdin.readline()")
+        return self._stream.readline(size)
+
+    def readlines(self, hint=-1):
+        self._wait("sys.stdin.readlines()")
+        return self._stream.readlines(hint)
+
+    def fileno(self):
+        return self._stream.fileno()
+
+    def isatty(self):
+        return self._stream.isatty()
+
+
+def _input(prompt=""):
+    """``input()`` on the terminal mailsim gives the node: the prompt is printed, and the read waits as
+    :class:`_Stdin`'s do."""
+    if prompt:
+        OUT.write(str(prompt))
+        OUT.close_line()
+    stdin = sys.stdin
+    if isinstance(stdin, _Stdin):
+        stdin._wait("input()")
+    line = stdin.readline()
+    if not line:
+        raise EOFError("EOF when reading a line")
+    return line[:-1] if line.endswith("\n") else line
+
+
 # --- output --------------------------------------------------------------------------------------
 
 
@@ -265,6 +341,11 @@ def enter(seed):
     select.select = _select
     signal.signal, signal.getsignal = _signal, _getsignal
     sys.stdout, sys.stderr = OUT, ERR
+    if sys.stdin is not None:
+        import builtins
+
+        sys.stdin = _Stdin(sys.stdin)
+        builtins.input = _input
 
 
 def leave():
