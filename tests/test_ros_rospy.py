@@ -272,3 +272,37 @@ def test_a_main_thread_that_fails_on_numpy_s_removed_behaviour_says_so_below_its
     assert lines[-2].startswith("mailsim: this is numpy behaviour that numpy 1.24 removed (np.float); ")
     assert lines[-2].endswith("(e.g. a venv made with pip install 'numpy<1.24')")
     assert lines[-1] == "mailsim: error: the controller crashed (exit status 3)"
+
+
+PACKAGES_NODE = """\
+import cv2
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import rospy
+from scipy.stats import norm
+from std_msgs.msg import Float64MultiArray
+
+rospy.init_node("packages")
+rows = []
+rospy.Subscriber("mean_img_rgb", Float64MultiArray, lambda msg: rows.append(list(msg.data)), queue_size=10)
+rospy.sleep(1)
+frame = pd.DataFrame(rows, columns=["r", "g", "b"])
+hsv = cv2.cvtColor(np.uint8([[frame.iloc[0].tolist()]]), cv2.COLOR_RGB2HSV)
+fig, ax = plt.subplots()
+ax.plot(frame["r"])
+fig.savefig("rgb.png")
+rospy.loginfo("%d frames, saturation %d, p %.3f", len(frame), hsv[0, 0, 1], norm.pdf(0))
+"""
+
+
+def test_the_ros_extra_has_the_course_robot_s_packages(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    # the test extra includes mailsim[ros]: numpy, scipy, pandas, OpenCV and matplotlib, as on the robot
+    node = _node(tmp_path, "packages.py", PACKAGES_NODE)
+    result = cli("ros", node, *ARGS, "--noise", "none", "--json")
+    assert result.code == 1, result.err  # no delivery: it only looked
+    logs = [e["text"] for e in json.loads(result.out)["events"] if e["kind"] == "log" and e["level"] == "INFO"]
+    assert logs == ["[INFO] [1600000001.000000, 1600000001.000000]: 9 frames, saturation 0, p 0.399"]
+    assert (tmp_path / "rgb.png").stat().st_size > 0  # drawn in the node's own folder, its working directory
