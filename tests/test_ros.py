@@ -765,3 +765,36 @@ def test_a_node_waiting_for_keyboard_input_is_told_nobody_will_type(
     )
     assert "ask had not exited 5 s after Ctrl-C and SIGINT; ended it" in warnings  # as on a terminal, Ctrl-C is no line
     assert "ran 10 s without waiting" not in result.err
+
+
+TWIN = """\
+import rospy
+rospy.sleep({delay})
+rospy.init_node("driver")
+rate = rospy.Rate(1)
+while not rospy.is_shutdown():
+    rospy.loginfo("{who} still here")
+    rate.sleep()
+"""
+
+
+def test_a_second_node_of_the_same_name_shuts_the_first_down_as_ros_s_master_does(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    first = _node(tmp_path, "first.py", TWIN.format(delay=0, who="first"))
+    second = _node(tmp_path, "second.py", TWIN.format(delay=1.5, who="second"))
+    result = cli(
+        "ros", first, second, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "4", "--json"
+    )
+    logs = [
+        (e["t"], e["text"]) for e in json.loads(result.out)["events"] if e["kind"] == "log" and e["node"] == "driver"
+    ]
+    said = [(t, text.rsplit("]: ", 1)[-1]) for t, text in logs]
+    assert said == [
+        (0.0, "first still here"),
+        (1.0, "first still here"),
+        (1.5, "shutdown request: [/driver] Reason: new node registered with same name"),  # rospy prints it
+        (1.5, "second still here"),
+        (2.5, "second still here"),
+        (3.5, "second still here"),
+    ]

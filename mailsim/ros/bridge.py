@@ -213,6 +213,8 @@ class RosNodes:
         python = interpreter(cfg.python)
         self.names: list[dict[int, str]] = [{} for _ in self.paths]
         """each process's nodes' names by their number in it"""
+        self.replaced: set[tuple[int, int]] = set()
+        """(process, node) of the nodes whose name a later node took"""
         self.subs: list[dict[str, str]] = [{} for _ in self.paths]
         self.published: set[str] = set(OFFERED)
         self.ever_subscribed: set[str] = set()
@@ -384,6 +386,7 @@ class RosNodes:
             kind = type(record)
             if kind is Init:
                 self.names[i][record.node] = record.name.lstrip("/")
+                self._replace_namesake(i, record.node)
             elif kind is Subscribe:
                 self._subscribed(i, record.topic, record.type, record.where)
             elif kind is Unsubscribe:
@@ -421,6 +424,18 @@ class RosNodes:
             self._flush(self.t)
             if reply.code:  # sys.exit(1), sys.exit("message"): the node said it failed
                 self._remark(reply.t, "WARN", f"{self._name(i)} exited with status {reply.code}")
+
+    def _replace_namesake(self, i: int, node: int) -> None:
+        """Process ``i``'s node ``node`` took a name another running node has: that one is told, as ROS's master
+        tells it (rospy's shuts down)."""
+        name = self.names[i][node]
+        self.replaced.discard((i, node))
+        for j, names in enumerate(self.names):
+            for other, taken in list(names.items()):
+                if (j, other) != (i, node) and taken == name and (j, other) not in self.replaced:
+                    self.replaced.add((j, other))
+                    if self.state[j] is State.RUNNING:
+                        self._take(j, self.procs[j].send(Op.REPLACED, node=other))
 
     def _set_state(self, i: int, state: State) -> None:
         self.state[i] = state

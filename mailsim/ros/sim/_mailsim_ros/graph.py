@@ -78,6 +78,8 @@ class Graph:
         global ``/targets``)"""
         self.shut_down = False
         """the client library has shut down (a ``KeyboardInterrupt`` out of the node's main is then no failure)"""
+        self.on_replaced = None
+        """what the client library does when another process's node takes the name of its node (a number)"""
         self.at_end = []
         """what the client library does when the node's main ends, unless it failed (rospy shuts down)"""
 

@@ -76,6 +76,9 @@ class Op(str, enum.Enum):
     """keys were typed at the node's terminal"""
     SIGNAL = "signal"
     """SIGINT, as a terminal delivers it; the node may run until ``until``"""
+    REPLACED = "replaced"
+    """another process's node took the name of this process's node ``node``: its client library does what its
+    ROS does (rospy's master shuts the older node down)"""
     QUIT = "quit"
     """the process ends at once, unanswered"""
 

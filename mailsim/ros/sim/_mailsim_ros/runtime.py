@@ -107,6 +107,10 @@ class Runtime:
                 world._real_select([], [], [], 0.001)
             SCHED.until = SCHED.now
             SCHED.type_input()
+        elif op == Op.REPLACED:
+            SCHED.until = SCHED.now
+            if GRAPH.on_replaced is not None and not GRAPH.over:
+                GRAPH.on_replaced(int(cmd["node"]))
         elif op == Op.SIGNAL:
             SCHED.until = float(cmd["until"])
             if not GRAPH.over:

@@ -181,3 +181,13 @@ class RosNode:
 
 NODE = RosNode()
 GRAPH.at_end.append(lambda: NODE.signal_shutdown("node exited"))
+
+
+def _replaced(node):
+    """Another node registered this one's name: the master tells this one to shut down, and rospy prints why."""
+    why = f"[{NODE.name}] Reason: new node registered with same name"
+    print(f"shutdown request: {why}")
+    NODE.signal_shutdown(f"external shutdown request from [/master]: [{why}]")
+
+
+GRAPH.on_replaced = _replaced
