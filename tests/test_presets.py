@@ -18,7 +18,10 @@ from mailsim.sim import World
 
 def test_every_preset_sets_every_noise_key() -> None:
     for name in PRESETS:
-        assert [s.key for s in noise_settings(name)] == list(NOISE_KEYS)
+        keys = [s.key for s in noise_settings(name)]
+        assert [key for key in keys if key in NOISE_KEYS] == list(NOISE_KEYS)
+        # the course's Gazebo clock comes with its noise; no other preset sets anything else
+        assert [key for key in keys if key not in NOISE_KEYS] == (["ros.clock"] if name == "course2020" else [])
     none = apply_settings(Config(), noise_settings("none"))
     assert all(get_value(none, key) == 0.0 for key in NOISE_KEYS)
     default = apply_settings(apply_settings(Config(), noise_settings("harsh")), noise_settings("default"))
