@@ -37,7 +37,7 @@ _QUICK_RUNS: dict[str, CliResult] = {}
 
 def _quick_run(era: str, cli: Callable[..., CliResult]) -> CliResult:
     if era not in _QUICK_RUNS:
-        _QUICK_RUNS[era] = cli("ros", *NODES[era], *QUICK, "--", "_targets:=7")
+        _QUICK_RUNS[era] = cli("ros", *NODES[era], *QUICK)
     return _QUICK_RUNS[era]
 
 
@@ -48,6 +48,10 @@ def test_each_era_s_node_delivers_at_the_right_office(era: str, cli: Callable[..
     data = json.loads(result.out)  # stdout holds exactly the one JSON object
     assert data["outcome"] == "success"
     assert [(d["target"], d["office"], d["turn"]) for d in data["deliveries"]] == [(7, 7, "left")]
+    # the episode ends ros.settle_time after the last delivery; the node finished at that delivery
+    assert data["end_reason"] == "done"
+    assert data["finish_time_s"] == data["deliveries"][-1]["t"]
+    assert data["sim_time_s"] == pytest.approx(data["finish_time_s"] + 2.0, abs=0.03)
     assert data["controller"].startswith("ros:")
     assert data["config"]["ros"]["camera_rate"] == 8.0
     logs = _log_texts(data)
@@ -59,7 +63,7 @@ def test_each_era_s_node_delivers_at_the_right_office(era: str, cli: Callable[..
 
 def test_the_same_node_and_seed_give_the_same_json(cli: Callable[..., CliResult]) -> None:
     runs = []
-    for result in (_quick_run("2020", cli), cli("ros", *NODES["2020"], *QUICK, "--", "_targets:=7")):
+    for result in (_quick_run("2020", cli), cli("ros", *NODES["2020"], *QUICK)):
         data = json.loads(result.out)
         del data["wall_time_s"]
         runs.append(json.dumps(data, sort_keys=True))
@@ -658,3 +662,188 @@ def test_a_sweep_runs_a_node_as_its_controller(cli: Callable[..., CliResult], tm
     assert result.code == 0, result.err
     rows = [json.loads(line) for line in out.read_text(encoding="utf-8").splitlines()]
     assert [row["outcome"] for row in rows] == ["timeout", "timeout"]
+
+
+def test_ros_takes_run_s_replay_options(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    from PIL import Image
+
+    node = _node(tmp_path, "stand.py", "import rospy\nrospy.init_node('stand')\nrospy.spin()\n")
+    out = tmp_path / "stand.gif"
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "2", "-q"]
+    result = cli("ros", node, *args, "--render", out, "--fps", "5", "--speedup", "4")
+    assert result.code == 1, result.err  # the time ran out with the mail left
+    assert f"mailsim: wrote {out} (4 frames at 5 fps, 4x)" in result.err
+    with Image.open(out) as gif:
+        assert gif.info["duration"] == 200  # 5 fps
+    refused = cli("ros", node, *args, "--fps", "5")
+    assert refused.code == 2
+    assert refused.err == "mailsim: error: --fps 5: only used with --render OUT.gif or OUT.mp4 (a replay)\n"
+
+
+TARGETS_NODE = """\
+import rospy
+rospy.init_node("targets")
+targets = rospy.get_param("/targets")
+targets.remove(targets[0])  # a copy, as rospy's comes from the parameter server each time
+rospy.loginfo("%r %r %r", rospy.get_param("/targets"), rospy.get_param("targets"), rospy.get_param_names())
+"""
+
+
+@pytest.mark.parametrize("deliver", [["7", "9", "0"], ["random:2"]])
+def test_the_targets_are_the_global_parameter_targets(
+    deliver: list[str], cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    node = _node(tmp_path, "targets.py", TARGETS_NODE)
+    args = ["--map", "galbraith", "--deliver", *deliver, "--seed", "1", "--max-time", "0.1", "--json"]
+    data = json.loads(cli("ros", node, *args).out)
+    targets = data["targets"]
+    assert targets == [7, 9, 0] if deliver[0] == "7" else len(targets) == 2  # random:2: two drawn from the seed
+    [line] = [t for t in _log_texts(data) if t.startswith("[INFO]")]
+    assert line.endswith(f"]: {targets!r} {targets!r} ['/targets']")
+
+
+def test_a_delivery_at_an_office_that_is_not_a_target_is_warned_of(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    source = (EXAMPLES / "node_2021.py").read_text(encoding="utf-8")
+    hard_coded = source.replace('rospy.get_param("/targets")', "[7, 9, 0]")  # as students wrote it
+    assert hard_coded != source
+    node = _node(tmp_path, "hard_coded.py", hard_coded)
+    args = ["--map", "galbraith", "--deliver", "9", "--seed", "1", "--max-time", "135", "--json"]
+    result = cli("ros", node, *args)
+    assert result.code == 1
+    data = json.loads(result.out)
+    assert [(d["target"], d["office"], d["correct"]) for d in data["deliveries"]] == [(9, 7, False)]
+    warnings = [e["text"] for e in data["events"] if e["kind"] == "log" and e["level"] == "WARN"]
+    assert warnings == [
+        "mail_robot_2021 delivered at office 7, which is not a target (9); mailsim gives the nodes the targets as "
+        "the global parameter /targets (rospy.get_param('/targets'))"
+    ]
+
+
+PING = """\
+import rospy
+from std_msgs.msg import Int32
+rospy.init_node("{name}")
+pub = rospy.Publisher("{out}", Int32, queue_size=10)
+rospy.Subscriber("{into}", Int32, lambda msg: pub.publish(msg.data + 1))
+rospy.sleep(0.5)
+if "{name}" == "ping":
+    pub.publish(0)
+rospy.spin()
+"""
+
+
+def test_nodes_answering_each_other_at_one_instant_are_stopped_in_one_line(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    ping = _node(tmp_path, "ping.py", PING.format(name="ping", out="ping", into="pong"))
+    pong = _node(tmp_path, "pong.py", PING.format(name="pong", out="pong", into="ping"))
+    result = cli("ros", ping, pong, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "5")
+    assert result.code == 3
+    assert result.err.splitlines()[-2:-1] == [
+        "mailsim: stopped nodes ping and pong: they published to each other 1000 times at 0.50 s without waiting "
+        "on ROS time, so simulated time could not move: ping (ping -> pong), pong (pong -> ping)"
+    ]
+    assert "no node published on cmd_vel" not in result.err  # the stop says why
+
+
+ECHO = """\
+import rospy
+from std_msgs.msg import Int32
+rospy.init_node("echo")
+ping = rospy.Publisher("ping", Int32, queue_size=10)
+pong = rospy.Publisher("pong", Int32, queue_size=10)
+rospy.Subscriber("ping", Int32, lambda msg: pong.publish(msg.data + 1))
+rospy.Subscriber("pong", Int32, lambda msg: ping.publish(msg.data + 1))
+rospy.sleep(0.5)
+ping.publish(0)
+rospy.spin()
+"""
+
+
+def test_callbacks_answering_each_other_in_one_node_are_stopped(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    node = _node(tmp_path, "echo.py", ECHO)
+    args = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "5", "--set", "ros.wall_guard=1"]
+    result = cli("ros", node, *args)
+    assert result.code == 3
+    assert re.search(
+        r"mailsim: stopped node echo: its threads \(callback /ping, callback /pong\) ran 1 s at 0\.50 s handing each "
+        r"other the turn without waiting on ROS time \(a callback answering another's messages with its own\?\)\n",
+        result.err,
+    ), result.err
+
+
+@pytest.mark.parametrize(
+    ("twist", "field"),
+    [("Twist(Vector3(0.1, 0, 0), Vector3(0, 0, w))", "angular.z = nan"),
+     ("TwistStamped(twist=Twist(Vector3(float('inf'), 0, 0), Vector3()))", "twist.linear.x = inf")],
+)  # fmt: skip
+def test_a_velocity_that_is_not_a_number_names_the_publish_call(
+    twist: str, field: str, cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    source = (
+        "import rospy\nfrom geometry_msgs.msg import Twist, TwistStamped, Vector3\nrospy.init_node('drive')\n"
+        f"pub = rospy.Publisher('cmd_vel', {twist.split('(')[0]}, queue_size=1)\nw = float('nan')\nrospy.sleep(1)\n"
+        f"pub.publish({twist})\nrospy.spin()\n"
+    )
+    node = _node(tmp_path, "drive.py", source)
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "3")
+    assert result.code == 3
+    assert result.err.splitlines()[-1] == (
+        f"mailsim: error: {node}:7: drive published cmd_vel with {field}; mailsim drives the robot with finite "
+        "numbers, linear.x in m/s and angular.z in rad/s (exit status 3)"
+    )
+
+
+@pytest.mark.parametrize(("read", "what"), [("input('Which office? ')", "input()"), ("sys.stdin.readline()", None)])
+def test_a_node_waiting_for_keyboard_input_is_told_nobody_will_type(
+    read: str, what: str | None, cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    source = (
+        f"import sys\nimport rospy\nrospy.init_node('ask')\nrospy.sleep(1)\nanswer = {read}\nprint('got', answer)\n"
+    )
+    node = _node(tmp_path, "ask.py", source)
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "3", "--json")
+    assert result.code == 1  # it waited, in simulated time, while the episode ran out; it was never stopped
+    warnings = [e["text"] for e in json.loads(result.out)["events"] if e["kind"] == "log" and e["level"] == "WARN"]
+    assert warnings[0] == (
+        f"ask: thread 'MainThread' waits for keyboard input at {node}:5 ({what or read}), which nobody will type: "
+        "a node's stdin under mailsim is a terminal nobody types at, but for the Ctrl-C that ends the episode (read "
+        "keys with select and a timeout, as the course's nodes do)"
+    )
+    assert "ask had not exited 5 s after Ctrl-C and SIGINT; ended it" in warnings  # as on a terminal, Ctrl-C is no line
+    assert "ran 10 s without waiting" not in result.err
+
+
+TWIN = """\
+import rospy
+rospy.sleep({delay})
+rospy.init_node("driver")
+rate = rospy.Rate(1)
+while not rospy.is_shutdown():
+    rospy.loginfo("{who} still here")
+    rate.sleep()
+"""
+
+
+def test_a_second_node_of_the_same_name_shuts_the_first_down_as_ros_s_master_does(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    first = _node(tmp_path, "first.py", TWIN.format(delay=0, who="first"))
+    second = _node(tmp_path, "second.py", TWIN.format(delay=1.5, who="second"))
+    result = cli(
+        "ros", first, second, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "4", "--json"
+    )
+    logs = [
+        (e["t"], e["text"]) for e in json.loads(result.out)["events"] if e["kind"] == "log" and e["node"] == "driver"
+    ]
+    said = [(t, text.rsplit("]: ", 1)[-1]) for t, text in logs]
+    assert said == [
+        (0.0, "first still here"),
+        (1.0, "first still here"),
+        (1.5, "shutdown request: [/driver] Reason: new node registered with same name"),  # rospy prints it
+        (1.5, "second still here"),
+        (2.5, "second still here"),
+        (3.5, "second still here"),
+    ]

@@ -27,12 +27,12 @@ import shlex
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from mailsim.config import RosConfig, check_value, lookup, parse_setting, setting_key
 from mailsim.control.base import Controller, ControllerContext, Recorder
 from mailsim.control.registry import Scheme
-from mailsim.errors import ControllerCrash, ControllerError, MailsimError
+from mailsim.errors import ContractError, ControllerCrash, ControllerError, MailsimError
 from mailsim.messages import Action, CameraReading, Delivery
 from mailsim.ros.manoeuvre import ManoeuvreDetector
 from mailsim.ros.process import WALL_EPOCH, NodeProcess, started_ahead
@@ -41,9 +41,11 @@ from mailsim.ros.sim._mailsim_ros.protocol import (
     Failure,
     Init,
     Log,
+    Note,
     Op,
     Print,
     Publish,
+    Raised,
     Reply,
     State,
     Subscribe,
@@ -64,6 +66,9 @@ __all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_nod
 
 EPS = 1e-9
 CTRL_C = b"\x03"
+MAX_ROUNDS = 1000
+"""Rounds of messages routed between node processes at one instant before the nodes are stopped: a relay through
+a launch file's nodes takes a round per node, nodes that answer each other's every message never end."""
 
 
 def node_spec(files: Sequence[str], args: Sequence[str] = ()) -> str:
@@ -183,12 +188,25 @@ scheme = Scheme(make, files=_sources, early=started_early, sections=("ros",))
 """``ros:``: ROS nodes as the controller, registered under the ``mailsim.schemes`` entry point ``ros``."""
 
 
+class Scored(Protocol):
+    """What the bridge reads of a scored delivery (a :class:`~mailsim.task.DeliveryRecord`, a layer above)."""
+
+    @property
+    def office(self) -> int | None: ...
+
+    @property
+    def t(self) -> float: ...
+
+
 class RosNodes:
     """The nodes in ``paths``, run with ``args``, as one controller (see the module's description).
 
     ``ahead``: a node's process may be one started ahead, during an earlier episode of the same node file
     (see :class:`~mailsim.ros.process.NodeProcess`); the run is the same either way, only its start is quicker.
     """
+
+    done_is_finish = False
+    """Its ``done`` comes ``ros.settle_time`` after a node's last delivery: the node finished at that delivery."""
 
     def __init__(self, paths: Sequence[Path], args: Sequence[str] = (), *, ahead: bool = True) -> None:
         self.paths, self.args, self.ahead = list(paths), list(args), ahead
@@ -200,10 +218,12 @@ class RosNodes:
         self.close()
         cfg: RosConfig = ctx.config.ros
         self.cfg, self.dt, self.recorder = cfg, ctx.config.sim.dt, ctx.recorder
-        self.n_targets = len(ctx.targets)
+        self.n_targets, self.targets = len(ctx.targets), tuple(ctx.targets)
         python = interpreter(cfg.python)
         self.names: list[dict[int, str]] = [{} for _ in self.paths]
         """each process's nodes' names by their number in it"""
+        self.replaced: set[tuple[int, int]] = set()
+        """(process, node) of the nodes whose name a later node took"""
         self.subs: list[dict[str, str]] = [{} for _ in self.paths]
         self.published: set[str] = set(OFFERED)
         self.ever_subscribed: set[str] = set()
@@ -220,14 +240,20 @@ class RosNodes:
         """some process is still running"""
         self.queue: list[tuple[float, int, int, Any]] = []
         self.routed: list[list[list[Any]]] = [[] for _ in self.paths]
+        self.flows: dict[tuple[int, str, int], int] = {}
+        """messages routed between processes in this round of an instant, by (from, topic, to)"""
         self.seq = 0
         self.v = self.w = 0.0
         self.last_cmd = 0.0
         self.driven = False
         """some node published on cmd_vel"""
+        self.driver = 0
+        """the process whose node published the cmd_vel the robot drives by"""
         self.warned: set[str] = set()
+        self.raised: dict[tuple[int, int, str], tuple[int, float, Raised]] = {}
+        """how often each node's callback raised, from when, and the first time's record"""
         self.detector = ManoeuvreDetector(
-            stand_speed=cfg.stand_speed, min_turn=cfg.deliver_turn, back_within=cfg.back_within
+            stand_speed=cfg.stand_speed, min_turn=cfg.deliver_turn, back_turn=cfg.back_turn, back_within=cfg.back_within
         )
         self.claims, self.last_claim = 0, math.inf
         self.frame = 0
@@ -238,7 +264,9 @@ class RosNodes:
         clock = {"wall": WALL_EPOCH, "gazebo": cfg.launch_delay, "mode": cfg.clock}
         for path in self.paths:  # each node's random numbers drawn from the controller's stream
             seed = int(ctx.rng.integers(2**32))
-            proc = NodeProcess(path, self.args, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead)
+            proc = NodeProcess(
+                path, self.args, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead, targets=ctx.targets
+            )
             self.procs.append(proc)
         self.clients = [proc.client for proc in self.procs]
         """each process's client library"""
@@ -264,10 +292,25 @@ class RosNodes:
             self.claims += 1
             self.last_claim = t
             self._remark(
-                t, "INFO", f"delivery manoeuvre recognised: turned {math.degrees(found.turn):+.0f} deg and back"
+                t,
+                "INFO",
+                f"delivery manoeuvre recognised: turned {math.degrees(found.turn):+.0f} deg, then back to "
+                f"{math.degrees(found.end):+.0f} deg",
             )
         done = not self.running or (self.claims >= self.n_targets and t - self.last_claim >= self.cfg.settle_time - EPS)
         return Action(v, w, deliver, done)
+
+    def scored(self, record: Scored) -> None:
+        """A delivery the episode scored (a :class:`~mailsim.task.DeliveryRecord`): one at an office that is not a
+        target says where the node's are."""
+        if record.office is not None and record.office not in self.targets:
+            targets = " ".join(str(t) for t in self.targets)
+            self._remark(
+                record.t,
+                "WARN",
+                f"{self._name(self.driver)} delivered at office {record.office}, which is not a target ({targets}); "
+                "mailsim gives the nodes the targets as the global parameter /targets (rospy.get_param('/targets'))",
+            )
 
     def close(self) -> None:
         """Shut the nodes down as a person would (Ctrl-C, SIGINT), give them ``ros.grace``, end them."""
@@ -292,6 +335,7 @@ class RosNodes:
                         f"{self._name(i)} had not exited {self.cfg.grace:g} s after Ctrl-C and SIGINT; ended it",
                     )
             self._flush(math.inf)
+            self._sum_up_raised(t_end)
             self._warn_unpublished(t_end)
             self._warn_undriven(t_end)
         finally:
@@ -321,7 +365,9 @@ class RosNodes:
             self.next_frame = math.ceil(self.frame / self.cfg.camera_rate / self.dt - 1e-6) * self.dt
         single = len(self.procs) == 1
         until = self.next_frame if single else t
+        rounds = 0
         while True:
+            self.flows.clear()
             for i, proc in enumerate(self.procs):
                 if self.state[i] is not State.RUNNING:
                     continue
@@ -330,8 +376,24 @@ class RosNodes:
                 self._take(i, proc.send(Op.ADVANCE, now=t, until=until, msgs=msgs, notices=notices))
             if single or not any(self.routed[i] for i in range(len(self.procs)) if self.state[i] is State.RUNNING):
                 break
+            rounds += 1
+            if rounds >= MAX_ROUNDS:
+                self._endless(t, rounds)
         nexts = [r for r in self.next_wake if r is not None]
         self.next_contact = min([self.next_frame, *nexts])
+
+    def _endless(self, t: float, rounds: int) -> None:
+        """Stop nodes that kept answering each other's messages at one instant: simulated time could not move."""
+        busiest = sorted(self.flows.items(), key=lambda item: (-item[1], item[0]))
+        flows = ", ".join(f"{topic.lstrip('/')} ({self._name(i)} -> {self._name(j)})" for (i, topic, j), _ in busiest)
+        for i in range(len(self.procs)):
+            if self.state[i] is State.RUNNING:
+                self._set_state(i, State.BUSY)  # stopped, as a node holding the clock is: ended, not asked to quit
+        raise ControllerCrash(
+            f"mailsim: stopped nodes {' and '.join(sorted({self._name(i) for i in range(len(self.procs))}))}: they "
+            f"published to each other {rounds} times at {t:.2f} s without waiting on ROS time, so simulated time "
+            f"could not move: {flows}"
+        )
 
     def _take(self, i: int, reply: Reply) -> None:
         """Act on a node's reply: bookkeeping now, velocities and log lines when their time comes."""
@@ -341,6 +403,7 @@ class RosNodes:
             kind = type(record)
             if kind is Init:
                 self.names[i][record.node] = record.name.lstrip("/")
+                self._replace_namesake(i, record.node)
             elif kind is Subscribe:
                 self._subscribed(i, record.topic, record.type, record.where)
             elif kind is Unsubscribe:
@@ -352,6 +415,7 @@ class RosNodes:
                     for j, subs in enumerate(self.subs):
                         if j != i and subs.get(record.topic) == record.type:
                             self.routed[j].append([record.topic, record.type, record.msg])
+                            self.flows[(i, record.topic, j)] = self.flows.get((i, record.topic, j), 0) + 1
                 self.seq += 1
                 stamp = float(record.t)
                 if queue and stamp < queue[-1][0]:
@@ -364,7 +428,9 @@ class RosNodes:
         self._set_state(i, reply.state)
         failure = reply.failure or Failure("")
         if reply.state is State.UNSUPPORTED:
-            raise ControllerError(f"{failure.where or self.paths[i]}: {failure.text}")
+            where = failure.where or str(self.paths[i])
+            # a failure whose text begins with its place is a sentence about it ("node.py:3 imports cv2, which ...")
+            raise ControllerError(failure.text if failure.text.startswith(where + " ") else f"{where}: {failure.text}")
         if reply.state.stopped:
             self._flush(math.inf)  # what the node logged up to its failure: the lines that explain it
         if reply.state is State.CRASHED:
@@ -375,6 +441,18 @@ class RosNodes:
             self._flush(self.t)
             if reply.code:  # sys.exit(1), sys.exit("message"): the node said it failed
                 self._remark(reply.t, "WARN", f"{self._name(i)} exited with status {reply.code}")
+
+    def _replace_namesake(self, i: int, node: int) -> None:
+        """Process ``i``'s node ``node`` took a name another running node has: that one is told, as ROS's master
+        tells it (rospy's shuts down)."""
+        name = self.names[i][node]
+        self.replaced.discard((i, node))
+        for j, names in enumerate(self.names):
+            for other, taken in list(names.items()):
+                if (j, other) != (i, node) and taken == name and (j, other) not in self.replaced:
+                    self.replaced.add((j, other))
+                    if self.state[j] is State.RUNNING:
+                        self._take(j, self.procs[j].send(Op.REPLACED, node=other))
 
     def _set_state(self, i: int, state: State) -> None:
         self.state[i] = state
@@ -440,7 +518,9 @@ class RosNodes:
             if kind is Publish:
                 if record.topic == CMD_VEL and record.type in self.drives[i]:
                     self.v, self.w, others = velocity(record.msg)
-                    self.last_cmd, self.driven = stamp, True
+                    if not (math.isfinite(self.v) and math.isfinite(self.w)):
+                        self._not_finite(i, record)
+                    self.last_cmd, self.driven, self.driver = stamp, True, i
                     if others and "others" not in self.warned:
                         self.warned.add("others")
                         self._remark(
@@ -450,7 +530,42 @@ class RosNodes:
                 self.recorder.log(stamp, self._name(i, record.node), record.level, record.line)
             elif kind is Print:
                 self.recorder.log(stamp, self._name(i), record.stream, record.text)
+            elif kind is Raised:
+                self._raised(stamp, i, record)
+            elif kind is Note:
+                self._remark(stamp, "WARN", f"{self._name(i)}: {record.text}")
         del queue[:k]
+
+    def _raised(self, t: float, i: int, record: Raised) -> None:
+        """A node's callback raised (its log said so): counted, and what mailsim knows of it said once."""
+        key = (i, record.node, record.callback)
+        count, first_t, first = self.raised.get(key, (0, t, record))
+        self.raised[key] = (count + 1, first_t, first)
+        if record.hint is not None and record.hint not in self.warned:
+            self.warned.add(record.hint)
+            self._remark(t, "WARN", record.hint.removeprefix("mailsim: "))
+
+    def _sum_up_raised(self, t: float) -> None:
+        """One line for each callback that raised more than once: its log shows each time, this the count."""
+        for (i, node, callback), (count, first_t, first) in sorted(self.raised.items(), key=lambda kv: kv[1][1]):
+            if count > 1:
+                where = f", {first.where}" if first.where else ""
+                self._remark(
+                    t,
+                    "WARN",
+                    f"{self._name(i, node)}: callback {callback} raised {count} times (first at {first_t:.2f} s: "
+                    f"{first.error}{where})",
+                )
+
+    def _not_finite(self, i: int, record: Publish) -> None:
+        """A velocity on cmd_vel that is NaN or infinite: named by its field and the node's publish call."""
+        field, value = ("linear.x", self.v) if not math.isfinite(self.v) else ("angular.z", self.w)
+        if record.type == "geometry_msgs/TwistStamped":
+            field = "twist." + field
+        raise ContractError(
+            f"{record.where or self.paths[i]}: {self._name(i, record.node)} published cmd_vel with {field} = {value}; "
+            "mailsim drives the robot with finite numbers, linear.x in m/s and angular.z in rad/s"
+        )
 
     def _remark(self, t: float, level: str, text: str) -> None:
         recorder: Recorder = self.recorder

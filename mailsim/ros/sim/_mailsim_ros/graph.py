@@ -22,7 +22,7 @@ from __future__ import annotations
 import sys
 from collections import deque
 
-from .protocol import Advertise, Failure, Init, Log, Print, Publish, State, Subscribe, Unsubscribe, record
+from .protocol import Advertise, Failure, Init, Log, Note, Print, Publish, State, Subscribe, Unsubscribe, record
 from .sched import SCHED, Waiters
 
 
@@ -63,13 +63,16 @@ class Graph:
         """the node's exit status once its main ended"""
         self.pid = 1
         """what the process's id reads as (an anonymous name's suffix): one per node, from its seed"""
+        self.targets = []
+        """the offices the episode delivers to, which each client library gives its nodes as a parameter (rospy's
+        global ``/targets``)"""
         self.shut_down = False
         """the client library has shut down (a ``KeyboardInterrupt`` out of the node's main is then no failure)"""
-        self.parameters = {}
-        """parameters mailsim gives every node, name -> value (the targets, from the start)"""
         self.listeners = []
         """what the client library calls with mailsim's notices (``kind, node, topic, ...``): a publisher whose
         type or QoS no subscription can take, which rclpy's default event callbacks log"""
+        self.on_replaced = None
+        """what the client library does when another process's node takes the name of its node (a number)"""
         self.at_end = []
         """what the client library does when the node's main ends, unless it failed (rospy shuts down)"""
 
@@ -112,7 +115,10 @@ class Graph:
         inbox.waiters.notify("unregistered")
 
     def publish(self, node, topic, type_name, wire, latch=False, reliable=True, where=None):
-        """``wire`` goes to mailsim, and to the process's own inboxes of ``type_name`` on ``topic``."""
+        """``wire`` goes to mailsim, and to the process's own inboxes of ``type_name`` on ``topic``. A velocity that
+        is not a finite number goes with the ``file:line`` of the publish call, which mailsim names."""
+        if where is None and topic == CMD_VEL and not _finite(wire):
+            where = caller(1)
         self.emit(Publish(SCHED.now, node, topic, type_name, wire, where))
         if latch:
             self.latched[topic] = (type_name, wire)
@@ -134,6 +140,10 @@ class Graph:
     def print_text(self, stream, text):
         self.emit(Print(SCHED.now, stream, text))
 
+    def note(self, text):
+        """mailsim should say ``text`` of the node (what it waits for, say)."""
+        self.emit(Note(SCHED.now, text))
+
     # --- ending ----------------------------------------------------------------------------------
 
     def fail(self, state, text, exc=None):
@@ -154,6 +164,21 @@ class Graph:
         """The node's main ended, by itself or by failing: the clock moves no further on its own."""
         return self.state is not State.RUNNING
 
+
+def _finite(value):
+    """Whether every number in a wire message is finite (no NaN, no infinity)."""
+    kind = type(value)
+    if kind is float:
+        return value - value == 0.0
+    if kind is dict:
+        return all(_finite(v) for v in value.values())
+    if kind is list:
+        return all(_finite(v) for v in value)
+    return True
+
+
+CMD_VEL = "/cmd_vel"
+"""The topic mailsim drives the robot from."""
 
 GRAPH = Graph()
 

@@ -31,9 +31,11 @@ __all__ = [
     "Failure",
     "Init",
     "Log",
+    "Note",
     "Op",
     "Print",
     "Publish",
+    "Raised",
     "Reply",
     "State",
     "Subscribe",
@@ -66,7 +68,8 @@ class Op(str, enum.Enum):
     """mailsim's commands, each answered by one :class:`Reply`."""
 
     START = "start"
-    """the node's start: ``args``, ``guard``, ``poll_step``, ``seed``, ``clock`` (answered once it first waits)"""
+    """the node's start: ``args``, ``guard``, ``poll_step``, ``seed``, ``clock``, ``targets`` (answered once it
+    first waits)"""
     ADVANCE = "advance"
     """``now`` is the time; ``msgs`` arrive; ``notices`` (``[kind, node, topic, ...]``) are told to the client
     library; the node may run until ``until``"""
@@ -74,6 +77,9 @@ class Op(str, enum.Enum):
     """keys were typed at the node's terminal"""
     SIGNAL = "signal"
     """SIGINT, as a terminal delivers it; the node may run until ``until``"""
+    REPLACED = "replaced"
+    """another process's node took the name of this process's node ``node``: its client library does what its
+    ROS does (rospy's master shuts the older node down)"""
     QUIT = "quit"
     """the process ends at once, unanswered"""
 
@@ -151,6 +157,28 @@ class Log(NamedTuple):
     line: str
 
 
+class Raised(NamedTuple):
+    """A callback of a node raised (and the client library logged it, as its own does)."""
+
+    t: float
+    node: int
+    callback: str
+    """its name: ``MailRobot.colour_callback``, ``<lambda>``"""
+    error: str
+    """the exception's type and the first line of its message"""
+    where: str | None
+    """``file:line`` in the node's own code where it raised, if known"""
+    hint: str | None = None
+    """one line on what the error is, when mailsim knows more than the traceback says (numpy's removed behaviours)"""
+
+
+class Note(NamedTuple):
+    """mailsim should say ``text`` of the process's node (a warning in mailsim's own words)."""
+
+    t: float
+    text: str
+
+
 class Print(NamedTuple):
     """The process wrote a line of text on ``stream`` (``stdout`` or ``stderr``)."""
 
@@ -167,6 +195,8 @@ KINDS = {
     "pub": Publish,
     "log": Log,
     "print": Print,
+    "raised": Raised,
+    "note": Note,
 }
 """Each record's kind as the wire names it."""
 

@@ -56,6 +56,14 @@ def where(task):
     return f"{shown.f_code.co_filename}:{shown.f_lineno} in {shown.f_code.co_name}"
 
 
+def _cpu(task):
+    """The CPU time ``task``'s thread has used, seconds, or None where it cannot be read."""
+    try:
+        return time.clock_gettime(time.pthread_getcpuclockid(task.thread.ident))
+    except (AttributeError, OSError, TypeError, ValueError):
+        return None
+
+
 class Runtime:
     """Answers mailsim over ``channel`` whenever the node's threads all wait, and takes its next command."""
 
@@ -63,8 +71,10 @@ class Runtime:
         self.channel, self.guard = channel, guard
         self.lock = _thread.allocate_lock()
         self.busy = False
+        self.replies = 0
 
     def reply(self):
+        self.replies += 1
         out, GRAPH.out = GRAPH.out, []
         reply = Reply(SCHED.now, SCHED.next_deadline(), out, GRAPH.state, GRAPH.failure, GRAPH.exited)
         with self.lock:
@@ -100,6 +110,10 @@ class Runtime:
                 world._real_select([], [], [], 0.001)
             SCHED.until = SCHED.now
             SCHED.type_input()
+        elif op == Op.REPLACED:
+            SCHED.until = SCHED.now
+            if GRAPH.on_replaced is not None and not GRAPH.over:
+                GRAPH.on_replaced(int(cmd["node"]))
         elif op == Op.SIGNAL:
             SCHED.until = float(cmd["until"])
             if not GRAPH.over:
@@ -110,20 +124,39 @@ class Runtime:
             os._exit(0)
 
     def watch(self):
-        """The wall-clock guard: a thread that holds the turn ``guard`` seconds is reported, with where it is."""
-        last, held = -1, 0.0
+        """The wall-clock guard: a thread that holds the turn ``guard`` seconds is reported, with where it is; so are
+        threads that hand the turn to each other for as long without the clock moving (answering each other's
+        messages at one instant)."""
+        last, held, replies, busy, cpu0 = -1, 0.0, -1, 0.0, None
         while True:
             _real_sleep(0.25)
             task, progress = SCHED.current, SCHED.progress
+            if task is None or self.replies != replies:
+                replies, busy = self.replies, 0.0
+            else:
+                busy += 0.25
             if task is None or progress != last:
-                last, held = progress, 0.0
-                continue
-            held += 0.25
+                last, held, cpu0 = progress, 0.0, _cpu(task)
+                if busy < self.guard:
+                    continue
+            else:
+                held += 0.25
             if held >= self.guard:
                 text = f"thread {task.name!r} ran {self.guard:g} s without waiting, at {where(task)}"
-                out, GRAPH.out = GRAPH.out, []  # what it logged before it held on: the lines that explain it
-                reply = Reply(SCHED.now, None, out, State.BUSY, Failure(text), None)
-                with self.lock:
-                    self.busy = True
-                    self.channel.write(reply.wire())
-                return
+                cpu = _cpu(task)
+                if cpu is not None and cpu0 is not None:  # how much of it was computing, not waiting outside ROS
+                    text += f" (using {cpu - cpu0:.1f} s of CPU)"
+            elif busy >= self.guard:
+                names = ", ".join(sorted(t.name for t in list(SCHED.tasks.values()) if t is not SCHED.main))
+                text = (
+                    f"its threads ({names}) ran {self.guard:g} s at {SCHED.now:.2f} s handing each other the turn "
+                    "without waiting on ROS time (a callback answering another's messages with its own?)"
+                )
+            else:
+                continue
+            out, GRAPH.out = GRAPH.out, []  # what it logged before it held on: the lines that explain it
+            reply = Reply(SCHED.now, None, out, State.BUSY, Failure(text), None)
+            with self.lock:
+                self.busy = True
+                self.channel.write(reply.wire())
+            return
