@@ -134,7 +134,7 @@ def test_ros1_classes_are_genpy_s() -> None:
         print(json.dumps([
             TwistStamped.__slots__, TwistStamped._slot_types, TwistStamped._has_header, Twist._has_header,
             Header._slot_types, PoseWithCovariance._slot_types, len(PoseWithCovariance().covariance),
-            str(String("hi")), repr(Twist(Vector3(0.1, 0, 0))), str(Float64MultiArray(data=[1.0])),
+            str(String("hi")), repr(Twist(Vector3(0.1, 0, 0), Vector3())), str(Float64MultiArray(data=[1.0])),
             String("a") == String(data="a"), String("a") != String("b"), Header().stamp.to_nsec(),
             wrong_field(Twist(linear=0.1)), get("visualization_msgs/Marker").ARROW, get("rosgraph_msgs/Log").ERROR,
         ]))
