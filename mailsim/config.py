@@ -332,10 +332,11 @@ class ControllerConfig:
 class RosConfig:
     """The ROS bridge: how a rospy node's world behaves (``ros:NODE.py`` controllers only)."""
 
-    camera_rate: float = _key(
-        8.0,
-        Number(lo=0.0, lo_open=True, hi=50.0),
-        "how often the camera topics are published; the course's camera nodes ran a Python pass per frame",
+    camera_rate: float | None = _key(
+        None,
+        Number(lo=0.0, lo_open=True, hi=50.0, optional=True),
+        "how often the camera topics are published; null: as the course's camera nodes published for the node's "
+        "client library, 8 Hz to rospy nodes (2020: a Python pass per frame), 15 Hz to rclpy nodes (2026)",
         "Hz",
     )
     cmd_timeout: float | None = _key(

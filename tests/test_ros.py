@@ -53,7 +53,7 @@ def test_each_era_s_node_delivers_at_the_right_office(era: str, cli: Callable[..
     assert data["finish_time_s"] == data["deliveries"][-1]["t"]
     assert data["sim_time_s"] == pytest.approx(data["finish_time_s"] + 2.0, abs=0.03)
     assert data["controller"].startswith("ros:")
-    assert data["config"]["ros"]["camera_rate"] == 8.0
+    assert data["config"]["ros"]["camera_rate"] is None  # the course's rate for the client library: 8 Hz for rospy
     logs = _log_texts(data)
     assert any(line.startswith("[INFO] [") for line in logs)  # rospy's own format, with simulated time
     if era == "2020":  # Ctrl-C typed at its terminal ended the termios loop; the finally block ran

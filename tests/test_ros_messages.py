@@ -627,12 +627,7 @@ def test_ros2_type_support_copy_and_pickle() -> None:
     ]
 
 
-def test_ros2_packages_make_their_classes_when_first_used(tmp_path: Path) -> None:
-    (tmp_path / "_mailsim_client.py").write_text(
-        'PACKAGES = ("rclpy", "std_msgs")\nSIMULATED = "rclpy and std_msgs"\nINSTEAD = {}\nROS_PACKAGES = set()\n'
-        "MODULE_INSTEAD = {}\n",
-        encoding="utf-8",
-    )
+def test_ros2_packages_make_their_classes_when_first_used() -> None:
     got = _run(
         "ros2",
         """
@@ -652,10 +647,9 @@ def test_ros2_packages_make_their_classes_when_first_used(tmp_path: Path) -> Non
         print(json.dumps([made, sorted(n for n in vars(std_msgs.msg) if not n.startswith("_")), said, typo,
                           "Image" in dir(sensor_msgs.msg), "numpy" in sys.modules]))
         """,
-        path=(tmp_path,),
     )
     assert got[:2] == [[], ["String"]]
-    assert got[2] == "std_msgs.msg.Time is not simulated by mailsim (mailsim simulates rclpy and std_msgs)"
+    assert got[2].startswith("std_msgs.msg.Time is not simulated by mailsim (mailsim simulates rclpy, std_msgs, ")
     assert got[3].startswith("module 'std_msgs.msg' has no attribute 'Strng'")
     assert got[4:] == [True, False]  # numpy waits for a class with a numeric fixed-size array
 

@@ -167,6 +167,22 @@ def started_early(argument: str, settings: Sequence[str] = ()) -> contextlib.Abs
     return started_ahead(nodes)
 
 
+COURSE_CAMERA_RATE = {"rospy": 8.0, "rclpy": 15.0}
+"""How often the course's camera nodes published, Hz, by the client library of their year: the 2020 nodes after
+a Python pass over each frame (well below the camera's 30 frames per second; see docs/ros.md), the 2026 nodes
+with numpy at 10-30 Hz."""
+
+
+def camera_rate(clients: Sequence[str]) -> float:
+    """The camera's rate for nodes of ``clients`` when ``ros.camera_rate`` is null: the course's for their client
+    library (the slower, for a mixed launch).
+
+    >>> camera_rate(["rospy"]), camera_rate(["rclpy", "rclpy"])
+    (8.0, 15.0)
+    """
+    return min(COURSE_CAMERA_RATE[client] for client in clients) if clients else COURSE_CAMERA_RATE["rospy"]
+
+
 def make(argument: str) -> Callable[[], Controller]:
     """The ``ros:`` scheme's controllers: ``ros:NODE.py[,NODE2.py...][ NODE_ARGS...]`` names the nodes run
     together."""
@@ -225,6 +241,10 @@ class RosNodes:
         self.replaced: set[tuple[int, int]] = set()
         """(process, node) of the nodes whose name a later node took"""
         self.subs: list[dict[str, str]] = [{} for _ in self.paths]
+        self.reliable_subs: list[dict[str, int]] = [{} for _ in self.paths]
+        """each process's reliable subscriptions (ROS 2's), by topic, with the node that made one"""
+        self.unreliable_pubs: list[dict[str, int]] = [{} for _ in self.paths]
+        """each process's best-effort publishers (ROS 2's), by topic, with the node that made one"""
         self.published: set[str] = set(OFFERED)
         self.ever_subscribed: set[str] = set()
         """every topic some node subscribed to during the run"""
@@ -270,6 +290,7 @@ class RosNodes:
             self.procs.append(proc)
         self.clients = [proc.client for proc in self.procs]
         """each process's client library"""
+        self.camera_rate = cfg.camera_rate or camera_rate(self.clients)
         for i, proc in enumerate(self.procs):
             self._take(i, proc.receive())
 
@@ -362,7 +383,7 @@ class RosNodes:
                             self.routed[i].append([topic, type_name, msg])
             self.frame += 1
             # the first step at or after the frame's time: frames fall on steps
-            self.next_frame = math.ceil(self.frame / self.cfg.camera_rate / self.dt - 1e-6) * self.dt
+            self.next_frame = math.ceil(self.frame / self.camera_rate / self.dt - 1e-6) * self.dt
         single = len(self.procs) == 1
         until = self.next_frame if single else t
         rounds = 0
@@ -406,14 +427,19 @@ class RosNodes:
                 self._replace_namesake(i, record.node)
             elif kind is Subscribe:
                 self._subscribed(i, record.topic, record.type, record.where)
+                if record.reliable:
+                    self.reliable_subs[i].setdefault(record.topic, record.node)
+                    self._match(record.topic)
             elif kind is Unsubscribe:
                 self.subs[i].pop(record.topic, None)
             elif kind is Advertise:
                 self._advertised(i, record)
             else:
                 if kind is Publish and len(self.procs) > 1:
+                    unreliable = record.topic in self.unreliable_pubs[i]
                     for j, subs in enumerate(self.subs):
-                        if j != i and subs.get(record.topic) == record.type:
+                        takes = not (unreliable and record.topic in self.reliable_subs[j])
+                        if j != i and subs.get(record.topic) == record.type and takes:
                             self.routed[j].append([record.topic, record.type, record.msg])
                             self.flows[(i, record.topic, j)] = self.flows.get((i, record.topic, j), 0) + 1
                 self.seq += 1
@@ -483,6 +509,9 @@ class RosNodes:
         self.published.add(topic)
         if base in TWISTS:
             self.twists[i].setdefault(topic, type_name)
+        if not record.reliable:
+            self.unreliable_pubs[i].setdefault(topic, record.node)
+            self._match(topic)
         if topic != CMD_VEL:
             return
         if not ros2:
@@ -506,6 +535,18 @@ class RosNodes:
             )
         else:
             self.drives[i].add(type_name)
+
+    def _match(self, topic: str) -> None:
+        """Tell both sides of a best-effort publisher and a reliable subscription in different processes, as
+        the middleware's events tell them (each pair once): no message passes between them."""
+        for i, pubs in enumerate(self.unreliable_pubs):
+            for j, subs in enumerate(self.reliable_subs):
+                pair = f"qos {i} {j} {topic}"
+                if i == j or topic not in pubs or topic not in subs or pair in self.warned:
+                    continue
+                self.warned.add(pair)
+                self.notices[i].append(["incompatible_qos", pubs[topic], topic, "RELIABILITY"])
+                self.notices[j].append(["incompatible_qos_sub", subs[topic], topic, "RELIABILITY"])
 
     def _flush(self, t: float) -> None:
         """Apply what the nodes did up to time ``t``: velocities held, lines logged."""

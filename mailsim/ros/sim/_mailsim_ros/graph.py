@@ -30,10 +30,13 @@ class Inbox:
     """A subscription's queue: wire messages of ``type_name`` on ``topic``, at most ``depth`` (None: all).
 
     ``reliable``: it takes messages only from reliable publishers (an rclpy reliable subscription).
+    ``late``: it takes the last message of a latched (transient-local) publisher that came before it: every
+    rospy subscriber does, an rclpy subscription only if it is transient-local itself.
     """
 
-    def __init__(self, node, topic, type_name, depth, reliable=False):
+    def __init__(self, node, topic, type_name, depth, reliable=False, late=True):
         self.node, self.topic, self.type_name, self.reliable = node, topic, type_name, reliable
+        self.late = late
         self.items = deque(maxlen=depth)
         self.waiters = Waiters()
         """the threads waiting for a message here"""
@@ -55,6 +58,8 @@ class Graph:
         self.names = []
         """each node's fully qualified name, by its number"""
         self.inboxes = {}
+        self.publishers = {}
+        """topic -> (node, type name, reliable) of each of the process's publishers"""
         self.latched = {}
         """topic -> the last latched message (type name, wire)"""
         self.state = State.RUNNING
@@ -97,14 +102,30 @@ class Graph:
     # --- topics ----------------------------------------------------------------------------------
 
     def advertise(self, node, topic, type_name, latch, where, reliable=True):
+        self.publishers.setdefault(topic, []).append((node, type_name, reliable))
         self.emit(Advertise(SCHED.now, node, topic, type_name, bool(latch), where, reliable))
+        if not reliable:
+            for inbox in self.inboxes.get(topic, ()):
+                if inbox.type_name == type_name and inbox.reliable:
+                    self._incompatible(node, inbox.node, topic)
 
     def subscribe(self, inbox, where):
         self.inboxes.setdefault(inbox.topic, []).append(inbox)
         self.emit(Subscribe(SCHED.now, inbox.node, inbox.topic, inbox.type_name, where, inbox.reliable))
+        if inbox.reliable:
+            for node, type_name, reliable in self.publishers.get(inbox.topic, ()):
+                if type_name == inbox.type_name and not reliable:
+                    self._incompatible(node, inbox.node, inbox.topic)
         latched = self.latched.get(inbox.topic)
-        if latched is not None and latched[0] == inbox.type_name:
+        if latched is not None and latched[0] == inbox.type_name and inbox.late:
             inbox.push(latched[1])
+
+    def _incompatible(self, publisher, subscriber, topic):
+        """A best-effort publisher of node ``publisher`` and a reliable subscription of node ``subscriber``:
+        no message passes, and each side's client library is told, as middleware events tell them."""
+        for listener in self.listeners:
+            listener("incompatible_qos", publisher, topic, "RELIABILITY")
+            listener("incompatible_qos_sub", subscriber, topic, "RELIABILITY")
 
     def unsubscribe(self, inbox):
         inbox.alive = False
