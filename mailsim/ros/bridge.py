@@ -621,7 +621,11 @@ class RosNodes:
                 fixes = [
                     f"{name}:={close[0]}" for name in names if (close := difflib.get_close_matches(name, offered, 1))
                 ]
-                hint = f"remap it: {' '.join(fixes)}" if fixes else "remap a name with name:=camera_rgb"
+                flag = "-r " if self.clients[i] == "rclpy" else ""  # ROS 2 remaps inside --ros-args only
+                if fixes:
+                    hint = "remap it: " + ("--ros-args " if flag else "") + " ".join(flag + fix for fix in fixes)
+                else:
+                    hint = f"remap a name with {'--ros-args -r ' if flag else ''}name:=mean_img_rgb"
                 self._remark(
                     t,
                     "WARN",

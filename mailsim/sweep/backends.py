@@ -169,7 +169,9 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
                     n_workers=workers,
                     threads_per_worker=1,
                     processes=True,
-                    dashboard_address=None,
+                    # a free port: the scheduler's HTTP server takes 8787 even with no dashboard, and two sweeps
+                    # (or a user's own cluster) at once would collide there
+                    dashboard_address=":0",
                     silence_logs=logging.WARNING,
                 )
             stack.callback(cluster.close)
