@@ -37,6 +37,7 @@ from mailsim.messages import (
     EndReason,
     Event,
     EventKind,
+    Odometry,
     OfficeSpot,
     Outcome,
 )
@@ -294,7 +295,23 @@ def controller_context(sim: Simulation, targets: tuple[int, ...], recorder: _Log
         recorder=recorder,
         offices=tuple(OfficeSpot(o.s, o.length, c) for o, c in zip(spec.offices, colours, strict=True)),
         loop_length=spec.loop.length,
+        odometry=_odometry(sim),
     )
+
+
+def _odometry(sim: Simulation) -> Callable[[], Odometry]:
+    """``sim``'s wheel odometry: the robot's pose in the frame of its start pose (taken now, at the reset), and
+    the velocity it was last driven at."""
+    x0, y0, theta0 = sim.pose
+    cos0, sin0 = math.cos(theta0), math.sin(theta0)
+
+    def now() -> Odometry:
+        x, y, theta = sim.pose
+        dx, dy = x - x0, y - y0
+        heading = math.remainder(theta - theta0, math.tau)
+        return Odometry(cos0 * dx + sin0 * dy, cos0 * dy - sin0 * dx, heading, sim.robot.v, sim.robot.w)
+
+    return now
 
 
 RECENT_STEPS = 6000

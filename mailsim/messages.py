@@ -33,6 +33,7 @@ __all__ = [
     "EndReason",
     "Event",
     "EventKind",
+    "Odometry",
     "OfficeSpot",
     "Outcome",
     "Pose",
@@ -151,6 +152,24 @@ class Decision(NamedTuple):
     @classmethod
     def turn_around(cls) -> "Decision":
         return cls(DecisionKind.TURN_AROUND)
+
+
+class Odometry(NamedTuple):
+    """What the robot's wheels say of its motion: its pose in the frame it started in, and its velocity.
+
+    No wheel slip is simulated, so the pose is the robot's true pose relative to its start.
+    """
+
+    x: float
+    """ahead of the start, m"""
+    y: float
+    """to the start's left, m"""
+    theta: float
+    """heading from the start's, rad (-pi, pi], CCW positive"""
+    v: float
+    """forward speed the wheels were driven at, m/s"""
+    w: float
+    """turn rate the wheels were driven at, rad/s"""
 
 
 class OfficeSpot(NamedTuple):

@@ -429,3 +429,49 @@ def test_a_ros2_example_gives_the_same_json_twice_and_under_load(cli: Callable[.
         del data["wall_time_s"]
         runs.append(json.dumps(data, sort_keys=True))
     assert runs[0] == runs[1]
+
+
+ODOM_NODE = """\
+import rclpy
+from geometry_msgs.msg import TwistStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+
+rclpy.init()
+node = Node("odometer", parameter_overrides=[rclpy.Parameter("use_sim_time", value=True)])
+pub = node.create_publisher(TwistStamped, "cmd_vel", 10)
+clocks = []
+def on_odom(msg):
+    p, q = msg.pose.pose.position, msg.pose.pose.orientation
+    node.get_logger().info(f"{msg.header.stamp.sec}.{msg.header.stamp.nanosec:09d} {p.x:.4f} {p.y:.4f} {q.w:.4f} "
+                           f"{msg.twist.twist.linear.x} {msg.header.frame_id} {msg.child_frame_id} "
+                           f"{node.get_clock().now().nanoseconds} {clocks[-1] if clocks else None}")
+node.create_subscription(Clock, "/clock", lambda m: clocks.append(m.clock.sec * 10**9 + m.clock.nanosec), 10)
+node.create_subscription(Odometry, "odom", on_odom, 10)
+def drive():
+    msg = TwistStamped()
+    msg.twist.linear.x = 0.1
+    pub.publish(msg)
+node.create_timer(0.1, drive)
+rclpy.spin(node)
+"""
+
+
+def test_odom_is_the_wheels_odometry_and_clock_gazebo_s_to_a_ros2_node_that_subscribes(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    node = tmp_path / "odometer.py"
+    node.write_text(ODOM_NODE, encoding="utf-8")
+    result = cli("ros", node, "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "2", "--json")
+    lines = [e["text"].split("]: ", 1)[1] for e in json.loads(result.out)["events"] if e.get("node") == "odometer"]
+    assert len(lines) == 30  # 15 Hz, the course's camera rate for rclpy nodes
+    first, last = lines[0].split(), lines[-1].split()
+    assert first == ["1600000000.000000000", "0.0000", "0.0000", "1.0000", "0.0", "odom", "base_footprint",
+                     "33600000000", "33600000000"]  # fmt: skip
+    # the robot drove straight at 0.1 m/s from its start; the node's sim time is Gazebo's, as /clock is
+    assert last[0] == "1600000001.940000000"
+    assert 0.17 < float(last[1]) < 0.20
+    assert abs(float(last[2])) < 1e-3
+    assert last[4] == "0.1"
+    assert int(last[7]) == 33_600_000_000 + 1_940_000_000 == int(last[8])

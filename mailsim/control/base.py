@@ -13,12 +13,12 @@ This module imports no numpy, pymunk or Pillow at run time: a light process can 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Protocol
 
 from mailsim.config import Config, Timings
 from mailsim.frozen import frozen
-from mailsim.messages import RGB, Action, CameraReading, Delivery, Direction, OfficeSpot
+from mailsim.messages import RGB, Action, CameraReading, Delivery, Direction, Odometry, OfficeSpot
 
 if TYPE_CHECKING:
     import numpy as np
@@ -67,6 +67,8 @@ class ControllerContext:
     """each office's place along the loop, in map order (empty only in hand-made contexts)"""
     loop_length: float = 0.0
     """the loop's length along the line, metres"""
+    odometry: Callable[[], Odometry] | None = None
+    """the robot's wheel odometry now (what a ROS robot publishes on ``/odom``); None in hand-made contexts"""
 
     def inward_for(self, direction: Direction) -> float:
         """The doors' side while travelling ``direction``: +1 left, -1 right (it flips on a U-turn)."""

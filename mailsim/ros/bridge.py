@@ -52,13 +52,19 @@ from mailsim.ros.sim._mailsim_ros.protocol import (
     Unsubscribe,
 )
 from mailsim.ros.topics import (
+    CLOCK,
+    CLOCK_TYPE,
     CMD_VEL,
+    ODOMETRY,
     OFFERED,
+    ROBOT,
     TWIST,
     TWISTS,
     base_type,
     camera_message,
     camera_types,
+    clock_message,
+    odometry_message,
     velocity,
 )
 
@@ -234,6 +240,7 @@ class RosNodes:
         self.close()
         cfg: RosConfig = ctx.config.ros
         self.cfg, self.dt, self.recorder = cfg, ctx.config.sim.dt, ctx.recorder
+        self.odometry = ctx.odometry
         self.n_targets, self.targets = len(ctx.targets), tuple(ctx.targets)
         python = interpreter(cfg.python)
         self.names: list[dict[int, str]] = [{} for _ in self.paths]
@@ -245,7 +252,7 @@ class RosNodes:
         """each process's reliable subscriptions (ROS 2's), by topic, with the node that made one"""
         self.unreliable_pubs: list[dict[str, int]] = [{} for _ in self.paths]
         """each process's best-effort publishers (ROS 2's), by topic, with the node that made one"""
-        self.published: set[str] = set(OFFERED)
+        self.published: set[str] = set(OFFERED) | set(ROBOT)
         self.ever_subscribed: set[str] = set()
         """every topic some node subscribed to during the run"""
         self.twists: list[dict[str, str]] = [{} for _ in self.paths]
@@ -381,6 +388,10 @@ class RosNodes:
                         msg = camera_message(topic, type_name, reading)
                         if msg is not None:
                             self.routed[i].append([topic, type_name, msg])
+                    elif topic in ROBOT and self.clients[i] == "rclpy":
+                        msg = self._robot_message(topic, type_name, t)
+                        if msg is not None:
+                            self.routed[i].append([topic, type_name, msg])
             self.frame += 1
             # the first step at or after the frame's time: frames fall on steps
             self.next_frame = math.ceil(self.frame / self.camera_rate / self.dt - 1e-6) * self.dt
@@ -402,6 +413,17 @@ class RosNodes:
                 self._endless(t, rounds)
         nexts = [r for r in self.next_wake if r is not None]
         self.next_contact = min([self.next_frame, *nexts])
+
+    def _robot_message(self, topic: str, type_name: str, t: float) -> dict[str, Any] | None:
+        """The robot's ``/odom`` or ``/clock`` at time ``t``, for a ROS 2 node subscribed in their types: odometry
+        stamped with the robot's clock (Gazebo's, when that is ROS time), the clock with Gazebo's."""
+        gazebo_ns = round(self.cfg.launch_delay * 1e9) + round(t * 1e9)
+        if topic == CLOCK:
+            return clock_message(gazebo_ns) if type_name == CLOCK_TYPE else None
+        if type_name != ODOMETRY or self.odometry is None:
+            return None
+        stamp_ns = gazebo_ns if self.cfg.clock == "gazebo" else round(WALL_EPOCH * 1e9) + round(t * 1e9)
+        return odometry_message(stamp_ns, self.odometry())
 
     def _endless(self, t: float, rounds: int) -> None:
         """Stop nodes that kept answering each other's messages at one instant: simulated time could not move."""

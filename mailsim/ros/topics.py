@@ -22,28 +22,42 @@ as the subscriber's client library names it (``std_msgs/String`` in ROS 1, ``std
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
-from mailsim.messages import CameraReading
+from mailsim.messages import CameraReading, Odometry
 
 __all__ = [
+    "CLOCK",
+    "CLOCK_TYPE",
     "CMD_VEL",
     "COLOUR_TOPICS",
     "LINE_TOPIC",
+    "ODOM",
+    "ODOMETRY",
     "OFFERED",
+    "ROBOT",
     "TWIST",
     "TWIST_STAMPED",
     "base_type",
     "camera_message",
     "camera_types",
+    "clock_message",
+    "odometry_message",
     "velocity",
 ]
 
 COLOUR_TOPICS = ("/camera_rgb", "/mean_img_rgb", "/color_rgb")
 LINE_TOPIC = "/line_idx"
 CMD_VEL = "/cmd_vel"
+ODOM = "/odom"
+CLOCK = "/clock"
 OFFERED = (*COLOUR_TOPICS, LINE_TOPIC)
-"""Every topic mailsim publishes."""
+"""The camera's topics, which mailsim publishes at each frame."""
+ROBOT = (ODOM, CLOCK)
+"""The robot's other topics, which mailsim publishes at each frame to a ROS 2 node that subscribes to them."""
+ODOMETRY = "nav_msgs/msg/Odometry"
+CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 
 _INTS = ("Int8", "Int16", "Int32", "Int64", "UInt8", "UInt16", "UInt32", "UInt64")
 FLOAT_ARRAYS = frozenset({"std_msgs/Float64MultiArray", "std_msgs/Float32MultiArray"})
@@ -98,6 +112,50 @@ def camera_message(topic: str, type_name: str, reading: CameraReading) -> dict[s
     if base in INT_ARRAYS:
         return {"_t": type_name, "layout": _layout(type_name), "data": [round(r), round(g), round(b)]}
     return None
+
+
+def _stamp(ns: int) -> dict[str, Any]:
+    return {"_t": "builtin_interfaces/msg/Time", "sec": ns // 1_000_000_000, "nanosec": ns % 1_000_000_000}
+
+
+def _vector(x: float, y: float, z: float) -> dict[str, Any]:
+    return {"_t": "geometry_msgs/msg/Vector3", "x": x, "y": y, "z": z}
+
+
+def odometry_message(stamp_ns: int, odometry: Odometry) -> dict[str, Any]:
+    """The ROS 2 ``nav_msgs/msg/Odometry`` the TurtleBot3 publishes for ``odometry``, stamped ``stamp_ns``: the
+    pose in ``odom`` (where the robot started), the velocity in ``base_footprint``, no covariance.
+
+    >>> msg = odometry_message(1_600_000_001_500_000_000, Odometry(1.0, 0.0, 0.0, 0.1, 0.0))
+    >>> msg["header"]["stamp"], msg["pose"]["pose"]["position"]["x"], msg["twist"]["twist"]["linear"]["x"]
+    ({'_t': 'builtin_interfaces/msg/Time', 'sec': 1600000001, 'nanosec': 500000000}, 1.0, 0.1)
+    """
+    x, y, theta, v, w = odometry
+    half = 0.5 * theta
+    pose = {
+        "_t": "geometry_msgs/msg/Pose",
+        "position": {"_t": "geometry_msgs/msg/Point", "x": x, "y": y, "z": 0.0},
+        "orientation": {
+            "_t": "geometry_msgs/msg/Quaternion",
+            "x": 0.0,
+            "y": 0.0,
+            "z": math.sin(half),
+            "w": math.cos(half),
+        },
+    }
+    twist = {"_t": "geometry_msgs/msg/Twist", "linear": _vector(v, 0.0, 0.0), "angular": _vector(0.0, 0.0, w)}
+    return {
+        "_t": ODOMETRY,
+        "header": {"_t": "std_msgs/msg/Header", "stamp": _stamp(stamp_ns), "frame_id": "odom"},
+        "child_frame_id": "base_footprint",
+        "pose": {"_t": "geometry_msgs/msg/PoseWithCovariance", "pose": pose, "covariance": [0.0] * 36},
+        "twist": {"_t": "geometry_msgs/msg/TwistWithCovariance", "twist": twist, "covariance": [0.0] * 36},
+    }
+
+
+def clock_message(stamp_ns: int) -> dict[str, Any]:
+    """The ROS 2 ``rosgraph_msgs/msg/Clock`` reading ``stamp_ns``."""
+    return {"_t": CLOCK_TYPE, "clock": _stamp(stamp_ns)}
 
 
 def velocity(msg: dict[str, Any]) -> tuple[float, float, bool]:
