@@ -1,0 +1,1 @@
+"""rclpy.impl: the logger and its severities, where rclpy keeps them."""
