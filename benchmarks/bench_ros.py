@@ -44,7 +44,9 @@ def main() -> None:
 
     from mailsim import SeedController, World, run_episode
     from mailsim.ros.bridge import RosNodes
+    from mailsim.ros.launch import NodeRun
 
+    node = NodeRun.file(NODE)
     spin_before = _spin()
     world = World.load(MAP)
     config = world.config()
@@ -53,7 +55,7 @@ def main() -> None:
     for seed in range(1, repeat + 1):
         ahead = _waiting_for(NODE)
         cpu0 = _cpu()
-        ros = run_episode(world, config, [7, 9, 0], seed, RosNodes([NODE]), controller_name="ros:node_2020.py",
+        ros = run_episode(world, config, [7, 9, 0], seed, RosNodes([node]), controller_name="ros:node_2020.py",
                           record_trajectory=False)  # fmt: skip
         cpu1 = _cpu()
         base = run_episode(world, config, [7, 9, 0], seed, SeedController(), record_trajectory=False)
@@ -69,7 +71,7 @@ def main() -> None:
         )
     cold, warm = [], []  # interleaved: a process started with its episode, then one started ahead
     for seed in range(1, repeat + 1):
-        for nodes, walls in ((RosNodes([NODE], ahead=False), cold), (RosNodes([NODE]), warm)):
+        for nodes, walls in ((RosNodes([node], ahead=False), cold), (RosNodes([node]), warm)):
             walls.append(run_episode(world, config, [7, 9, 0], seed, nodes, controller_name="ros:node_2020.py",
                                      record_trajectory=False).wall_time_s)  # fmt: skip
     minimal = _minimal_node(world, config, repeat)
@@ -135,6 +137,7 @@ def _minimal_node(world: World, config: Config, repeat: int) -> list[float]:
 
     from mailsim import run_episode
     from mailsim.ros.bridge import RosNodes
+    from mailsim.ros.launch import NodeRun
 
     limited = dataclasses.replace(config, sim=dataclasses.replace(config.sim, max_time=232.5))
     rtf = []
@@ -142,7 +145,7 @@ def _minimal_node(world: World, config: Config, repeat: int) -> list[float]:
         node = Path(tmp) / "minimal_node.py"
         node.write_text(MINIMAL_NODE, encoding="utf-8")
         for seed in range(1, repeat + 1):
-            result = run_episode(world, limited, [7, 9, 0], seed, RosNodes([node]),
+            result = run_episode(world, limited, [7, 9, 0], seed, RosNodes([NodeRun.file(node)]),
                                  controller_name="ros:minimal_node.py", record_trajectory=False)  # fmt: skip
             rtf.append(result.real_time_factor)
     return rtf
@@ -152,16 +155,17 @@ def _waiting_for(node: Path) -> bool:
     """Whether a process started ahead waits for ``node``'s next episode."""
     from mailsim.ros import process
 
-    return any(launch.path == node for launch in process._SPARES.waiting)
+    return any(launch.run.program == node for launch in process._SPARES.waiting)
 
 
 def _node_start(*, ahead: bool) -> float:
     """Wall seconds from asking for the node's process to its first answer (when all its threads wait),
     ``ahead``: taking the process started ahead for it (after a pause, as if an episode ran meanwhile)."""
+    from mailsim.ros.launch import NodeRun
     from mailsim.ros.process import NodeProcess
 
     t = time.perf_counter()
-    proc = NodeProcess(NODE, [], sys.executable, 10.0, 0.02, ahead=ahead)
+    proc = NodeProcess(NodeRun.file(NODE), sys.executable, 10.0, 0.02, ahead=ahead)
     proc.receive()
     elapsed = time.perf_counter() - t
     proc.close()

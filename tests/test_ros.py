@@ -360,7 +360,7 @@ def test_a_process_started_ahead_runs_the_node_as_one_started_for_its_episode(
         data = json.loads(cli("ros", node, *args).out)
         del data["wall_time_s"]
         runs.append(json.dumps(data, sort_keys=True))
-        ahead.append([started[0] for launch, started in process._SPARES.waiting.items() if launch.path == node])
+        ahead.append([started[0] for launch, started in process._SPARES.waiting.items() if launch.run.program == node])
     assert ahead[0] == []  # a node run once: nothing started ahead
     [second], [third] = ahead[1], ahead[2]  # from the second run on, one waits for the next
     assert third is not second  # the third run took the process started during the second
@@ -416,7 +416,7 @@ def test_a_process_started_early_that_its_episode_does_not_take_is_ended_with_th
     args = ["--map", "galbraith", "--seed", "3", "--max-time", "0.5", "-q"]
     for extra, code in ((["--deliver", "7", "--noise", noise], 1), (["--deliver", "77"], 2)):  # an error after it
         assert cli("ros", node, *args, *extra).code == code
-        assert [launch for launch in process._SPARES.waiting if launch.path == node] == []
+        assert [launch for launch in process._SPARES.waiting if launch.run.program == node] == []
 
 
 def test_an_interpreter_the_system_cannot_run_is_refused_in_one_line(

@@ -99,6 +99,7 @@ def test_a_remapped_name_gets_the_camera_in_the_node_s_types(cli: Callable[..., 
 
 
 def test_processes_started_ahead_are_few_and_ended_at_the_end(tmp_path: Path) -> None:
+    from mailsim.ros.launch import NodeRun
     from mailsim.ros.process import _Launch, _Spares
 
     spares = _Spares()
@@ -106,7 +107,7 @@ def test_processes_started_ahead_are_few_and_ended_at_the_end(tmp_path: Path) ->
     for i in range(spares.LIMIT + 1):
         node = tmp_path / f"n{i}.py"
         node.write_text("import rospy\n", encoding="utf-8")
-        launches.append(_Launch.of(node, sys.executable))
+        launches.append(_Launch.of(NodeRun.file(node), sys.executable))
         spares.prepare(launches[-1])
     first = spares.take(launches[0])
     assert first is None  # the oldest was ended to keep the limit
@@ -125,6 +126,7 @@ def test_a_node_run_with_ahead_false_leaves_the_process_started_ahead_waiting(tm
     from mailsim import run_episode
     from mailsim.ros import process
     from mailsim.ros.bridge import RosNodes
+    from mailsim.ros.launch import NodeRun
 
     node = tmp_path / "idle.py"
     node.write_text("import random\nimport rospy\nrospy.init_node('idle')\nrospy.loginfo('%r', random.random())\n"
@@ -134,8 +136,10 @@ def test_a_node_run_with_ahead_false_leaves_the_process_started_ahead_waiting(tm
     config = dataclasses.replace(config, sim=dataclasses.replace(config.sim, max_time=0.1))
 
     def run(ahead: bool) -> tuple[object, list[object]]:
-        result = run_episode(world, config, [7], 1, RosNodes([node], ahead=ahead), controller_name="ros:idle.py")
-        waiting = [started[0] for launch, started in process._SPARES.waiting.items() if launch.path == node]
+        result = run_episode(
+            world, config, [7], 1, RosNodes([NodeRun.file(node)], ahead=ahead), controller_name="ros:idle.py"
+        )
+        waiting = [started[0] for launch, started in process._SPARES.waiting.items() if launch.run.program == node]
         data = result.to_json()
         del data["wall_time_s"]
         return data, waiting
@@ -153,10 +157,11 @@ def test_a_forked_child_forgets_the_processes_started_ahead_and_leaves_them_to_t
     import os
 
     from mailsim.ros import process
+    from mailsim.ros.launch import NodeRun
 
     node = tmp_path / "n.py"
     node.write_text("import rospy\n", encoding="utf-8")
-    launch = process._Launch.of(node, sys.executable)
+    launch = process._Launch.of(NodeRun.file(node), sys.executable)
     process._SPARES.prepare(launch)
     pid = os.fork()
     if pid == 0:  # the child: none of them is its own, and ending at exit touches none

@@ -18,7 +18,6 @@ With several node files (a launch file's worth), topics between them are routed 
 
 from __future__ import annotations
 
-import ast
 import contextlib
 import difflib
 import math
@@ -26,7 +25,6 @@ import os
 import shlex
 import sys
 from collections.abc import Callable, Sequence
-from pathlib import Path
 from typing import Any
 
 from mailsim.config import RosConfig, check_value, lookup, parse_setting, setting_key
@@ -34,6 +32,7 @@ from mailsim.control.base import Controller, ControllerContext, Recorder
 from mailsim.control.registry import Scheme
 from mailsim.errors import ControllerCrash, ControllerError, MailsimError
 from mailsim.messages import Action, CameraReading, Delivery
+from mailsim.ros.launch import NodeRun, resolve
 from mailsim.ros.manoeuvre import ManoeuvreDetector
 from mailsim.ros.process import WALL_EPOCH, NodeProcess, started_ahead
 from mailsim.ros.sim._mailsim_ros.protocol import (
@@ -60,7 +59,7 @@ from mailsim.ros.topics import (
     velocity,
 )
 
-__all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_node_spec", "scheme", "started_early"]
+__all__ = ["RosNodes", "interpreter", "node_spec", "parse_node_spec", "scheme", "started_early"]
 
 EPS = 1e-9
 CTRL_C = b"\x03"
@@ -102,26 +101,6 @@ def parse_node_spec(argument: str) -> tuple[list[str], list[str]]:
     return [f for f in words[0].split(",") if f], words[1:]
 
 
-def check_node_file(path: Path) -> None:
-    """Refuse, in one line, a node file that is missing, not Python or does not compile.
-
-    Raises:
-        ControllerError: naming the file (and line).
-    """
-    if not path.is_file():
-        raise ControllerError(f"{path}: no such node file" if not path.exists() else f"{path}: not a regular file")
-    if path.suffix != ".py":
-        raise ControllerError(f"{path}: expected a Python node file (NODE.py)")
-    try:
-        source = path.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ControllerError(f"{path}: not Python source: byte {exc.start} is not UTF-8 text") from None
-    try:
-        ast.parse(source, filename=str(path))
-    except SyntaxError as exc:
-        raise ControllerError(f"{path}:{exc.lineno}: syntax error: {exc.msg}") from None
-
-
 def interpreter(python: str) -> str:
     """The interpreter ``ros.python`` names: mailsim's own for ``current``; a relative path from here (not from
     the node's directory, where its process starts)."""
@@ -151,15 +130,12 @@ def started_early(argument: str, settings: Sequence[str] = ()) -> contextlib.Abs
     # imported now, the processes started now get the environment those would have.
     with contextlib.suppress(ImportError):
         import threadpoolctl  # noqa: F401
-    files, _args = parse_node_spec(argument)
-    nodes = []
-    for given in files:
-        try:
-            check_node_file(Path(given))
-        except ControllerError:
-            continue
-        nodes.append((Path(given).resolve(), interpreter(python)))
-    return started_ahead(nodes)
+    try:
+        files, args = parse_node_spec(argument)
+        runs = resolve(files, args).runs
+    except ControllerError:
+        return contextlib.nullcontext()
+    return started_ahead([(run, interpreter(python)) for run in runs])
 
 
 def make(argument: str) -> Callable[[], Controller]:
@@ -168,15 +144,14 @@ def make(argument: str) -> Callable[[], Controller]:
     files, args = parse_node_spec(argument)
     if not files:
         raise ControllerError("expected ros:NODE.py", param="controller", value=f"ros:{argument}")
-    for given in files:
-        check_node_file(Path(given))
-    paths = [Path(f).resolve() for f in files]
-    return lambda: RosNodes(paths, args)
+    runs = resolve(files, args).runs
+    return lambda: RosNodes(runs)
 
 
 def _sources(argument: str) -> list[str]:
-    """The node files a ``ros:`` argument runs, whose bytes a sweep's spec records."""
-    return parse_node_spec(argument)[0]
+    """The files a ``ros:`` argument runs, whose bytes a sweep's spec records."""
+    files, args = parse_node_spec(argument)
+    return list(resolve(files, args).sources)
 
 
 scheme = Scheme(make, files=_sources, early=started_early, sections=("ros",))
@@ -184,14 +159,15 @@ scheme = Scheme(make, files=_sources, early=started_early, sections=("ros",))
 
 
 class RosNodes:
-    """The nodes in ``paths``, run with ``args``, as one controller (see the module's description).
+    """The node processes ``runs`` (:func:`mailsim.ros.launch.resolve` makes them from a command line's
+    targets) as one controller (see the module's description).
 
-    ``ahead``: a node's process may be one started ahead, during an earlier episode of the same node file
+    ``ahead``: a node's process may be one started ahead, during an earlier episode of the same node
     (see :class:`~mailsim.ros.process.NodeProcess`); the run is the same either way, only its start is quicker.
     """
 
-    def __init__(self, paths: Sequence[Path], args: Sequence[str] = (), *, ahead: bool = True) -> None:
-        self.paths, self.args, self.ahead = list(paths), list(args), ahead
+    def __init__(self, runs: Sequence[NodeRun], *, ahead: bool = True) -> None:
+        self.runs, self.ahead = list(runs), ahead
         self.procs: list[NodeProcess] = []
 
     # --- the protocol --------------------------------------------------------------------------
@@ -202,24 +178,24 @@ class RosNodes:
         self.cfg, self.dt, self.recorder = cfg, ctx.config.sim.dt, ctx.recorder
         self.n_targets = len(ctx.targets)
         python = interpreter(cfg.python)
-        self.names: list[dict[int, str]] = [{} for _ in self.paths]
+        self.names: list[dict[int, str]] = [{} for _ in self.runs]
         """each process's nodes' names by their number in it"""
-        self.subs: list[dict[str, str]] = [{} for _ in self.paths]
+        self.subs: list[dict[str, str]] = [{} for _ in self.runs]
         self.published: set[str] = set(OFFERED)
         self.ever_subscribed: set[str] = set()
         """every topic some node subscribed to during the run"""
-        self.twists: list[dict[str, str]] = [{} for _ in self.paths]
+        self.twists: list[dict[str, str]] = [{} for _ in self.runs]
         """each process's advertised Twist / TwistStamped topics and their types"""
-        self.drives: list[set[str]] = [set() for _ in self.paths]
+        self.drives: list[set[str]] = [set() for _ in self.runs]
         """the message types in which each process's cmd_vel reaches the robot (the robot's side of Jazzy
         takes TwistStamped from a reliable publisher only)"""
-        self.notices: list[list[list[Any]]] = [[] for _ in self.paths]
+        self.notices: list[list[list[Any]]] = [[] for _ in self.runs]
         """what each process's nodes are to be told with the next advance (an incompatible type or QoS)"""
-        self.state = [State.RUNNING for _ in self.paths]
+        self.state = [State.RUNNING for _ in self.runs]
         self.running = True
         """some process is still running"""
         self.queue: list[tuple[float, int, int, Any]] = []
-        self.routed: list[list[list[Any]]] = [[] for _ in self.paths]
+        self.routed: list[list[list[Any]]] = [[] for _ in self.runs]
         self.seq = 0
         self.v = self.w = 0.0
         self.last_cmd = 0.0
@@ -234,11 +210,11 @@ class RosNodes:
         self.next_frame = 0.0
         self.next_contact = 0.0
         self.t = 0.0
-        self.next_wake: list[float | None] = [None] * len(self.paths)
+        self.next_wake: list[float | None] = [None] * len(self.runs)
         clock = {"wall": WALL_EPOCH, "gazebo": cfg.launch_delay, "mode": cfg.clock}
-        for path in self.paths:  # each node's random numbers drawn from the controller's stream
+        for run in self.runs:  # each node's random numbers drawn from the controller's stream
             seed = int(ctx.rng.integers(2**32))
-            proc = NodeProcess(path, self.args, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead)
+            proc = NodeProcess(run, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead)
             self.procs.append(proc)
         self.clients = [proc.client for proc in self.procs]
         """each process's client library"""
@@ -303,10 +279,10 @@ class RosNodes:
     # --- talking to the nodes ------------------------------------------------------------------
 
     def _name(self, i: int, node: int | None = None) -> str:
-        """The name of process ``i``'s node ``node`` (its first, if None), or its file's stem before it has one."""
+        """The name of process ``i``'s node ``node`` (its first, if None), or the process's own before it has one."""
         names = self.names[i]
         name = names.get(node if node is not None else 0) if names else None
-        return name if name is not None else self.paths[i].stem
+        return name if name is not None else self.runs[i].name
 
     def _contact(self, reading: CameraReading, t: float) -> None:
         if t >= self.next_frame - EPS:
@@ -364,7 +340,7 @@ class RosNodes:
         self._set_state(i, reply.state)
         failure = reply.failure or Failure("")
         if reply.state is State.UNSUPPORTED:
-            raise ControllerError(f"{failure.where or self.paths[i]}: {failure.text}")
+            raise ControllerError(f"{failure.where or self.runs[i].program}: {failure.text}")
         if reply.state.stopped:
             self._flush(math.inf)  # what the node logged up to its failure: the lines that explain it
         if reply.state is State.CRASHED:
@@ -384,7 +360,7 @@ class RosNodes:
         """Process ``i`` subscribed to ``topic`` as ``type_name`` at ``where`` (``file:line`` in it, if known)."""
         if topic in OFFERED and camera_message(topic, type_name, _PROBE) is None:
             raise ControllerError(
-                f"{where or self.paths[i]}: subscribes to {topic.lstrip('/')} as {type_name}; "
+                f"{where or self.runs[i].program}: subscribes to {topic.lstrip('/')} as {type_name}; "
                 f"mailsim publishes {topic.lstrip('/')} as {camera_types(topic)}"
             )
         self.subs[i][topic] = type_name
@@ -400,7 +376,7 @@ class RosNodes:
                 if ros2
                 else "geometry_msgs/Twist or TwistStamped"
             )
-            where = record.where or self.paths[i]
+            where = record.where or self.runs[i].program
             raise ControllerError(f"{where}: publishes cmd_vel as {type_name}; mailsim drives the robot from {takes}")
         self.published.add(topic)
         if base in TWISTS:

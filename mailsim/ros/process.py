@@ -2,8 +2,8 @@
 
 The child is ``python -m _mailsim_ros`` with :data:`mailsim.ros.sim.PATH` and the directory of the client
 library the node imports first on its ``PYTHONPATH`` (so ``import rospy`` finds the simulated one, in that
-process only), its working directory the node
-file's directory, its stdin the slave side of a new pseudo-terminal, its stdout and stderr mailsim's
+process only), its working directory the one its :class:`~mailsim.ros.launch.NodeRun` names (a node file's
+own directory), its stdin the slave side of a new pseudo-terminal, its stdout and stderr mailsim's
 stderr (the simulated rospy sends what the node prints over the pipe instead), and a session of its own
 (a Ctrl-C typed at mailsim's terminal does not reach it: mailsim ends it). Its hash seed is fixed
 (unless ``PYTHONHASHSEED`` is set already); ``random`` and numpy's global random state are seeded from
@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from mailsim.errors import ControllerError
+from mailsim.ros.launch import NodeRun
 from mailsim.ros.sim import CLIENTS
 from mailsim.ros.sim import PATH as SIM_PATH
 from mailsim.ros.sim._mailsim_ros.protocol import Channel, Failure, Op, Reply, State
@@ -41,11 +42,10 @@ most of a course node's start (about 0.2 s of 0.3 s), and imports nothing that d
 
 
 class NodeProcess:
-    """One node file running in its own process.
+    """One node running in its own process.
 
     Args:
-        path: the node file (already checked to be Python).
-        args: its command-line arguments (rosrun's, remappings included).
+        run: what the process runs, with which arguments, where (already checked).
         python: the interpreter to run it with.
         guard: wall-clock seconds a node thread may run without waiting.
         poll_step: how far a busy poller of the clock waits, simulated seconds.
@@ -57,8 +57,7 @@ class NodeProcess:
 
     def __init__(
         self,
-        path: Path,
-        args: list[str],
+        run: NodeRun,
         python: str,
         guard: float,
         poll_step: float,
@@ -67,9 +66,9 @@ class NodeProcess:
         *,
         ahead: bool = True,
     ) -> None:
-        self.path, self.guard, self.python = path, guard, python
+        self.run, self.guard, self.python = run, guard, python
         self._answered = False
-        launch = _Launch.of(path, python)
+        launch = _Launch.of(run, python)
         self.client = launch.client
         """the client library the node imports: ``rospy`` or ``rclpy``"""
         started = (_SPARES.take(launch) if ahead else None) or launch.start(warm=False)
@@ -79,7 +78,7 @@ class NodeProcess:
         self.channel = Channel(self._r, self._w)
         self.alive = True
         clock = clock or {"wall": WALL_EPOCH, "gazebo": 0.0, "mode": "robot"}
-        start = {"guard": guard, "poll_step": poll_step, "seed": seed, "args": list(args), "clock": clock}
+        start = {"guard": guard, "poll_step": poll_step, "seed": seed, "args": list(run.argv), "clock": clock}
         self.channel.write({"op": Op.START, **start})
 
     def send(self, op: Op, **fields: Any) -> Reply:
@@ -147,10 +146,10 @@ class NodeProcess:
 
 
 @contextmanager
-def started_ahead(nodes: Sequence[tuple[Path, str]]) -> Iterator[None]:
-    """Start a process for each node file ``path`` under ``python`` of ``nodes`` now, for the block's first
+def started_ahead(nodes: Sequence[tuple[NodeRun, str]]) -> Iterator[None]:
+    """Start a process for each node ``run`` under ``python`` of ``nodes`` now, for the block's first
     :class:`NodeProcess` of them to take; the block's end ends those that none took."""
-    early = [(launch, _SPARES.prepare(launch)) for launch in (_Launch.of(path, python) for path, python in nodes)]
+    early = [(launch, _SPARES.prepare(launch)) for launch in (_Launch.of(run, python) for run, python in nodes)]
     try:
         yield
     finally:
@@ -164,10 +163,10 @@ Started = tuple[subprocess.Popen[bytes], int, int, int]
 
 @dataclass(frozen=True)
 class _Launch:
-    """How a node file's process is started: the same launch, the same process, whenever it was started."""
+    """How a node's process is started: the same launch, the same process, whenever it was started."""
 
     python: str
-    path: Path
+    run: NodeRun
     client: str
     """the client library the node imports: ``rospy`` or ``rclpy``"""
     env: tuple[tuple[str, str], ...]
@@ -175,8 +174,8 @@ class _Launch:
     """the device and inode the process's stdout and stderr go to (mailsim's stderr), or None for nowhere"""
 
     @classmethod
-    def of(cls, path: Path, python: str) -> _Launch:
-        client = client_of(path)
+    def of(cls, run: NodeRun, python: str) -> _Launch:
+        client = client_of(run.files)
         env = dict(os.environ)
         paths = [str(SIM_PATH), str(CLIENTS[client]), *filter(None, [env.get("PYTHONPATH")])]
         env["PYTHONPATH"] = os.pathsep.join(paths)
@@ -187,22 +186,23 @@ class _Launch:
         if _has_fileno(sys.stderr):
             st = os.fstat(sys.stderr.fileno())
             err = (st.st_dev, st.st_ino)
-        return cls(python, path, client, tuple(sorted(env.items())), err)
+        return cls(python, run, client, tuple(sorted(env.items())), err)
 
     def start(self, *, warm: bool) -> Started:
         """Start the process (``warm``: importing :data:`WARM` modules the node imports while it waits)."""
         to_child, w = os.pipe()
         r, from_child = os.pipe()
         master, slave = os.openpty()
-        modules = ",".join(sorted(_imported(self.path) & set(WARM))) if warm else ""
+        run = self.run
+        modules = ",".join(sorted(_imported(run.files) & set(WARM))) if warm else ""
         out = sys.stderr.fileno() if self.err is not None else subprocess.DEVNULL
         try:
             proc = subprocess.Popen(
-                [self.python, "-m", "_mailsim_ros", str(to_child), str(from_child), modules or "-", str(self.path)],
+                [self.python, "-m", "_mailsim_ros", str(to_child), str(from_child), modules or "-", str(run.program)],
                 stdin=slave,
                 stdout=out,
                 stderr=out,
-                cwd=self.path.parent,
+                cwd=run.folder,
                 env=dict(self.env),
                 pass_fds=(to_child, from_child),
                 start_new_session=True,
@@ -303,18 +303,26 @@ _SPARES = _Spares()
 os.register_at_fork(after_in_child=_SPARES.forget)
 
 
-def client_of(path: Path) -> str:
-    """The simulated client library the node file ``path`` runs against: the one it imports (rospy by default)."""
-    imported = _imported(path)
+def client_of(files: Sequence[Path]) -> str:
+    """The simulated client library a node whose own Python files are ``files`` (a node file, a package's
+    modules) runs against: the one they import (rospy by default)."""
+    imported = _imported(files)
     return next((client for client in CLIENTS if client in imported), "rospy")
 
 
-def _imported(path: Path) -> set[str]:
-    """The top-level names of the modules ``path`` imports (absolute imports, anywhere in it)."""
-    try:
-        tree = ast.parse(path.read_bytes())
-    except (OSError, SyntaxError, ValueError):
-        return set()
+def _imported(files: Sequence[Path]) -> set[str]:
+    """The top-level names of the modules ``files`` import (absolute imports, anywhere in them)."""
+    names: set[str] = set()
+    for path in files:
+        try:
+            tree = ast.parse(path.read_bytes())
+        except (OSError, SyntaxError, ValueError):
+            continue
+        names |= _imports_of(tree)
+    return names
+
+
+def _imports_of(tree: ast.AST) -> set[str]:
     names: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
