@@ -1,7 +1,9 @@
-"""``mailsim ros NODE.py ... [-- NODE_ARGS]``: a student's rospy node, unmodified, as the robot's controller.
+"""``mailsim ros NODE.py|PACKAGE_DIR[:EXE] ... [-- NODE_ARGS]``: a student's ROS nodes, unmodified, as the
+robot's controller.
 
 The same episode, output, JSON and exit statuses as ``mailsim run --controller ros:NODE.py``, which is what
-this command runs: the nodes and their arguments become that controller's name.
+this command runs: the nodes and their arguments become that controller's name (see
+:mod:`mailsim.ros.launch` for what each target runs).
 """
 
 import shlex
@@ -50,7 +52,9 @@ def ros(
     nodes: Annotated[
         list[Path],
         typer.Argument(
-            metavar="NODE.py...", help="Node files, run together as a launch file would.", show_default=False
+            metavar="NODE.py|PACKAGE_DIR[:EXE]...",
+            help="Node files, or ament_python packages' executables (as ros2 run runs them), run together.",
+            show_default=False,
         ),
     ],
     map_path: MapOption,
@@ -73,8 +77,9 @@ def ros(
     quiet: QuietOption = False,
     node_args: Annotated[str, typer.Option(NODE_ARGS, hidden=True)] = "",
 ) -> int:
-    """Run ROS node files against the simulator; everything after -- is the nodes' own arguments
-    (name:=value remappings, _param:=value parameters). Exit 0 if every delivery was right, else 1."""
+    """Run ROS nodes against the simulator; everything after -- is the nodes' own arguments (rospy's
+    name:=value remappings and _param:=value parameters, rclpy's --ros-args -p NAME:=VALUE -r FROM:=TO).
+    Exit 0 if every delivery was right, else 1."""
     for node in nodes:
         if ":=" in node.name and not node.exists():  # a node's own argument, given before the '--'
             raise UsageError(

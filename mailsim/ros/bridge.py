@@ -1,8 +1,10 @@
-"""A ROS node as a controller: ``ros:NODE.py`` runs a rospy node file, unmodified, as the robot's mind.
+"""A ROS node as a controller: ``ros:NODE.py`` runs a node file (or a package's executable), unmodified, as the
+robot's mind.
 
 :class:`RosNodes` is one more implementation of the :class:`~mailsim.control.base.Controller` protocol.
-At :meth:`~RosNodes.reset` each node file starts in a child process of its own
-(:class:`~mailsim.ros.process.NodeProcess`) against the simulated rospy, its clock at simulated time 0.
+At :meth:`~RosNodes.reset` each node process the command line names (:mod:`mailsim.ros.launch`) starts as a
+child process of its own (:class:`~mailsim.ros.process.NodeProcess`) against the simulated client library it
+imports, its clock at simulated time 0.
 At every step :meth:`~RosNodes.act` holds the last ``cmd_vel`` the node published, as Gazebo's
 differential-drive plugin does; at each camera frame (``ros.camera_rate`` Hz, on the steps that frame
 times fall on) it sends the node the reading on the camera topics it subscribes to, in the types it
@@ -13,7 +15,7 @@ scoring to attribute. When the episode ends, :meth:`~RosNodes.close` does what a
 Ctrl-C at the node's terminal, sends SIGINT, lets the node's ``finally`` blocks and shutdown hooks run
 for ``ros.grace`` simulated seconds, and then ends it.
 
-With several node files (a launch file's worth), topics between them are routed at each step's time.
+With several node processes (a launch file's worth), topics between them are routed at each step's time.
 """
 
 from __future__ import annotations
@@ -139,11 +141,13 @@ def started_early(argument: str, settings: Sequence[str] = ()) -> contextlib.Abs
 
 
 def make(argument: str) -> Callable[[], Controller]:
-    """The ``ros:`` scheme's controllers: ``ros:NODE.py[,NODE2.py...][ NODE_ARGS...]`` names the nodes run
-    together."""
+    """The ``ros:`` scheme's controllers: ``ros:TARGET[,TARGET...][ NODE_ARGS...]`` names the nodes run
+    together, each target a node file or a package's executable (see :func:`mailsim.ros.launch.resolve`)."""
     files, args = parse_node_spec(argument)
     if not files:
-        raise ControllerError("expected ros:NODE.py", param="controller", value=f"ros:{argument}")
+        raise ControllerError(
+            "expected ros:NODE.py or ros:PACKAGE_DIR[:EXE]", param="controller", value=f"ros:{argument}"
+        )
     runs = resolve(files, args).runs
     return lambda: RosNodes(runs)
 

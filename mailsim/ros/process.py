@@ -198,7 +198,7 @@ class _Launch:
         out = sys.stderr.fileno() if self.err is not None else subprocess.DEVNULL
         try:
             proc = subprocess.Popen(
-                [self.python, "-m", "_mailsim_ros", str(to_child), str(from_child), modules or "-", str(run.program)],
+                [self.python, "-m", "_mailsim_ros", str(to_child), str(from_child), modules or "-", *_target(run)],
                 stdin=slave,
                 stdout=out,
                 stderr=out,
@@ -221,6 +221,14 @@ class _Launch:
             for fd in (to_child, from_child, slave):
                 os.close(fd)
         return proc, w, r, master
+
+
+def _target(run: NodeRun) -> list[str]:
+    """What the child runs, on its command line: ``NODE.py``, or ``--entry MODULE:FUNCTION ROOT FILE...`` (the
+    node's own files, its entry point's module first)."""
+    if run.entry is None:
+        return [str(run.program)]
+    return ["--entry", run.entry, str(run.root or run.folder), *map(str, run.files)]
 
 
 class _Spares:
