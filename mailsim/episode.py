@@ -256,8 +256,11 @@ class _Log:
     def turned(self, t: float, direction: Direction) -> None:
         self.add(Event(t, EventKind.TURNED, {"direction": str(direction)}))
 
-    def log(self, t: float, node: str, level: str, text: str) -> None:
-        self.add(Event(t, EventKind.LOG, {"node": node, "level": level, "text": text}))
+    def log(self, t: float, node: str, level: str, text: str, process: str | None = None) -> None:
+        data = {"node": node, "level": level, "text": text}
+        if process is not None:
+            data["process"] = process
+        self.add(Event(t, EventKind.LOG, data))
 
 
 def _probability(value: object) -> bool:

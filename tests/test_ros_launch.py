@@ -11,6 +11,9 @@ from pathlib import Path
 import pytest
 from support import CliResult
 
+from mailsim.episode import Event
+from mailsim.sim import World
+
 pytestmark = pytest.mark.xdist_group("ros")
 
 SHORT = ["--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "1", "--json"]
@@ -247,3 +250,46 @@ def test_a_module_of_the_package_is_where_its_error_is_placed(cli: Callable[...,
     assert result.code == 2
     where = f"{package}/line_follow/follower.py:11"
     assert re.match(rf"mailsim: error: {where}: import cv_bridge is not simulated by mailsim", result.err)
+
+
+TALKER = """\
+import rclpy
+
+rclpy.init()
+node = rclpy.create_node("talker")
+node.get_logger().info("hello")
+print("two\\nlines")
+raise RuntimeError("out of words")
+"""
+
+
+def test_a_launched_process_s_lines_are_prefixed_with_its_name_and_its_json_names_it(
+    galbraith: World, tmp_path: Path
+) -> None:
+    import dataclasses
+
+    from mailsim import run_episode
+    from mailsim.cli.logs import event_line
+    from mailsim.errors import ControllerCrash
+    from mailsim.ros.bridge import RosNodes
+    from mailsim.ros.launch import NodeRun
+
+    node = tmp_path / "talker.py"
+    node.write_text(TALKER, encoding="utf-8")
+    plain = NodeRun.file(node)
+    config = galbraith.config()
+    events: list[Event] = []
+    with pytest.raises(ControllerCrash) as crash:
+        run_episode(galbraith, config, [7], 1, RosNodes([dataclasses.replace(plain, label="talker-1")]),
+                    on_event=events.append)  # fmt: skip
+    logged = [e for e in events if e.kind == "log"]
+    assert [e.data["process"] for e in logged] == ["talker-1"] * 3
+    assert [e.data["text"] for e in logged][1:] == ["two", "lines"]  # the raw text, as the node wrote it
+    assert re.fullmatch(r"\[talker-1\] \[INFO\] \[1600000000\.0+\] \[talker\]: hello", event_line(logged[0]) or "")
+    report = crash.value.report.splitlines()
+    assert report[0] == "[talker-1] Traceback (most recent call last):"
+    assert report[-1] == "[talker-1] RuntimeError: out of words"
+    with pytest.raises(ControllerCrash) as crash:  # a process with no name shows its lines as they are
+        run_episode(galbraith, config, [7], 1, RosNodes([plain]), on_event=events.append)
+    assert crash.value.report.splitlines()[-1] == "RuntimeError: out of words"
+    assert "process" not in events[-1].data

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from mailsim.episode import DeliveryRecord, EpisodeResult, Event
+from mailsim.ros.launch import prefixed
 
 
 def event_line(event: Event) -> str | None:
@@ -23,7 +24,9 @@ def event_line(event: Event) -> str | None:
         p = "?" if d["confidence"] is None else f"{d['confidence']:.3f}"
         return f"{stamp} delivering mail for office {d['target']} (believed {d['believed']}, p = {p})"
     if event.kind == "log":
-        return str(d["text"]) if d["node"] != "mailsim" else f"{stamp} mailsim: {d['text']}"
+        if d["node"] == "mailsim":
+            return f"{stamp} mailsim: {d['text']}"
+        return prefixed(str(d["text"]), d.get("process"))
     if event.kind == "turned":
         return f"{stamp} turned around: now travelling {d['direction']} along the loop"
     if event.kind == "line_lost":

@@ -41,8 +41,9 @@ class Recorder(Protocol):
     def turned(self, t: float, direction: Direction) -> None:
         """The robot has turned around on the line and now travels ``direction``."""
 
-    def log(self, t: float, node: str, level: str, text: str) -> None:
-        """``node`` logged or printed ``text`` (a ROS node's output; ``node`` ``mailsim`` for the bridge's)."""
+    def log(self, t: float, node: str, level: str, text: str, process: str | None = None) -> None:
+        """``node`` logged or printed ``text`` (a ROS node's output; ``node`` ``mailsim`` for the bridge's), in the
+        process named ``process`` where a launch file names its processes (``driver-2``)."""
 
 
 @frozen

@@ -34,7 +34,7 @@ from mailsim.control.base import Controller, ControllerContext, Recorder
 from mailsim.control.registry import Scheme
 from mailsim.errors import ControllerCrash, ControllerError, MailsimError
 from mailsim.messages import Action, CameraReading, Delivery
-from mailsim.ros.launch import NodeRun, resolve
+from mailsim.ros.launch import NodeRun, prefixed, resolve
 from mailsim.ros.manoeuvre import ManoeuvreDetector
 from mailsim.ros.process import WALL_EPOCH, NodeProcess, started_ahead
 from mailsim.ros.sim._mailsim_ros.protocol import (
@@ -347,8 +347,8 @@ class RosNodes:
             raise ControllerError(f"{failure.where or self.runs[i].program}: {failure.text}")
         if reply.state.stopped:
             self._flush(math.inf)  # what the node logged up to its failure: the lines that explain it
-        if reply.state is State.CRASHED:
-            raise ControllerCrash(failure.text.rstrip("\n"))
+        if reply.state is State.CRASHED:  # its traceback, prefixed as its other output is
+            raise ControllerCrash(prefixed(failure.text.rstrip("\n"), self.runs[i].label))
         if reply.state is State.BUSY:
             raise ControllerCrash(f"mailsim: stopped node {self._name(i)}: {failure.text}")
         if reply.state is State.EXITED:
@@ -427,9 +427,9 @@ class RosNodes:
                             stamp, "WARN", "cmd_vel: only linear.x and angular.z drive the robot; others ignored"
                         )
             elif kind is Log:
-                self.recorder.log(stamp, self._name(i, record.node), record.level, record.line)
+                self.recorder.log(stamp, self._name(i, record.node), record.level, record.line, self.runs[i].label)
             elif kind is Print:
-                self.recorder.log(stamp, self._name(i), record.stream, record.text)
+                self.recorder.log(stamp, self._name(i), record.stream, record.text, self.runs[i].label)
         del queue[:k]
 
     def _remark(self, t: float, level: str, text: str) -> None:

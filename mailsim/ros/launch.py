@@ -25,7 +25,7 @@ from mailsim.errors import ControllerError, did_you_mean
 from mailsim.frozen import frozen
 from mailsim.ros.package import Executable, Package, read_package
 
-__all__ = ["LaunchPlan", "NodeRun", "check_node_file", "resolve"]
+__all__ = ["LaunchPlan", "NodeRun", "check_node_file", "prefixed", "resolve"]
 
 
 @frozen
@@ -191,3 +191,15 @@ def check_node_file(path: Path) -> None:
         ast.parse(source, filename=str(path))
     except SyntaxError as exc:
         raise ControllerError(f"{path}:{exc.lineno}: syntax error: {exc.msg}") from None
+
+
+def prefixed(text: str, process: str | None) -> str:
+    """``text`` with each line prefixed by its process's name, as ``ros2 launch`` shows its processes' output.
+
+    >>> print(prefixed("[INFO] [1600000001.000000000] [driver]: at office 3\\nnext", "driver-2"))
+    [driver-2] [INFO] [1600000001.000000000] [driver]: at office 3
+    [driver-2] next
+    """
+    if process is None:
+        return text
+    return "\n".join(f"[{process}] {line}" for line in text.split("\n"))

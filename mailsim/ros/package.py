@@ -15,10 +15,8 @@ package or a folder marked ``COLCON_IGNORE``.
 from __future__ import annotations
 
 import ast
-import configparser
 import os
 import re
-import xml.etree.ElementTree as ET
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -157,6 +155,8 @@ def read_package(path: Path) -> Package:
 
 def _manifest(path: Path) -> tuple[str, str | None]:
     """The package's name and build type (None if it names none) from its ``package.xml``."""
+    import xml.etree.ElementTree as ET  # here: a run of node files reads no package
+
     try:
         root = ET.parse(path).getroot()
     except ET.ParseError as exc:
@@ -330,6 +330,8 @@ class _Reader:
 
 def _setup_cfg(path: Path) -> list[Executable]:
     """The console_scripts of ``[options.entry_points]`` in ``path``."""
+    import configparser  # here: most packages have no setup.cfg to read
+
     parser = configparser.ConfigParser(interpolation=None)
     try:
         text = path.read_text(encoding="utf-8")
