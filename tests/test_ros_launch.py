@@ -1,4 +1,5 @@
-"""Starting ROS 2 nodes as students do: an ament_python package's executable as ``ros2 run`` runs it."""
+"""Starting ROS 2 nodes as students do: an ament_python package's executable as ``ros2 run`` runs it, and a
+Python launch file's nodes as ``ros2 launch`` starts them."""
 
 from __future__ import annotations
 
@@ -293,3 +294,317 @@ def test_a_launched_process_s_lines_are_prefixed_with_its_name_and_its_json_name
         run_episode(galbraith, config, [7], 1, RosNodes([plain]), on_event=events.append)
     assert crash.value.report.splitlines()[-1] == "RuntimeError: out of words"
     assert "process" not in events[-1].data
+
+
+REPORTER = """\
+import sys
+
+import rclpy
+from rclpy.node import Node
+from std_msgs.msg import String
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = Node("reporter", automatically_declare_parameters_from_overrides=True)
+    params = {name: p.value for name, p in sorted(node.get_parameters_by_prefix("").items())}
+    argv = rclpy.utilities.remove_ros_args(sys.argv)[1:]
+    node.get_logger().info(f"I am {node.get_fully_qualified_name()} with {params} and {argv}")
+    node.create_subscription(String, "heard", lambda msg: node.get_logger().info(f"heard {msg.data}", once=True), 10)
+    try:
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        rclpy.try_shutdown()
+"""
+
+TALKER_NODE = """\
+import rclpy
+from ament_index_python.packages import get_package_share_directory
+from std_msgs.msg import String
+
+
+def main():
+    rclpy.init()
+    node = rclpy.create_node("talker")
+    pub = node.create_publisher(String, "chatter", 10)
+    node.create_timer(0.1, lambda: pub.publish(String(data="hello")))
+    print("talking\\non chatter")
+    print(get_package_share_directory("chat"))
+    try:
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+"""
+
+LAUNCH = """\
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument, GroupAction, IncludeLaunchDescription, LogInfo, OpaqueFunction
+from launch.conditions import IfCondition, UnlessCondition
+from launch.launch_description_sources import PythonLaunchDescriptionSource
+from launch.substitutions import LaunchConfiguration, PathJoinSubstitution, ThisLaunchFileDir
+from launch_ros.actions import Node, PushRosNamespace, SetParameter
+from launch_ros.substitutions import FindPackageShare
+
+
+def more(context):
+    if LaunchConfiguration("extra").perform(context) == "yes":
+        return [Node(package="chat", executable="reporter", name="extra", namespace="opaque")]
+    return []
+
+
+def generate_launch_description():
+    return LaunchDescription([
+        DeclareLaunchArgument("gain", default_value="0.5"),
+        DeclareLaunchArgument("extra", default_value="no"),
+        LogInfo(msg=["gain is ", LaunchConfiguration("gain")]),
+        GroupAction([
+            PushRosNamespace("robot"),
+            SetParameter(name="everywhere", value=True),
+            Node(
+                package="chat",
+                executable="reporter",
+                name="listener",
+                namespace="ears",
+                parameters=[
+                    PathJoinSubstitution([FindPackageShare("chat"), "config", "reporter.yaml"]),
+                    {"gain": LaunchConfiguration("gain"), "targets": [7, 9, 0], "nested": {"mode": "fast"}},
+                ],
+                remappings=[("heard", "/chatter")],
+                arguments=["--verbose"],
+                output="screen",
+            ),
+        ]),
+        Node(package="chat", executable="talker", condition=UnlessCondition(LaunchConfiguration("q", default="0"))),
+        Node(package="chat", executable="reporter", name="never", condition=IfCondition("false")),
+        IncludeLaunchDescription(
+            PythonLaunchDescriptionSource(PathJoinSubstitution([ThisLaunchFileDir(), "other.launch.py"])),
+            launch_arguments={"who": "included"}.items(),
+        ),
+        OpaqueFunction(function=more),
+    ])
+"""
+
+OTHER = """\
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+
+def generate_launch_description():
+    return LaunchDescription([
+        DeclareLaunchArgument("who"),
+        Node(package="chat", executable="reporter", exec_name="second", name=LaunchConfiguration("who")),
+    ])
+"""
+
+
+def write_workspace(tmp_path: Path) -> Path:
+    """A workspace (``ws/src``) with a package ``chat`` of two executables, a parameters file and two launch files;
+    the main launch file's path."""
+    scripts = {"reporter": "chat.reporter:main", "talker": "chat.talker:main"}
+    package = write_package(
+        tmp_path / "ws" / "src", "chat", scripts, {"reporter.py": REPORTER, "talker.py": TALKER_NODE}
+    )
+    (package / "config").mkdir()
+    (package / "config" / "reporter.yaml").write_text(
+        "/**:\n  ros__parameters:\n    from_file: 3\n    gain: 0.1\n", encoding="utf-8"
+    )
+    (package / "launch").mkdir()
+    (package / "launch" / "other.launch.py").write_text(OTHER, encoding="utf-8")
+    launch = package / "launch" / "chat.launch.py"
+    launch.write_text(LAUNCH, encoding="utf-8")
+    return launch
+
+
+def test_a_launch_file_s_nodes_get_their_names_namespaces_parameters_remaps_and_arguments(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    launch = write_workspace(tmp_path)
+    result = cli("ros", launch, *SHORT, "--", "gain:=0.25", "extra:=yes")
+    assert result.code == 1, result.err  # nothing delivered: the nodes do not drive
+    data = json.loads(result.out)
+    assert data["controller"] == f"ros:{launch} gain:=0.25 extra:=yes"
+    logs = [(e.get("process"), e["text"]) for e in data["events"] if e["kind"] == "log"]
+    said = [(process, text.split("]: ", 1)[1]) for process, text in logs if "]: " in text]
+    assert logs[0] == (None, "[INFO] [launch.user]: gain is 0.25")  # LogInfo, as ros2 launch logs it
+    # pushed namespace + own; the YAML file, then the dict (gain from the launch argument), then SetParameter's
+    assert (
+        "reporter-1",
+        "I am /robot/ears/listener with {'everywhere': True, 'from_file': 3, 'gain': 0.25, 'nested.mode': 'fast', "
+        "'targets': [7, 9, 0], 'use_sim_time': False} and ['--verbose']",
+    ) in said
+    assert ("reporter-1", "heard hello") in said  # its heard, remapped to the talker's /chatter
+    plain = "{'use_sim_time': False} and []"
+    assert ("second-3", f"I am /included with {plain}") in said  # an included launch file, its argument given
+    assert ("reporter-4", f"I am /opaque/extra with {plain}") in said  # an OpaqueFunction's node
+    share = str(launch.parent.parent)  # the package's own folder, as its share folder
+    assert [t for p, t in logs if p == "talker-2"] == ["talking", "on chatter", share]
+    assert not any("never" in text for _, text in said)  # its condition was false
+
+
+def test_the_printed_log_prefixes_each_launched_process_s_lines_as_ros2_launch_does(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    launch = write_workspace(tmp_path)
+    result = cli("ros", launch, *SHORT[:-1])
+    assert result.code == 1
+    lines = (result.out + result.err).splitlines()
+    assert "[INFO] [launch.user]: gain is 0.5" in lines  # the launch's own line, unprefixed
+    assert "[talker-2] talking" in lines
+    assert "[talker-2] on chatter" in lines
+    heard = r"\[reporter-1\] \[INFO\] \[1600000000\.1\d*\] \[robot\.ears\.listener\]: heard hello"
+    assert any(re.fullmatch(heard, line) for line in lines)
+
+
+LAUNCH_HEAD = """\
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument, ExecuteProcess
+from launch.substitutions import LaunchConfiguration
+from launch_ros.actions import Node
+
+
+def generate_launch_description():
+"""
+
+BROKEN_LAUNCHES = {
+    "raises": ("    return LaunchDescription([1 / 0])\n", "{f}:8: ZeroDivisionError: division by zero"),
+    "ExecuteProcess": (
+        "    return LaunchDescription([\n        ExecuteProcess(cmd=['ros2', 'bag', 'record', '-a']),\n    ])\n",
+        "{f}:9: launch.actions.ExecuteProcess is not simulated by mailsim (mailsim starts the launch_ros.actions.Node "
+        "actions of a launch file, and no other processes)",
+    ),
+    "a package not in the workspace": (
+        "    return LaunchDescription([Node(package='chatt', executable='talker')])\n",
+        "{f}:8: package 'chatt' is not in the workspace {ws} (its packages: chat). Did you mean 'chat'?",
+    ),
+    "no such executable": (
+        "    return LaunchDescription([Node(package='chat', executable='talkr')])\n",
+        "{f}:8: no executable 'talkr' in package chat (it has reporter, talker). Did you mean 'talker'?",
+    ),
+    "a required argument not given": (
+        "    return LaunchDescription([\n        DeclareLaunchArgument('rate'),\n"
+        "        Node(package='chat', executable='talker', parameters=[{'rate': LaunchConfiguration('rate')}]),\n"
+        "    ])\n",
+        "{f}:9: Included launch description missing required argument 'rate' (description: 'no description given'), "
+        "given: []",
+    ),
+    "a misspelt keyword": (
+        "    return LaunchDescription([Node(package='chat', executable='talker', remapings=[])])\n",
+        "{f}:8: Node.__init__() got an unexpected keyword argument 'remapings'. Did you mean 'remappings'?",
+    ),
+    "no launch description": (
+        "    return [Node(package='chat', executable='talker')]\n",
+        "{f}: generate_launch_description() of '{f}' returned a list, expected a launch.LaunchDescription",
+    ),
+    "an unsimulated module": (
+        "    from launch.event_handlers import OnProcessExit\n",
+        "{f}:8: import launch.event_handlers is not simulated by mailsim (a launch file's events and their handlers "
+        "are not simulated: mailsim starts every node as the launch begins)",
+    ),
+}  # fmt: skip
+"""Launch files broken as students break them: (the body of generate_launch_description, the message)."""
+
+
+@pytest.mark.parametrize("case", BROKEN_LAUNCHES)
+def test_a_launch_file_mailsim_cannot_start_is_one_line(
+    cli: Callable[..., CliResult], tmp_path: Path, case: str
+) -> None:
+    body, message = BROKEN_LAUNCHES[case]
+    launch = write_workspace(tmp_path).with_name("broken.launch.py")
+    launch.write_text(LAUNCH_HEAD + body, encoding="utf-8")
+    result = cli("ros", launch, *SHORT)
+    assert (result.code, result.out) == (2, "")
+    assert result.err == f"mailsim: error: {message.format(f=launch, ws=tmp_path / 'ws' / 'src')}\n"
+
+
+def test_a_launch_file_s_arguments_are_name_value(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    launch = write_workspace(tmp_path)
+    result = cli("ros", launch, *SHORT, "--", "--ros-args", "-p", "gain:=1")
+    assert (result.code, result.out) == (2, "")
+    assert result.err == (
+        f"mailsim: error: {launch}: malformed launch argument '--ros-args', expected format '<name>:=<value>' (a "
+        "launch file's arguments after --, as ros2 launch takes them)\n"
+    )
+
+
+def test_a_launch_argument_no_launch_file_declares_is_warned_of(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    launch = write_workspace(tmp_path)
+    logs = _logs(cli("ros", launch, *SHORT, "--", "gian:=2"))
+    assert f"{launch}: launch argument 'gian' is not declared by the launch. Did you mean 'gain'?" in logs
+
+
+def test_run_and_a_sweep_take_a_launch_file_as_their_controller(cli: Callable[..., CliResult], tmp_path: Path) -> None:
+    launch = write_workspace(tmp_path)
+    controller = f"ros:{launch} gain:=0.75"
+    result = cli("run", "--map", "galbraith", "--deliver", "7", "--seed", "1", "--max-time", "1", "--json",
+                 "--controller", controller)  # fmt: skip
+    data = json.loads(result.out)
+    assert data["controller"] == controller
+    assert any(e.get("process") == "reporter-1" and "'gain': 0.75" in e["text"] for e in data["events"])
+    out = tmp_path / "sweep.csv"
+    result = cli("sweep", "--map", "galbraith", "--deliver", "7", "--episodes", "2", "--max-time", "1", "--seed", "3",
+                 "--workers", "1", "--controller", controller, "--out", out)  # fmt: skip
+    assert result.code == 0, result.err
+    rows = out.read_text(encoding="utf-8").splitlines()[1:]
+    assert [row.split(",")[4] for row in rows] == ["timeout", "timeout"]  # both episodes ran, no error row
+    spec = json.loads(out.with_name(out.name + ".spec.json").read_text(encoding="utf-8"))["spec"]
+    assert spec["controller"]["spec"] == controller
+    (launch.parent.parent / "chat" / "reporter.py").write_text(REPORTER + "\n# edited\n", encoding="utf-8")
+    result = cli("sweep", "--map", "galbraith", "--deliver", "7", "--episodes", "2", "--max-time", "1", "--seed", "3",
+                 "--workers", "1", "--controller", controller, "--out", out, "--resume")  # fmt: skip
+    assert result.code == 2  # the spec hashes the package's modules: an edited node is not mixed into the table
+    assert "controller" in result.err
+
+
+def test_a_launch_gives_the_same_command_lines_each_time(tmp_path: Path) -> None:
+    from mailsim.ros import launch
+
+    target = str(write_workspace(tmp_path))
+    first = launch.resolve([target], ["gain:=0.3"])
+    launch._PLANS.clear()
+    again = launch.resolve([target], ["gain:=0.3"])
+    assert again is not first
+    assert [run.argv for run in again.runs] == [run.argv for run in first.runs]  # parameters files named by content
+    listener, talker, second = first.runs
+    params = listener.argv[11]
+    assert listener.argv == (
+        "--verbose", "--ros-args", "-r", "__node:=listener", "-r", "__ns:=/robot/ears", "-p", "everywhere:=True",
+        "--params-file", str(Path(target).parent.parent / "config" / "reporter.yaml"), "--params-file", params,
+        "-r", "heard:=/chatter",
+    )  # fmt: skip
+    assert Path(params).read_text(encoding="utf-8") == (
+        "/robot/ears/listener:\n  ros__parameters:\n    gain: 0.3\n    nested.mode: fast\n    targets:\n    - 7\n"
+        "    - 9\n    - 0\n"
+    )  # as launch_ros writes a dict of parameters for a node with a name and a namespace
+    assert (talker.argv, second.argv) == (("--ros-args",), ("--ros-args", "-r", "__node:=included"))
+    assert [run.label for run in first.runs] == ["reporter-1", "talker-2", "second-3"]
+    assert launch.resolve([target], ["gain:=0.3"]) is again  # kept while its files are unchanged
+
+
+def test_the_workspace_variable_is_the_one_the_simulated_ament_index_reads() -> None:
+    from mailsim.ros.launch import PACKAGES_ENV
+    from mailsim.ros.sim.ros2.ament_index_python import packages
+
+    assert packages.PACKAGES_ENV == PACKAGES_ENV
+
+
+def test_a_launch_file_s_node_processes_are_started_ahead_as_a_node_file_s_are(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    from mailsim.ros import process
+
+    launch = write_workspace(tmp_path)
+    runs, ahead = [], []
+    for _ in range(3):
+        data = json.loads(cli("ros", launch, *SHORT).out)
+        del data["wall_time_s"]
+        runs.append(json.dumps(data, sort_keys=True))
+        waiting = process._SPARES.waiting.items()
+        ahead.append([started[0] for spare, started in waiting if spare.run.label == "talker-2"])
+    assert ahead[0] == []
+    [second], [third] = ahead[1], ahead[2]
+    assert third is not second  # the third run took the talker's process started during the second
+    assert runs[0] == runs[1] == runs[2]

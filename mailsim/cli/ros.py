@@ -1,5 +1,5 @@
-"""``mailsim ros NODE.py|PACKAGE_DIR[:EXE] ... [-- NODE_ARGS]``: a student's ROS nodes, unmodified, as the
-robot's controller.
+"""``mailsim ros NODE.py|PACKAGE_DIR[:EXE]|LAUNCH.launch.py ... [-- ARGS]``: a student's ROS nodes, unmodified,
+as the robot's controller.
 
 The same episode, output, JSON and exit statuses as ``mailsim run --controller ros:NODE.py``, which is what
 this command runs: the nodes and their arguments become that controller's name (see
@@ -52,8 +52,9 @@ def ros(
     nodes: Annotated[
         list[Path],
         typer.Argument(
-            metavar="NODE.py|PACKAGE_DIR[:EXE]...",
-            help="Node files, or ament_python packages' executables (as ros2 run runs them), run together.",
+            metavar="NODE.py|PACKAGE_DIR[:EXE]|LAUNCH.launch.py...",
+            help="Node files, ament_python packages' executables (as ros2 run runs them) or Python launch files "
+            "(as ros2 launch starts their nodes), run together.",
             show_default=False,
         ),
     ],
@@ -78,8 +79,8 @@ def ros(
     node_args: Annotated[str, typer.Option(NODE_ARGS, hidden=True)] = "",
 ) -> int:
     """Run ROS nodes against the simulator; everything after -- is the nodes' own arguments (rospy's
-    name:=value remappings and _param:=value parameters, rclpy's --ros-args -p NAME:=VALUE -r FROM:=TO).
-    Exit 0 if every delivery was right, else 1."""
+    name:=value remappings and _param:=value parameters, rclpy's --ros-args -p NAME:=VALUE -r FROM:=TO), or a
+    launch file's name:=value launch arguments. Exit 0 if every delivery was right, else 1."""
     for node in nodes:
         if ":=" in node.name and not node.exists():  # a node's own argument, given before the '--'
             raise UsageError(

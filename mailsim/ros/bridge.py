@@ -142,14 +142,17 @@ def started_early(argument: str, settings: Sequence[str] = ()) -> contextlib.Abs
 
 def make(argument: str) -> Callable[[], Controller]:
     """The ``ros:`` scheme's controllers: ``ros:TARGET[,TARGET...][ NODE_ARGS...]`` names the nodes run
-    together, each target a node file or a package's executable (see :func:`mailsim.ros.launch.resolve`)."""
+    together, each target a node file, a package's executable or a launch file (see
+    :func:`mailsim.ros.launch.resolve`)."""
     files, args = parse_node_spec(argument)
     if not files:
         raise ControllerError(
-            "expected ros:NODE.py or ros:PACKAGE_DIR[:EXE]", param="controller", value=f"ros:{argument}"
+            "expected ros:NODE.py, ros:PACKAGE_DIR[:EXE] or ros:LAUNCH.launch.py",
+            param="controller",
+            value=f"ros:{argument}",
         )
-    runs = resolve(files, args).runs
-    return lambda: RosNodes(runs)
+    plan = resolve(files, args)
+    return lambda: RosNodes(plan.runs, remarks=plan.remarks)
 
 
 def _sources(argument: str) -> list[str]:
@@ -170,8 +173,10 @@ class RosNodes:
     (see :class:`~mailsim.ros.process.NodeProcess`); the run is the same either way, only its start is quicker.
     """
 
-    def __init__(self, runs: Sequence[NodeRun], *, ahead: bool = True) -> None:
-        self.runs, self.ahead = list(runs), ahead
+    def __init__(
+        self, runs: Sequence[NodeRun], *, ahead: bool = True, remarks: Sequence[tuple[str, str, str]] = ()
+    ) -> None:
+        self.runs, self.ahead, self.remarks = list(runs), ahead, list(remarks)
         self.procs: list[NodeProcess] = []
 
     # --- the protocol --------------------------------------------------------------------------
@@ -215,6 +220,8 @@ class RosNodes:
         self.next_contact = 0.0
         self.t = 0.0
         self.next_wake: list[float | None] = [None] * len(self.runs)
+        for who, level, text in self.remarks:  # what the launch said as it began (a launch file's LogInfo)
+            self.recorder.log(0.0, who, level, text)
         clock = {"wall": WALL_EPOCH, "gazebo": cfg.launch_delay, "mode": cfg.clock}
         for run in self.runs:  # each node's random numbers drawn from the controller's stream
             seed = int(ctx.rng.integers(2**32))

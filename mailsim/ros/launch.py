@@ -13,11 +13,19 @@ hashes the files of :attr:`LaunchPlan.sources`.
   called with no arguments, its module imported from the package (so relative imports work), its exit status
   what the function returns; it runs in the package's folder. All of the package's modules are the node's
   own files.
+- ``LAUNCH.launch.py``: a Python launch file, evaluated as ``ros2 launch`` evaluates it
+  (:mod:`mailsim.ros.launch_file`), the words after ``--`` its ``name:=value`` launch arguments: each
+  ``launch_ros.actions.Node`` it describes is a package's executable (found in the workspace around the
+  launch file) run with the command line ``ros2 launch`` gives it, its output prefixed with its process's name.
+
+A plan is resolved once per command line and kept while the files it read are unchanged, so that the process
+started as a command begins, the sweep's hash and the controller see the same plan.
 """
 
 from __future__ import annotations
 
 import ast
+import os
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -25,7 +33,11 @@ from mailsim.errors import ControllerError, did_you_mean
 from mailsim.frozen import frozen
 from mailsim.ros.package import Executable, Package, read_package
 
-__all__ = ["LaunchPlan", "NodeRun", "check_node_file", "prefixed", "resolve"]
+__all__ = ["PACKAGES_ENV", "LaunchPlan", "NodeRun", "check_node_file", "is_launch_file", "prefixed", "resolve"]
+
+PACKAGES_ENV = "MAILSIM_ROS_PACKAGES"
+"""The environment variable a node's (or a launch file's) process finds its workspace's packages in, as the
+simulated ``ament_index_python`` reads it: JSON, ``{"root": FOLDER, "packages": {NAME: FOLDER}}``."""
 
 
 @frozen
@@ -51,6 +63,10 @@ class NodeRun:
     sources: tuple[Path, ...] = ()
     """the node's own Python files: where its tracebacks and errors point, whose imports choose its client
     library; empty: the program alone"""
+    workspace: Path | None = None
+    """the folder of the workspace the node's packages are found in (``ament_index_python``), if any"""
+    packages: tuple[tuple[str, str], ...] = ()
+    """the workspace's packages: (name, folder)"""
 
     @classmethod
     def file(cls, path: Path, argv: Sequence[str] = ()) -> NodeRun:
@@ -77,28 +93,81 @@ class LaunchPlan:
     sources: tuple[str, ...]
     """every file the targets run, as given or found, whose bytes a sweep's spec records (so that a resumed
     sweep refuses a changed file)"""
+    remarks: tuple[tuple[str, str, str], ...] = ()
+    """what the launch says before its nodes start, for the episode's log: (who, level, text)"""
+    written: tuple[str, ...] = ()
+    """the files written for the nodes (parameters files), which must still be there for the plan to be used"""
+
+
+_PLANS: dict[tuple[tuple[str, ...], tuple[str, ...], str], tuple[LaunchPlan, list[tuple[int, int] | None]]] = {}
+"""The plans resolved in this process, with the files' stamps when they were read."""
 
 
 def resolve(targets: Sequence[str], args: Sequence[str] = ()) -> LaunchPlan:
-    """The plan of the ``targets`` (node files and packages) run with ``args`` (the words after ``--``).
+    """The plan of the ``targets`` (node files, packages, launch files) run with ``args`` (the words after ``--``).
 
     Raises:
         ControllerError: a target that is missing or not one mailsim can run, in one line naming it.
     """
+    key = (tuple(targets), tuple(args), os.getcwd())
+    kept = _PLANS.get(key)
+    if kept is not None and _stamps(kept[0]) == kept[1]:
+        return kept[0]
+    plan = _resolve(targets, args)
+    _PLANS[key] = (plan, _stamps(plan))
+    return plan
+
+
+def _stamps(plan: LaunchPlan) -> list[tuple[int, int] | None]:
+    stamps: list[tuple[int, int] | None] = []
+    for name in (*plan.sources, *plan.written):
+        try:
+            st = os.stat(name)
+        except OSError:
+            stamps.append(None)
+            continue
+        stamps.append((st.st_mtime_ns, st.st_size))
+    return stamps
+
+
+def _resolve(targets: Sequence[str], args: Sequence[str]) -> LaunchPlan:
+    from mailsim.ros import launch_file  # here: a command line of node files evaluates no launch file
+
     runs: list[NodeRun] = []
     sources: list[str] = []
+    remarks: list[tuple[str, str, str]] = []
+    written: list[str] = []
     for target in targets:
         folder, executable = _package_target(target)
-        if folder is None:
+        if folder is not None:
+            package = read_package(folder)
+            run = package_run(package, package.executable(executable, target), args)
+            runs.append(launch_file.in_workspace(run, package.path))
+            sources += [str(p) for p in (*package.setup, *run.files)]
+        elif is_launch_file(Path(target)):
+            launched = launch_file.evaluate(Path(target), args, count=len([r for r in runs if r.label]))
+            runs += launched.runs
+            sources += launched.sources
+            remarks += launched.remarks
+            written += launched.written
+        else:
             check_node_file(Path(target))
             runs.append(NodeRun.file(Path(target), args))
             sources.append(target)
-            continue
-        package = read_package(folder)
-        run = package_run(package, package.executable(executable, target), args)
-        runs.append(run)
-        sources += [str(p) for p in (*package.setup, *run.files)]
-    return LaunchPlan(tuple(runs), tuple(sources))
+    return LaunchPlan(tuple(runs), tuple(sources), tuple(remarks), tuple(written))
+
+
+def is_launch_file(path: Path) -> bool:
+    """Whether ``path`` is a Python launch file: named ``*launch.py``, or defining ``generate_launch_description``."""
+    if path.name.endswith("launch.py"):
+        return True
+    if path.suffix != ".py" or not path.is_file():
+        return False
+    try:
+        tree = ast.parse(path.read_bytes())
+    except (OSError, SyntaxError, ValueError):
+        return False
+    return any(isinstance(node, ast.FunctionDef) and node.name == "generate_launch_description" for node in tree.body)
 
 
 def _package_target(target: str) -> tuple[Path | None, str | None]:
@@ -173,16 +242,17 @@ def _check_defines(module: Path, executable: Executable) -> None:
         )
 
 
-def check_node_file(path: Path) -> None:
-    """Refuse, in one line, a node file that is missing, not Python or does not compile.
+def check_node_file(path: Path, what: str = "node file") -> None:
+    """Refuse, in one line, a node file (or a launch file: ``what``) that is missing, not Python or does not
+    compile.
 
     Raises:
         ControllerError: naming the file (and line).
     """
     if not path.is_file():
-        raise ControllerError(f"{path}: no such node file" if not path.exists() else f"{path}: not a regular file")
+        raise ControllerError(f"{path}: no such {what}" if not path.exists() else f"{path}: not a regular file")
     if path.suffix != ".py":
-        raise ControllerError(f"{path}: expected a Python node file (NODE.py)")
+        raise ControllerError(f"{path}: expected a Python {what} ({'NODE.py' if what == 'node file' else 'LAUNCH.py'})")
     try:
         source = path.read_bytes().decode("utf-8")
     except UnicodeDecodeError as exc:

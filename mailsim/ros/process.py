@@ -15,6 +15,7 @@ from __future__ import annotations
 import ast
 import atexit
 import contextlib
+import json
 import os
 import shutil
 import subprocess
@@ -26,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from mailsim.errors import ControllerError
-from mailsim.ros.launch import NodeRun
+from mailsim.ros.launch import PACKAGES_ENV, NodeRun
 from mailsim.ros.sim import CLIENTS
 from mailsim.ros.sim import PATH as SIM_PATH
 from mailsim.ros.sim._mailsim_ros.protocol import Channel, Failure, Op, Reply, State
@@ -181,6 +182,8 @@ class _Launch:
         env["PYTHONPATH"] = os.pathsep.join(paths)
         env.pop("PYTHONSTARTUP", None)
         env["PYTHONDONTWRITEBYTECODE"] = "1"
+        if run.workspace is not None:  # for the node's ament_index_python
+            env[PACKAGES_ENV] = json.dumps({"root": str(run.workspace), "packages": dict(run.packages)})
         env.setdefault("PYTHONHASHSEED", "0")  # the order of a set of strings: the same run to run
         err = None
         if _has_fileno(sys.stderr):

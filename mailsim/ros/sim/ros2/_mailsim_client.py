@@ -8,7 +8,7 @@ CAMERA = (
 
 SIMULATED = (
     "rclpy, std_msgs, geometry_msgs, builtin_interfaces, nav_msgs, sensor_msgs, rosgraph_msgs, rcl_interfaces, "
-    "visualization_msgs, tf2_msgs, launch and launch_ros"
+    "visualization_msgs, tf2_msgs, launch, launch_ros and ament_index_python"
 )
 
 PACKAGES = (
@@ -41,5 +41,9 @@ MODULE_INSTEAD = {
     "srv": _SERVICES,
     "action": "actions are not simulated; publish and subscribe to topics instead",
     "lifecycle": "lifecycle nodes are not simulated; use rclpy.node.Node",
+    "event_handlers": "a launch file's events and their handlers are not simulated: mailsim starts every node as the "
+    "launch begins",
+    "events": "a launch file's events are not simulated: mailsim starts every node as the launch begins",
+    "frontend": "mailsim reads Python launch files",
 }
 """What to use instead of a module of a simulated package that mailsim does not have, by its name."""
