@@ -169,6 +169,19 @@ def test_a_package_with_one_executable_runs_without_naming_it(cli: Callable[...,
     assert "[follower]: /follower gain 0.0055 argv [" in first
 
 
+def test_a_ros2_node_s_misspelt_topics_are_remapped_with_ros_args(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    typo = FOLLOWER.replace('"line_idx"', '"line_ixd"').replace('"cmd_vel"', '"cmd_vl"')
+    package = write_package(tmp_path, modules={"follower.py": typo, "logic.py": LOGIC})
+    logs = _logs(cli("ros", package, *SHORT))  # its finally destroys the node: the warnings still come
+    assert logs[-2].endswith("(remap it: --ros-args -r line_ixd:=line_idx, after -- on the command line)")
+    assert logs[-1].endswith(
+        "follower publishes cmd_vl as geometry_msgs/msg/TwistStamped, which nothing subscribes to; mailsim drives "
+        "the robot from cmd_vel (remap it: --ros-args -r cmd_vl:=cmd_vel, after -- on the command line)"
+    )
+
+
 def test_a_package_s_node_s_exit_status_is_what_its_function_returns(
     cli: Callable[..., CliResult], tmp_path: Path
 ) -> None:
@@ -443,6 +456,9 @@ def test_a_launch_file_s_nodes_get_their_names_namespaces_parameters_remaps_and_
     share = str(launch.parent.parent)  # the package's own folder, as its share folder
     assert [t for p, t in logs if p == "talker-2"] == ["talking", "on chatter", share]
     assert not any("never" in text for _, text in said)  # its condition was false
+    # its heard, in the opaque namespace, has no publisher: remapped in the launch file, not after --
+    assert logs[-2][1].startswith("opaque/extra subscribes to opaque/heard, which nothing published; mailsim publishes")
+    assert logs[-2][1].endswith("(remap it in the launch file: remappings=[('NAME', 'camera_rgb')])")
 
 
 def test_the_printed_log_prefixes_each_launched_process_s_lines_as_ros2_launch_does(

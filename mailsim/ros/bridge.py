@@ -193,6 +193,9 @@ class RosNodes:
         self.published: set[str] = set(OFFERED)
         self.ever_subscribed: set[str] = set()
         """every topic some node subscribed to during the run"""
+        self.heard: list[dict[str, str]] = [{} for _ in self.runs]
+        """each process's topics subscribed to during the run, unsubscribed since or not (an rclpy node's
+        destroy_node in its finally drops its subscriptions before the end's warnings)"""
         self.twists: list[dict[str, str]] = [{} for _ in self.runs]
         """each process's advertised Twist / TwistStamped topics and their types"""
         self.drives: list[set[str]] = [set() for _ in self.runs]
@@ -375,6 +378,7 @@ class RosNodes:
                 f"mailsim publishes {topic.lstrip('/')} as {camera_types(topic)}"
             )
         self.subs[i][topic] = type_name
+        self.heard[i][topic] = type_name
         self.ever_subscribed.add(topic)
 
     def _advertised(self, i: int, record: Advertise) -> None:
@@ -444,21 +448,31 @@ class RosNodes:
         recorder.log(t, "mailsim", level, text)
 
     def _warn_unpublished(self, t: float) -> None:
-        for i, subs in enumerate(self.subs):
+        for i, subs in enumerate(self.heard):
             silent = sorted(topic for topic in subs if topic not in self.published)
             if silent:
                 offered = [topic.lstrip("/") for topic in OFFERED]
                 names = [topic.lstrip("/") for topic in silent]
-                fixes = [
-                    f"{name}:={close[0]}" for name in names if (close := difflib.get_close_matches(name, offered, 1))
-                ]
-                hint = f"remap it: {' '.join(fixes)}" if fixes else "remap a name with name:=camera_rgb"
+                pairs = [(name, close[0]) for name in names if (close := difflib.get_close_matches(name, offered, 1))]
+                if self.clients[i] == "rclpy":
+                    hint = self._remapping(i, pairs or [("NAME", "camera_rgb")])
+                else:
+                    fixes = [f"{name}:={to}" for name, to in pairs]
+                    hint = f"remap it: {' '.join(fixes)}" if fixes else "remap a name with name:=camera_rgb"
+                    hint += ", after -- on the command line"
                 self._remark(
                     t,
                     "WARN",
                     f"{self._name(i)} subscribes to {', '.join(names)}, which nothing published; mailsim publishes "
-                    f"{', '.join(offered)} ({hint}, after -- on the command line)",
+                    f"{', '.join(offered)} ({hint})",
                 )
+
+    def _remapping(self, i: int, pairs: Sequence[tuple[str, str]]) -> str:
+        """How to remap ``pairs`` (from, to) for process ``i`` of ROS 2: in its launch file, or after ``--``."""
+        if self.runs[i].label is not None:
+            return f"remap it in the launch file: remappings=[{', '.join(repr(pair) for pair in pairs)}]"
+        rules = " ".join(f"-r {source}:={target}" for source, target in pairs)
+        return f"remap it: --ros-args {rules}, after -- on the command line"
 
     def _warn_undriven(self, t: float) -> None:
         """Nothing published on ``cmd_vel``: a velocity on a topic no node reads (a typo, likely), or none."""
@@ -482,11 +496,14 @@ class RosNodes:
                 if topic in self.ever_subscribed:
                     continue
                 name = topic.lstrip("/")
+                hint = f"remap the name with {name}:=cmd_vel"
+                if self.clients[i] == "rclpy":
+                    hint = self._remapping(i, [(name, "cmd_vel")])
                 self._remark(
                     t,
                     "WARN",
                     f"{self._name(i)} publishes {name} as {type_name}, which nothing subscribes to; mailsim drives "
-                    f"the robot from cmd_vel (remap the name with {name}:=cmd_vel)",
+                    f"the robot from cmd_vel ({hint})",
                 )
 
 
