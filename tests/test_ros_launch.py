@@ -10,7 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from support import CliResult
+from support import ROOT, CliResult
 
 from mailsim.episode import Event
 from mailsim.sim import World
@@ -624,3 +624,34 @@ def test_a_launch_file_s_node_processes_are_started_ahead_as_a_node_file_s_are(
     [second], [third] = ahead[1], ahead[2]
     assert third is not second  # the third run took the talker's process started during the second
     assert runs[0] == runs[1] == runs[2]
+
+
+EXAMPLE = ROOT / "examples" / "ros2" / "mail_delivery" / "launch" / "delivery.launch.py"
+"""Example (c): a package with two nodes, a localizer publishing ``state`` and a driver delivering on it."""
+
+
+@pytest.mark.parametrize(("targets", "args"), [(["7", "9", "0"], []), (["3"], ["--", "targets:=[3]"])])
+def test_the_example_package_s_launch_file_delivers_at_the_right_offices(
+    cli: Callable[..., CliResult], targets: list[str], args: list[str]
+) -> None:
+    result = cli("ros", EXAMPLE, "--map", "galbraith", "--deliver", *targets, "--seed", "1", "--json", *args)
+    assert result.code == 0, result.err
+    data = json.loads(result.out)
+    assert [(d["target"], d["office"], d["turn"]) for d in data["deliveries"]] == [
+        (int(t), int(t), "left") for t in targets
+    ]
+    logs = [e for e in data["events"] if e["kind"] == "log"]
+    assert {e["process"] for e in logs if e["node"] != "mailsim"} == {"localizer-1", "driver-2"}
+    assert any("[localizer]: measured colour" in e["text"] for e in logs)  # its colour, remapped from mean_img_rgb
+
+
+def test_the_example_package_s_launch_gives_the_same_json_twice(cli: Callable[..., CliResult]) -> None:
+    runs = []
+    for _ in range(2):
+        result = cli("ros", EXAMPLE, "--map", "galbraith", "--deliver", "7", "--seed", "2", "--max-time", "115",
+                     "--json", "--", "targets:=[7]")  # fmt: skip
+        data = json.loads(result.out)
+        assert data["outcome"] == "success"
+        del data["wall_time_s"]
+        runs.append(json.dumps(data, sort_keys=True))
+    assert runs[0] == runs[1]
