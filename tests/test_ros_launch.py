@@ -536,6 +536,25 @@ def test_a_launch_file_mailsim_cannot_start_is_one_line(
     assert result.err == f"mailsim: error: {message.format(f=launch, ws=tmp_path / 'ws' / 'src')}\n"
 
 
+def test_a_package_or_launch_file_named_as_ros2_takes_it_is_pointed_to_by_its_path(
+    cli: Callable[..., CliResult], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    write_workspace(tmp_path)
+    monkeypatch.chdir(tmp_path / "ws")  # where students run ros2 launch from
+    result = cli("ros", "chat", "chat.launch.py", *SHORT)
+    assert (result.code, result.out) == (2, "")
+    assert result.err == (
+        "mailsim: error: chat: no such file; chat is a package of the workspace, which mailsim ros takes by its "
+        "folder: src/chat:EXE, as ros2 run chat EXE, or src/chat/launch/FILE.launch.py, as ros2 launch chat "
+        "FILE.launch.py\n"
+    )
+    result = cli("ros", "chat.launch.py", *SHORT)
+    assert result.err == (
+        "mailsim: error: chat.launch.py: no such file; mailsim ros takes a launch file by its path, as in "
+        "src/chat/launch/chat.launch.py\n"
+    )
+
+
 def test_a_launch_file_s_arguments_are_name_value(cli: Callable[..., CliResult], tmp_path: Path) -> None:
     launch = write_workspace(tmp_path)
     result = cli("ros", launch, *SHORT, "--", "--ros-args", "-p", "gain:=1")

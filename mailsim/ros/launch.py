@@ -144,6 +144,8 @@ def _resolve(targets: Sequence[str], args: Sequence[str]) -> LaunchPlan:
             run = package_run(package, package.executable(executable, target), args)
             runs.append(launch_file.in_workspace(run, package.path))
             sources += [str(p) for p in (*package.setup, *run.files)]
+        elif not Path(target).exists() and (hint := _found_in_workspace(target)):
+            raise ControllerError(f"{target}: no such file; {hint}")
         elif is_launch_file(Path(target)):
             launched = launch_file.evaluate(Path(target), args, count=len([r for r in runs if r.label]))
             runs += launched.runs
@@ -155,6 +157,33 @@ def _resolve(targets: Sequence[str], args: Sequence[str]) -> LaunchPlan:
             runs.append(NodeRun.file(Path(target), args))
             sources.append(target)
     return LaunchPlan(tuple(runs), tuple(sources), tuple(remarks), tuple(written))
+
+
+def _found_in_workspace(target: str) -> str | None:
+    """What ``target``, a name as ``ros2 run`` or ``ros2 launch`` takes it (a package, a launch file's name), is in
+    the workspace of the current folder (one holding ``src/``, or inside one), said as ``mailsim ros`` takes it."""
+    if os.sep in target:
+        return None
+    here = Path.cwd()
+    if not (here / "src").is_dir() and "src" not in here.parts:
+        return None  # not a workspace: nothing is searched
+    from mailsim.ros.package import find_packages, workspace_of
+
+    try:
+        packages = find_packages(here / "src" if (here / "src").is_dir() else workspace_of(here))
+    except ControllerError:
+        return None
+    for name, folder in sorted(packages.items()):
+        shown = os.path.relpath(folder)
+        if target == name:
+            return (
+                f"{name} is a package of the workspace, which mailsim ros takes by its folder: {shown}:EXE, as "
+                f"ros2 run {name} EXE, or {shown}/launch/FILE.launch.py, as ros2 launch {name} FILE.launch.py"
+            )
+        found = sorted(folder.glob(f"**/{target}"))
+        if found and target.endswith(".py"):
+            return f"mailsim ros takes a launch file by its path, as in {os.path.relpath(found[0])}"
+    return None
 
 
 def is_launch_file(path: Path) -> bool:
