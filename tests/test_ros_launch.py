@@ -182,6 +182,14 @@ def test_a_ros2_node_s_misspelt_topics_are_remapped_with_ros_args(
     )
 
 
+def test_a_namespaced_ros2_node_s_topics_are_remapped_by_their_full_names(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    package = write_package(tmp_path)
+    logs = _logs(cli("ros", package, *SHORT, "--", "--ros-args", "-r", "__ns:=/robot"))
+    assert logs[-2].endswith("(remap it: --ros-args -r /robot/line_idx:=/line_idx, after -- on the command line)")
+
+
 def test_a_package_s_node_s_exit_status_is_what_its_function_returns(
     cli: Callable[..., CliResult], tmp_path: Path
 ) -> None:

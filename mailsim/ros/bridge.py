@@ -468,7 +468,9 @@ class RosNodes:
                 )
 
     def _remapping(self, i: int, pairs: Sequence[tuple[str, str]]) -> str:
-        """How to remap ``pairs`` (from, to) for process ``i`` of ROS 2: in its launch file, or after ``--``."""
+        """How to remap ``pairs`` (from, to) for process ``i`` of ROS 2: in its launch file, or after ``--``. A name in
+        a namespace is remapped by its full name, to a full name (a relative one would be put in the namespace)."""
+        pairs = [(f"/{source}", f"/{target}") if "/" in source else (source, target) for source, target in pairs]
         if self.runs[i].label is not None:
             return f"remap it in the launch file: remappings=[{', '.join(repr(pair) for pair in pairs)}]"
         rules = " ".join(f"-r {source}:={target}" for source, target in pairs)
