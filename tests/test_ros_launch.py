@@ -682,3 +682,25 @@ def test_the_example_package_s_launch_gives_the_same_json_twice(cli: Callable[..
         del data["wall_time_s"]
         runs.append(json.dumps(data, sort_keys=True))
     assert runs[0] == runs[1]
+
+
+def test_a_node_that_fails_as_it_starts_leaves_the_others_to_end_as_nodes_do(
+    cli: Callable[..., CliResult], tmp_path: Path
+) -> None:
+    crash, ok = tmp_path / "crash.py", tmp_path / "ok.py"
+    crash.write_text('raise RuntimeError("broken at start")\n', encoding="utf-8")
+    ok.write_text(
+        "import rclpy\nfrom rclpy.signals import SignalHandlerOptions\n"
+        "rclpy.init(signal_handler_options=SignalHandlerOptions.NO)\nnode = rclpy.create_node('ok')\n"
+        "node.get_logger().info('up')\ntry:\n    rclpy.spin(node)\nexcept KeyboardInterrupt:\n"
+        "    node.get_logger().info('interrupted')\n",
+        encoding="utf-8",
+    )
+    result = cli("ros", crash, ok, *SHORT[:-1])
+    assert result.code == 3
+    said = [line.split("]: ")[-1] for line in result.err.splitlines() if "[ok]" in line]
+    assert said == ["up", "interrupted"]  # it began, and ended at Ctrl-C
+    assert "had not exited" not in result.err
+    assert result.err.rstrip().endswith(
+        "RuntimeError: broken at start\nmailsim: error: the controller crashed (exit status 3)"
+    )

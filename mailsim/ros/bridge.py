@@ -232,8 +232,16 @@ class RosNodes:
             self.procs.append(proc)
         self.clients = [proc.client for proc in self.procs]
         """each process's client library"""
-        for i, proc in enumerate(self.procs):
-            self._take(i, proc.receive())
+        # every process's first answer taken (what it logged as it began), before one that failed ends the others
+        first = [proc.receive() for proc in self.procs]
+        failed: Exception | None = None
+        for i, reply in enumerate(first):
+            try:
+                self._take(i, reply)
+            except (ControllerError, ControllerCrash) as exc:
+                failed = failed or exc
+        if failed is not None:
+            raise failed
 
     def act(self, reading: CameraReading, t: float) -> Action:
         self.t = t
