@@ -485,7 +485,7 @@ def test_the_printed_log_prefixes_each_launched_process_s_lines_as_ros2_launch_d
 
 LAUNCH_HEAD = """\
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, ExecuteProcess
+from launch.actions import DeclareLaunchArgument, ExecuteProcess, LogInfo
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
@@ -503,6 +503,17 @@ BROKEN_LAUNCHES = {
     "a package not in the workspace": (
         "    return LaunchDescription([Node(package='chatt', executable='talker')])\n",
         "{f}:8: package 'chatt' is not in the workspace {ws} (its packages: chat). Did you mean 'chat'?",
+    ),
+    "the robot's own node": (
+        "    return LaunchDescription([Node(package='turtlebot3_node', executable='turtlebot3_ros')])\n",
+        "{f}:8: package 'turtlebot3_node' is not in the workspace {ws} (its packages: chat). The TurtleBot3's own "
+        "nodes are what mailsim simulates: launch your nodes only.",
+    ),
+    "the robot's own launch": (
+        "    from launch_ros.substitutions import FindPackageShare\n"
+        "    return LaunchDescription([LogInfo(msg=FindPackageShare('turtlebot3_bringup'))])\n",
+        "{f}:9: package 'turtlebot3_bringup' not found, searching: ['{ws}']; the TurtleBot3's own launch (its "
+        "bringup, its camera) is what mailsim simulates: launch your nodes only",
     ),
     "no such executable": (
         "    return LaunchDescription([Node(package='chat', executable='talkr')])\n",

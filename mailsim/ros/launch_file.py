@@ -102,6 +102,8 @@ def evaluate(path: Path, args: Sequence[str], *, count: int = 0) -> Launched:
         if folder is None:
             names = ", ".join(sorted(packages)) or "none"
             hint = did_you_mean(node["package"], packages)
+            if node["package"].startswith("turtlebot3"):
+                hint = " The TurtleBot3's own nodes are what mailsim simulates: launch your nodes only."
             raise ControllerError(
                 f"{where}: package {node['package']!r} is not in the workspace {root} (its packages: {names}).{hint}"
             )

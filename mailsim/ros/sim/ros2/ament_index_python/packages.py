@@ -13,6 +13,11 @@ PACKAGES_ENV = "MAILSIM_ROS_PACKAGES"
 """The environment variable mailsim hands the workspace in: JSON, ``{"root": FOLDER, "packages": {NAME: FOLDER}}``."""
 
 
+ROBOT_PACKAGES = ("turtlebot3",)
+ROBOT = "; the TurtleBot3's own launch (its bringup, its camera) is what mailsim simulates: launch your nodes only"
+"""What to say of the robot's own packages, which a student's launch file may include."""
+
+
 class PackageNotFoundError(KeyError):
     pass
 
@@ -39,7 +44,8 @@ def get_package_share_directory(package_name, print_warning=True):
     """The package's share folder: its own folder (see the module's description)."""
     packages = _workspace()[1]
     if package_name not in packages:
-        raise PackageNotFoundError(f"package '{package_name}' not found, searching: {get_search_paths()}")
+        robot = ROBOT if package_name.startswith(ROBOT_PACKAGES) else ""
+        raise PackageNotFoundError(f"package '{package_name}' not found, searching: {get_search_paths()}{robot}")
     return packages[package_name]
 
 
