@@ -247,24 +247,6 @@ def test_a_package_mailsim_cannot_run_is_one_line(cli: Callable[..., CliResult],
     assert result.err == f"mailsim: error: {message.format(p=package)}\n"
 
 
-def test_a_package_s_node_process_is_started_ahead_as_a_node_file_s_is(
-    cli: Callable[..., CliResult], tmp_path: Path
-) -> None:
-    from mailsim.ros import process
-
-    package = write_package(tmp_path)
-    runs, ahead = [], []
-    for _ in range(3):
-        data = json.loads(cli("ros", package, *SHORT).out)
-        del data["wall_time_s"]
-        runs.append(json.dumps(data, sort_keys=True))
-        ahead.append([started[0] for launch, started in process._SPARES.waiting.items() if launch.run.root == package])
-    assert ahead[0] == []
-    [second], [third] = ahead[1], ahead[2]
-    assert third is not second  # the third run took the one started during the second
-    assert runs[0] == runs[1] == runs[2]
-
-
 def test_a_module_of_the_package_is_where_its_error_is_placed(cli: Callable[..., CliResult], tmp_path: Path) -> None:
     broken = FOLLOWER.replace("from .logic import steer", "from .logic import steer\nimport cv_bridge")
     package = write_package(tmp_path, modules={"follower.py": broken, "logic.py": LOGIC})
@@ -645,22 +627,26 @@ def test_the_workspace_variable_is_the_one_the_simulated_ament_index_reads() -> 
     assert packages.PACKAGES_ENV == PACKAGES_ENV
 
 
-def test_a_launch_file_s_node_processes_are_started_ahead_as_a_node_file_s_are(
-    cli: Callable[..., CliResult], tmp_path: Path
+@pytest.mark.parametrize("kind", ["package", "launch file"])
+def test_a_package_s_or_a_launch_file_s_node_processes_are_started_ahead_as_a_node_file_s_are(
+    cli: Callable[..., CliResult], tmp_path: Path, kind: str
 ) -> None:
     from mailsim.ros import process
 
-    launch = write_workspace(tmp_path)
+    target = write_package(tmp_path) if kind == "package" else write_workspace(tmp_path)
+    root = target if kind == "package" else target.parent.parent
     runs, ahead = [], []
     for _ in range(3):
-        data = json.loads(cli("ros", launch, *SHORT).out)
+        data = json.loads(cli("ros", target, *SHORT).out)
         del data["wall_time_s"]
         runs.append(json.dumps(data, sort_keys=True))
         waiting = process._SPARES.waiting.items()
-        ahead.append([started[0] for spare, started in waiting if spare.run.label == "talker-2"])
-    assert ahead[0] == []
+        ahead.append(
+            [started[0] for spare, started in waiting if spare.run.root == root and spare.run.name != "reporter"]
+        )
+    assert ahead[0] == []  # run once: nothing started ahead
     [second], [third] = ahead[1], ahead[2]
-    assert third is not second  # the third run took the talker's process started during the second
+    assert third is not second  # the third run took the one started during the second
     assert runs[0] == runs[1] == runs[2]
 
 

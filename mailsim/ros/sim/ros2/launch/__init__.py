@@ -243,6 +243,27 @@ class InvalidLaunchFileError(Exception):
     pass
 
 
+def unsimulated(kind, qualified, instead=None):
+    """A class of ``kind`` (an Action, a Substitution, a LaunchDescriptionSource) by the name ``qualified``
+    (``launch.actions.ExecuteProcess``) that mailsim does not simulate: a launch file may make one, and one that
+    is visited (or performed, or loaded) stops with :class:`NotSimulated`, naming where it was made."""
+    module, _, name = qualified.rpartition(".")
+
+    def __init__(self, *args, condition=None, **kwargs):
+        if issubclass(kind, Action):
+            Action.__init__(self, condition=condition)
+        self._where = where()
+
+    def refuse(self, context):
+        raise NotSimulated(qualified, self._where, instead)
+
+    methods = {"__init__": __init__, "__module__": module, "__qualname__": name}
+    methods.update({"execute": refuse} if issubclass(kind, Action) else {})
+    methods.update({"perform": refuse} if issubclass(kind, Substitution) else {})
+    methods.update({"get_launch_description": refuse} if issubclass(kind, LaunchDescriptionSource) else {})
+    return type(name, (kind,), methods)
+
+
 SomeSubstitutionsType = (str, Substitution, list, tuple)
 SomeSubstitutionsType_types_tuple = (str, Substitution)
 SomeEntitiesType = LaunchDescriptionEntity

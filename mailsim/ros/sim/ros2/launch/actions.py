@@ -2,7 +2,7 @@
 
 import os
 
-from . import Action, LaunchDescription, NotSimulated
+from . import Action, LaunchDescription, unsimulated
 from .utilities import normalize_to_list_of_substitutions, perform_substitutions
 
 
@@ -200,36 +200,24 @@ class OpaqueFunction(Action):
         return self.__function(context, *self.__args, **self.__kwargs)
 
 
-def _unsimulated(name, instead=None):
-    class Unsimulated(Action):
-        def __init__(self, *args, condition=None, **kwargs):
-            super().__init__(condition=condition)
-
-        def execute(self, context):
-            raise NotSimulated(f"launch.actions.{name}", self._where, instead)
-
-    Unsimulated.__name__ = Unsimulated.__qualname__ = name
-    return Unsimulated
-
-
 _PROCESSES = "mailsim starts the launch_ros.actions.Node actions of a launch file, and no other processes"
 _EVENTS = "events and their handlers are not simulated: mailsim starts every node as the launch begins"
 _ENVIRONMENT = "the nodes run in mailsim's environment"
 
-ExecuteProcess = _unsimulated("ExecuteProcess", _PROCESSES)
-ExecuteLocal = _unsimulated("ExecuteLocal", _PROCESSES)
-TimerAction = _unsimulated("TimerAction", "mailsim starts every node as the launch begins")
-RegisterEventHandler = _unsimulated("RegisterEventHandler", _EVENTS)
-UnregisterEventHandler = _unsimulated("UnregisterEventHandler", _EVENTS)
-EmitEvent = _unsimulated("EmitEvent", _EVENTS)
-Shutdown = _unsimulated("Shutdown", "the episode ends the launch")
-OpaqueCoroutine = _unsimulated("OpaqueCoroutine", _EVENTS)
-SetEnvironmentVariable = _unsimulated("SetEnvironmentVariable", _ENVIRONMENT)
-AppendEnvironmentVariable = _unsimulated("AppendEnvironmentVariable", _ENVIRONMENT)
-UnsetEnvironmentVariable = _unsimulated("UnsetEnvironmentVariable", _ENVIRONMENT)
-PushEnvironment = _unsimulated("PushEnvironment", _ENVIRONMENT)
-PopEnvironment = _unsimulated("PopEnvironment", _ENVIRONMENT)
-ResetEnvironment = _unsimulated("ResetEnvironment", _ENVIRONMENT)
+ExecuteProcess = unsimulated(Action, "launch.actions.ExecuteProcess", _PROCESSES)
+ExecuteLocal = unsimulated(Action, "launch.actions.ExecuteLocal", _PROCESSES)
+TimerAction = unsimulated(Action, "launch.actions.TimerAction", "mailsim starts every node as the launch begins")
+RegisterEventHandler = unsimulated(Action, "launch.actions.RegisterEventHandler", _EVENTS)
+UnregisterEventHandler = unsimulated(Action, "launch.actions.UnregisterEventHandler", _EVENTS)
+EmitEvent = unsimulated(Action, "launch.actions.EmitEvent", _EVENTS)
+Shutdown = unsimulated(Action, "launch.actions.Shutdown", "the episode ends the launch")
+OpaqueCoroutine = unsimulated(Action, "launch.actions.OpaqueCoroutine", _EVENTS)
+SetEnvironmentVariable = unsimulated(Action, "launch.actions.SetEnvironmentVariable", _ENVIRONMENT)
+AppendEnvironmentVariable = unsimulated(Action, "launch.actions.AppendEnvironmentVariable", _ENVIRONMENT)
+UnsetEnvironmentVariable = unsimulated(Action, "launch.actions.UnsetEnvironmentVariable", _ENVIRONMENT)
+PushEnvironment = unsimulated(Action, "launch.actions.PushEnvironment", _ENVIRONMENT)
+PopEnvironment = unsimulated(Action, "launch.actions.PopEnvironment", _ENVIRONMENT)
+ResetEnvironment = unsimulated(Action, "launch.actions.ResetEnvironment", _ENVIRONMENT)
 
 __all__ = [
     "AppendEnvironmentVariable",

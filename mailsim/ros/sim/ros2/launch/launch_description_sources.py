@@ -2,7 +2,15 @@
 
 import os
 
-from . import LAUNCH_FILES, InvalidLaunchFileError, LaunchDescription, LaunchDescriptionSource, NotSimulated, where
+from . import (
+    LAUNCH_FILES,
+    InvalidLaunchFileError,
+    LaunchDescription,
+    LaunchDescriptionSource,
+    NotSimulated,
+    unsimulated,
+    where,
+)
 from .utilities import normalize_to_list_of_substitutions, perform_substitutions
 
 
@@ -71,26 +79,19 @@ class AnyLaunchDescriptionSource(PythonLaunchDescriptionSource):
 
     def _check(self, path):
         if not path.endswith(".py"):
-            raise NotSimulated(f"the launch file {path}", self._where, "mailsim reads Python launch files")
+            raise NotSimulated(f"the launch file {path}", self._where, _PYTHON)
 
 
-def _unsimulated(name):
-    class Unsimulated(LaunchDescriptionSource):
-        def __init__(self, *args, **kwargs):
-            super().__init__()
-            self._where = where()
-
-        def get_launch_description(self, context):
-            instead = "mailsim reads Python launch files"
-            raise NotSimulated(f"launch.launch_description_sources.{name}", self._where, instead)
-
-    Unsimulated.__name__ = Unsimulated.__qualname__ = name
-    return Unsimulated
-
-
-FrontendLaunchDescriptionSource = _unsimulated("FrontendLaunchDescriptionSource")
-XMLLaunchDescriptionSource = _unsimulated("XMLLaunchDescriptionSource")
-YAMLLaunchDescriptionSource = _unsimulated("YAMLLaunchDescriptionSource")
+_PYTHON = "mailsim reads Python launch files"
+FrontendLaunchDescriptionSource = unsimulated(
+    LaunchDescriptionSource, "launch.launch_description_sources.FrontendLaunchDescriptionSource", _PYTHON
+)
+XMLLaunchDescriptionSource = unsimulated(
+    LaunchDescriptionSource, "launch.launch_description_sources.XMLLaunchDescriptionSource", _PYTHON
+)
+YAMLLaunchDescriptionSource = unsimulated(
+    LaunchDescriptionSource, "launch.launch_description_sources.YAMLLaunchDescriptionSource", _PYTHON
+)
 
 __all__ = [
     "AnyLaunchDescriptionSource",

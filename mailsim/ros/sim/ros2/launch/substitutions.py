@@ -2,8 +2,8 @@
 
 import os
 
-from . import NotSimulated, Substitution, where
-from .utilities import normalize_to_list_of_substitutions, perform_substitutions
+from . import Substitution, unsimulated
+from .utilities import normalize_to_list_of_substitutions, perform_substitutions, yaml_value
 
 
 class SubstitutionFailure(RuntimeError):
@@ -190,15 +190,7 @@ def _performed(context, side):
         text = perform_substitutions(context, normalize_to_list_of_substitutions(side))
     else:
         text = str(side) if not isinstance(side, bool) else str(side).lower()
-    lowered = text.strip().lower()
-    if lowered in ("true", "false"):
-        return lowered == "true"
-    for kind in (int, float):
-        try:
-            return kind(text)
-        except ValueError:
-            pass
-    return text
+    return yaml_value(text)
 
 
 class IfElseSubstitution(Substitution):
@@ -212,23 +204,21 @@ class IfElseSubstitution(Substitution):
         return perform_substitutions(context, chosen)
 
 
-def _unsimulated(name, instead):
-    class Unsimulated(Substitution):
-        def __init__(self, *args, **kwargs):
-            self._where = where()
-
-        def perform(self, context):
-            raise NotSimulated(f"launch.substitutions.{name}", self._where, instead)
-
-    Unsimulated.__name__ = Unsimulated.__qualname__ = name
-    return Unsimulated
-
-
-Command = _unsimulated("Command", "a launch file's commands are not run: give the value itself")
-FindExecutable = _unsimulated("FindExecutable", "a launch file's commands are not run")
-AnonName = _unsimulated("AnonName", "anonymous names are not simulated in launch files: name the node")
-FileContent = _unsimulated("FileContent", "give the value itself, or the file as a parameters file")
-LaunchLogDir = _unsimulated("LaunchLogDir", "ros2 launch's log folder is not simulated")
+Command = unsimulated(
+    Substitution, "launch.substitutions.Command", "a launch file's commands are not run: give the value itself"
+)
+FindExecutable = unsimulated(
+    Substitution, "launch.substitutions.FindExecutable", "a launch file's commands are not run"
+)
+AnonName = unsimulated(
+    Substitution, "launch.substitutions.AnonName", "anonymous names are not simulated in launch files: name the node"
+)
+FileContent = unsimulated(
+    Substitution, "launch.substitutions.FileContent", "give the value itself, or the file as a parameters file"
+)
+LaunchLogDir = unsimulated(
+    Substitution, "launch.substitutions.LaunchLogDir", "ros2 launch's log folder is not simulated"
+)
 
 __all__ = [
     "AndSubstitution",

@@ -36,6 +36,24 @@ def perform_substitutions(context, subs):
     return "".join(context.perform_substitution(sub) for sub in subs)
 
 
+def yaml_value(text):
+    """``text`` read as YAML, as launch and launch_ros read a substitution's value (numbers and true/false alone
+    without PyYAML)."""
+    try:
+        import yaml
+    except ImportError:
+        lowered = text.strip().lower()
+        if lowered in ("true", "false"):
+            return lowered == "true"
+        for kind in (int, float):
+            try:
+                return kind(text)
+            except ValueError:
+                pass
+        return text
+    return yaml.safe_load(text)
+
+
 def ensure_argument_type(argument, types, argument_name, caller=None):
     """Raise a TypeError, as launch does, if ``argument`` is none of ``types``."""
     types = types if isinstance(types, (list, tuple)) else [types]

@@ -6,7 +6,7 @@ evaluates them, files, single parameters; those ``SetParameter`` set in its scop
 ``SetRemap`` set first). mailsim builds its command line from that record as launch_ros builds it.
 """
 
-from launch import Action, NotSimulated
+from launch import Action, NotSimulated, unsimulated
 from launch.conditions import evaluate_condition_expression
 from launch.utilities import normalize_to_list_of_substitutions, perform_substitutions
 
@@ -189,25 +189,17 @@ class SetRemap(Action):
         context.launch_configurations["ros_remaps"] = [*given, remap]
 
 
-def _unsimulated(name, instead):
-    class Unsimulated(Action):
-        def __init__(self, *args, condition=None, **kwargs):
-            super().__init__(condition=condition)
-
-        def execute(self, context):
-            raise NotSimulated(f"launch_ros.actions.{name}", self._where, instead)
-
-    Unsimulated.__name__ = Unsimulated.__qualname__ = name
-    return Unsimulated
-
-
 _COMPOSED = "composable nodes are not simulated: mailsim runs each node in a process of its own (a Node)"
-ComposableNodeContainer = _unsimulated("ComposableNodeContainer", _COMPOSED)
-LoadComposableNodes = _unsimulated("LoadComposableNodes", _COMPOSED)
-LifecycleNode = _unsimulated("LifecycleNode", "lifecycle nodes are not simulated; use a Node")
-LifecycleTransition = _unsimulated("LifecycleTransition", "lifecycle nodes are not simulated; use a Node")
-ROSTimer = RosTimer = _unsimulated("ROSTimer", "mailsim starts every node as the launch begins")
-SetROSLogDir = _unsimulated("SetROSLogDir", "ros2 launch's log folder is not simulated")
+ComposableNodeContainer = unsimulated(Action, "launch_ros.actions.ComposableNodeContainer", _COMPOSED)
+LoadComposableNodes = unsimulated(Action, "launch_ros.actions.LoadComposableNodes", _COMPOSED)
+LifecycleNode = unsimulated(Action, "launch_ros.actions.LifecycleNode", "lifecycle nodes are not simulated; use a Node")
+LifecycleTransition = unsimulated(
+    Action, "launch_ros.actions.LifecycleTransition", "lifecycle nodes are not simulated; use a Node"
+)
+ROSTimer = RosTimer = unsimulated(
+    Action, "launch_ros.actions.ROSTimer", "mailsim starts every node as the launch begins"
+)
+SetROSLogDir = unsimulated(Action, "launch_ros.actions.SetROSLogDir", "ros2 launch's log folder is not simulated")
 
 __all__ = [
     "ComposableNodeContainer",

@@ -1,6 +1,6 @@
 """launch_ros.substitutions: a package's share folder, found in the workspace around the launch file."""
 
-from launch import NotSimulated, Substitution, where
+from launch import Substitution, unsimulated
 from launch.utilities import normalize_to_list_of_substitutions, perform_substitutions
 
 
@@ -24,21 +24,21 @@ class FindPackageShare(Substitution):
         return f"FindPackageShare(pkg='{' + '.join(s.describe() for s in self.__package)}')"
 
 
-def _unsimulated(name, instead):
-    class Unsimulated(Substitution):
-        def __init__(self, *args, **kwargs):
-            self._where = where()
-
-        def perform(self, context):
-            raise NotSimulated(f"launch_ros.substitutions.{name}", self._where, instead)
-
-    Unsimulated.__name__ = Unsimulated.__qualname__ = name
-    return Unsimulated
-
-
-FindPackagePrefix = _unsimulated("FindPackagePrefix", "mailsim runs packages from their source; use FindPackageShare")
-FindPackage = _unsimulated("FindPackage", "mailsim runs packages from their source; use FindPackageShare")
-ExecutableInPackage = _unsimulated("ExecutableInPackage", "name the executable in a launch_ros.actions.Node")
-Parameter = _unsimulated("Parameter", "nodes are not asked for their parameters in a launch file")
+FindPackagePrefix = unsimulated(
+    Substitution,
+    "launch_ros.substitutions.FindPackagePrefix",
+    "mailsim runs packages from their source; use FindPackageShare",
+)
+FindPackage = unsimulated(
+    Substitution,
+    "launch_ros.substitutions.FindPackage",
+    "mailsim runs packages from their source; use FindPackageShare",
+)
+ExecutableInPackage = unsimulated(
+    Substitution, "launch_ros.substitutions.ExecutableInPackage", "name the executable in a launch_ros.actions.Node"
+)
+Parameter = unsimulated(
+    Substitution, "launch_ros.substitutions.Parameter", "nodes are not asked for their parameters in a launch file"
+)
 
 __all__ = ["ExecutableInPackage", "FindPackage", "FindPackagePrefix", "FindPackageShare", "Parameter"]

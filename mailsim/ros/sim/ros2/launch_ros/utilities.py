@@ -3,7 +3,7 @@
 from collections.abc import Mapping, Sequence
 
 from launch import Substitution
-from launch.utilities import normalize_to_list_of_substitutions, perform_substitutions
+from launch.utilities import normalize_to_list_of_substitutions, perform_substitutions, yaml_value
 
 
 def prefix_namespace(base_ns, ns):
@@ -23,23 +23,6 @@ def make_namespace_absolute(ns):
     if ns is None:
         return None
     return ns if ns.startswith("/") else "/" + ns
-
-
-def yaml_value(text):
-    """``text`` read as YAML, as launch_ros reads a substitution's value (numbers and true/false without PyYAML)."""
-    try:
-        import yaml
-    except ImportError:
-        lowered = text.strip().lower()
-        if lowered in ("true", "false"):
-            return lowered == "true"
-        for kind in (int, float):
-            try:
-                return kind(text)
-            except ValueError:
-                pass
-        return text
-    return yaml.safe_load(text)
 
 
 def yaml_text(value):
@@ -168,4 +151,11 @@ def _typed(text, name):
     )
 
 
-__all__ = ["evaluate_parameter_dict", "make_namespace_absolute", "normalize_parameter_dict", "prefix_namespace"]
+__all__ = [
+    "evaluate_parameter_dict",
+    "make_namespace_absolute",
+    "normalize_parameter_dict",
+    "prefix_namespace",
+    "yaml_text",
+    "yaml_value",
+]
