@@ -1,8 +1,10 @@
-"""A ROS node as a controller: ``ros:NODE.py`` runs a rospy node file, unmodified, as the robot's mind.
+"""A ROS node as a controller: ``ros:NODE.py`` runs a node file (or a package's executable), unmodified, as the
+robot's mind.
 
 :class:`RosNodes` is one more implementation of the :class:`~mailsim.control.base.Controller` protocol.
-At :meth:`~RosNodes.reset` each node file starts in a child process of its own
-(:class:`~mailsim.ros.process.NodeProcess`) against the simulated rospy, its clock at simulated time 0.
+At :meth:`~RosNodes.reset` each node process the command line names (:mod:`mailsim.ros.launch`) starts as a
+child process of its own (:class:`~mailsim.ros.process.NodeProcess`) against the simulated client library it
+imports, its clock at simulated time 0.
 At every step :meth:`~RosNodes.act` holds the last ``cmd_vel`` the node published, as Gazebo's
 differential-drive plugin does; at each camera frame (``ros.camera_rate`` Hz, on the steps that frame
 times fall on) it sends the node the reading on the camera topics it subscribes to, in the types it
@@ -13,12 +15,11 @@ scoring to attribute. When the episode ends, :meth:`~RosNodes.close` does what a
 Ctrl-C at the node's terminal, sends SIGINT, lets the node's ``finally`` blocks and shutdown hooks run
 for ``ros.grace`` simulated seconds, and then ends it.
 
-With several node files (a launch file's worth), topics between them are routed at each step's time.
+With several node processes (a launch file's worth), topics between them are routed at each step's time.
 """
 
 from __future__ import annotations
 
-import ast
 import contextlib
 import difflib
 import math
@@ -26,7 +27,6 @@ import os
 import shlex
 import sys
 from collections.abc import Callable, Sequence
-from pathlib import Path
 from typing import Any, Protocol
 
 from mailsim.config import RosConfig, check_value, lookup, parse_setting, setting_key
@@ -34,6 +34,7 @@ from mailsim.control.base import Controller, ControllerContext, Recorder
 from mailsim.control.registry import Scheme
 from mailsim.errors import ContractError, ControllerCrash, ControllerError, MailsimError
 from mailsim.messages import Action, CameraReading, Delivery
+from mailsim.ros.launch import NodeRun, prefixed, resolve
 from mailsim.ros.manoeuvre import ManoeuvreDetector
 from mailsim.ros.process import WALL_EPOCH, NodeProcess, started_ahead
 from mailsim.ros.sim._mailsim_ros.protocol import (
@@ -59,6 +60,7 @@ from mailsim.ros.topics import (
     OFFERED,
     ROBOT,
     TWIST,
+    TWIST_STAMPED,
     TWISTS,
     base_type,
     camera_message,
@@ -68,7 +70,7 @@ from mailsim.ros.topics import (
     velocity,
 )
 
-__all__ = ["RosNodes", "check_node_file", "interpreter", "node_spec", "parse_node_spec", "scheme", "started_early"]
+__all__ = ["RosNodes", "interpreter", "node_spec", "parse_node_spec", "scheme", "started_early"]
 
 EPS = 1e-9
 CTRL_C = b"\x03"
@@ -113,26 +115,6 @@ def parse_node_spec(argument: str) -> tuple[list[str], list[str]]:
     return [f for f in words[0].split(",") if f], words[1:]
 
 
-def check_node_file(path: Path) -> None:
-    """Refuse, in one line, a node file that is missing, not Python or does not compile.
-
-    Raises:
-        ControllerError: naming the file (and line).
-    """
-    if not path.is_file():
-        raise ControllerError(f"{path}: no such node file" if not path.exists() else f"{path}: not a regular file")
-    if path.suffix != ".py":
-        raise ControllerError(f"{path}: expected a Python node file (NODE.py)")
-    try:
-        source = path.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ControllerError(f"{path}: not Python source: byte {exc.start} is not UTF-8 text") from None
-    try:
-        ast.parse(source, filename=str(path))
-    except SyntaxError as exc:
-        raise ControllerError(f"{path}:{exc.lineno}: syntax error: {exc.msg}") from None
-
-
 def interpreter(python: str) -> str:
     """The interpreter ``ros.python`` names: mailsim's own for ``current``; a relative path from here (not from
     the node's directory, where its process starts)."""
@@ -162,15 +144,12 @@ def started_early(argument: str, settings: Sequence[str] = ()) -> contextlib.Abs
     # imported now, the processes started now get the environment those would have.
     with contextlib.suppress(ImportError):
         import threadpoolctl  # noqa: F401
-    files, _args = parse_node_spec(argument)
-    nodes = []
-    for given in files:
-        try:
-            check_node_file(Path(given))
-        except ControllerError:
-            continue
-        nodes.append((Path(given).resolve(), interpreter(python)))
-    return started_ahead(nodes)
+    try:
+        files, args = parse_node_spec(argument)
+        runs = resolve(files, args).runs
+    except ControllerError:
+        return contextlib.nullcontext()
+    return started_ahead([(run, interpreter(python)) for run in runs])
 
 
 COURSE_CAMERA_RATE = {"rospy": 8.0, "rclpy": 15.0}
@@ -190,20 +169,24 @@ def camera_rate(clients: Sequence[str]) -> float:
 
 
 def make(argument: str) -> Callable[[], Controller]:
-    """The ``ros:`` scheme's controllers: ``ros:NODE.py[,NODE2.py...][ NODE_ARGS...]`` names the nodes run
-    together."""
+    """The ``ros:`` scheme's controllers: ``ros:TARGET[,TARGET...][ NODE_ARGS...]`` names the nodes run
+    together, each target a node file, a package's executable or a launch file (see
+    :func:`mailsim.ros.launch.resolve`)."""
     files, args = parse_node_spec(argument)
     if not files:
-        raise ControllerError("expected ros:NODE.py", param="controller", value=f"ros:{argument}")
-    for given in files:
-        check_node_file(Path(given))
-    paths = [Path(f).resolve() for f in files]
-    return lambda: RosNodes(paths, args)
+        raise ControllerError(
+            "expected ros:NODE.py, ros:PACKAGE_DIR[:EXE] or ros:LAUNCH.launch.py",
+            param="controller",
+            value=f"ros:{argument}",
+        )
+    plan = resolve(files, args)
+    return lambda: RosNodes(plan.runs, remarks=plan.remarks)
 
 
 def _sources(argument: str) -> list[str]:
-    """The node files a ``ros:`` argument runs, whose bytes a sweep's spec records."""
-    return parse_node_spec(argument)[0]
+    """The files a ``ros:`` argument runs, whose bytes a sweep's spec records."""
+    files, args = parse_node_spec(argument)
+    return list(resolve(files, args).sources)
 
 
 scheme = Scheme(make, files=_sources, early=started_early, sections=("ros",))
@@ -221,17 +204,20 @@ class Scored(Protocol):
 
 
 class RosNodes:
-    """The nodes in ``paths``, run with ``args``, as one controller (see the module's description).
+    """The node processes ``runs`` (:func:`mailsim.ros.launch.resolve` makes them from a command line's
+    targets) as one controller (see the module's description).
 
-    ``ahead``: a node's process may be one started ahead, during an earlier episode of the same node file
+    ``ahead``: a node's process may be one started ahead, during an earlier episode of the same node
     (see :class:`~mailsim.ros.process.NodeProcess`); the run is the same either way, only its start is quicker.
     """
 
     done_is_finish = False
     """Its ``done`` comes ``ros.settle_time`` after a node's last delivery: the node finished at that delivery."""
 
-    def __init__(self, paths: Sequence[Path], args: Sequence[str] = (), *, ahead: bool = True) -> None:
-        self.paths, self.args, self.ahead = list(paths), list(args), ahead
+    def __init__(
+        self, runs: Sequence[NodeRun], *, ahead: bool = True, remarks: Sequence[tuple[str, str, str]] = ()
+    ) -> None:
+        self.runs, self.ahead, self.remarks = list(runs), ahead, list(remarks)
         self.procs: list[NodeProcess] = []
 
     # --- the protocol --------------------------------------------------------------------------
@@ -243,30 +229,33 @@ class RosNodes:
         self.odometry = ctx.odometry
         self.n_targets, self.targets = len(ctx.targets), tuple(ctx.targets)
         python = interpreter(cfg.python)
-        self.names: list[dict[int, str]] = [{} for _ in self.paths]
+        self.names: list[dict[int, str]] = [{} for _ in self.runs]
         """each process's nodes' names by their number in it"""
         self.replaced: set[tuple[int, int]] = set()
         """(process, node) of the nodes whose name a later node took"""
-        self.subs: list[dict[str, str]] = [{} for _ in self.paths]
-        self.reliable_subs: list[dict[str, int]] = [{} for _ in self.paths]
+        self.subs: list[dict[str, str]] = [{} for _ in self.runs]
+        self.reliable_subs: list[dict[str, int]] = [{} for _ in self.runs]
         """each process's reliable subscriptions (ROS 2's), by topic, with the node that made one"""
-        self.unreliable_pubs: list[dict[str, int]] = [{} for _ in self.paths]
+        self.unreliable_pubs: list[dict[str, int]] = [{} for _ in self.runs]
         """each process's best-effort publishers (ROS 2's), by topic, with the node that made one"""
         self.published: set[str] = set(OFFERED) | set(ROBOT)
         self.ever_subscribed: set[str] = set()
         """every topic some node subscribed to during the run"""
-        self.twists: list[dict[str, str]] = [{} for _ in self.paths]
+        self.heard: list[dict[str, str]] = [{} for _ in self.runs]
+        """each process's topics subscribed to during the run, unsubscribed since or not (an rclpy node's
+        destroy_node in its finally drops its subscriptions before the end's warnings)"""
+        self.twists: list[dict[str, str]] = [{} for _ in self.runs]
         """each process's advertised Twist / TwistStamped topics and their types"""
-        self.drives: list[set[str]] = [set() for _ in self.paths]
+        self.drives: list[set[str]] = [set() for _ in self.runs]
         """the message types in which each process's cmd_vel reaches the robot (the robot's side of Jazzy
         takes TwistStamped from a reliable publisher only)"""
-        self.notices: list[list[list[Any]]] = [[] for _ in self.paths]
+        self.notices: list[list[list[Any]]] = [[] for _ in self.runs]
         """what each process's nodes are to be told with the next advance (an incompatible type or QoS)"""
-        self.state = [State.RUNNING for _ in self.paths]
+        self.state = [State.RUNNING for _ in self.runs]
         self.running = True
         """some process is still running"""
         self.queue: list[tuple[float, int, int, Any]] = []
-        self.routed: list[list[list[Any]]] = [[] for _ in self.paths]
+        self.routed: list[list[list[Any]]] = [[] for _ in self.runs]
         self.flows: dict[tuple[int, str, int], int] = {}
         """messages routed between processes in this round of an instant, by (from, topic, to)"""
         self.seq = 0
@@ -287,19 +276,27 @@ class RosNodes:
         self.next_frame = 0.0
         self.next_contact = 0.0
         self.t = 0.0
-        self.next_wake: list[float | None] = [None] * len(self.paths)
+        self.next_wake: list[float | None] = [None] * len(self.runs)
+        for who, level, text in self.remarks:  # what the launch said as it began (a launch file's LogInfo)
+            self.recorder.log(0.0, who, level, text)
         clock = {"wall": WALL_EPOCH, "gazebo": cfg.launch_delay, "mode": cfg.clock}
-        for path in self.paths:  # each node's random numbers drawn from the controller's stream
+        for run in self.runs:  # each node's random numbers drawn from the controller's stream
             seed = int(ctx.rng.integers(2**32))
-            proc = NodeProcess(
-                path, self.args, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead, targets=ctx.targets
-            )
+            proc = NodeProcess(run, python, cfg.wall_guard, self.dt, seed, clock, ahead=self.ahead, targets=ctx.targets)
             self.procs.append(proc)
         self.clients = [proc.client for proc in self.procs]
         """each process's client library"""
         self.camera_rate = cfg.camera_rate or camera_rate(self.clients)
-        for i, proc in enumerate(self.procs):
-            self._take(i, proc.receive())
+        # every process's first answer taken (what it logged as it began), before one that failed ends the others
+        first = [proc.receive() for proc in self.procs]
+        failed: Exception | None = None
+        for i, reply in enumerate(first):
+            try:
+                self._take(i, reply)
+            except (ControllerError, ControllerCrash) as exc:
+                failed = failed or exc
+        if failed is not None:
+            raise failed
 
     def act(self, reading: CameraReading, t: float) -> Action:
         self.t = t
@@ -375,10 +372,10 @@ class RosNodes:
     # --- talking to the nodes ------------------------------------------------------------------
 
     def _name(self, i: int, node: int | None = None) -> str:
-        """The name of process ``i``'s node ``node`` (its first, if None), or its file's stem before it has one."""
+        """The name of process ``i``'s node ``node`` (its first, if None), or the process's own before it has one."""
         names = self.names[i]
         name = names.get(node if node is not None else 0) if names else None
-        return name if name is not None else self.paths[i].stem
+        return name if name is not None else self.runs[i].name
 
     def _contact(self, reading: CameraReading, t: float) -> None:
         if t >= self.next_frame - EPS:
@@ -476,13 +473,13 @@ class RosNodes:
         self._set_state(i, reply.state)
         failure = reply.failure or Failure("")
         if reply.state is State.UNSUPPORTED:
-            where = failure.where or str(self.paths[i])
+            where = failure.where or str(self.runs[i].program)
             # a failure whose text begins with its place is a sentence about it ("node.py:3 imports cv2, which ...")
             raise ControllerError(failure.text if failure.text.startswith(where + " ") else f"{where}: {failure.text}")
         if reply.state.stopped:
             self._flush(math.inf)  # what the node logged up to its failure: the lines that explain it
-        if reply.state is State.CRASHED:
-            raise ControllerCrash(failure.text.rstrip("\n"))
+        if reply.state is State.CRASHED:  # its traceback, prefixed as its other output is
+            raise ControllerCrash(prefixed(failure.text.rstrip("\n"), self.runs[i].label))
         if reply.state is State.BUSY:
             raise ControllerCrash(f"mailsim: stopped node {self._name(i)}: {failure.text}")
         if reply.state is State.EXITED:
@@ -510,10 +507,11 @@ class RosNodes:
         """Process ``i`` subscribed to ``topic`` as ``type_name`` at ``where`` (``file:line`` in it, if known)."""
         if topic in OFFERED and camera_message(topic, type_name, _PROBE) is None:
             raise ControllerError(
-                f"{where or self.paths[i]}: subscribes to {topic.lstrip('/')} as {type_name}; "
+                f"{where or self.runs[i].program}: subscribes to {topic.lstrip('/')} as {type_name}; "
                 f"mailsim publishes {topic.lstrip('/')} as {camera_types(topic)}"
             )
         self.subs[i][topic] = type_name
+        self.heard[i][topic] = type_name
         self.ever_subscribed.add(topic)
 
     def _advertised(self, i: int, record: Advertise) -> None:
@@ -526,7 +524,7 @@ class RosNodes:
                 if ros2
                 else "geometry_msgs/Twist or TwistStamped"
             )
-            where = record.where or self.paths[i]
+            where = record.where or self.runs[i].program
             raise ControllerError(f"{where}: publishes cmd_vel as {type_name}; mailsim drives the robot from {takes}")
         self.published.add(topic)
         if base in TWISTS:
@@ -590,9 +588,9 @@ class RosNodes:
                             stamp, "WARN", "cmd_vel: only linear.x and angular.z drive the robot; others ignored"
                         )
             elif kind is Log:
-                self.recorder.log(stamp, self._name(i, record.node), record.level, record.line)
+                self.recorder.log(stamp, self._name(i, record.node), record.level, record.line, self.runs[i].label)
             elif kind is Print:
-                self.recorder.log(stamp, self._name(i), record.stream, record.text)
+                self.recorder.log(stamp, self._name(i), record.stream, record.text, self.runs[i].label)
             elif kind is Raised:
                 self._raised(stamp, i, record)
             elif kind is Note:
@@ -623,10 +621,11 @@ class RosNodes:
     def _not_finite(self, i: int, record: Publish) -> None:
         """A velocity on cmd_vel that is NaN or infinite: named by its field and the node's publish call."""
         field, value = ("linear.x", self.v) if not math.isfinite(self.v) else ("angular.z", self.w)
-        if record.type == "geometry_msgs/TwistStamped":
+        if base_type(record.type) == TWIST_STAMPED:
             field = "twist." + field
+        where = record.where or self.runs[i].program
         raise ContractError(
-            f"{record.where or self.paths[i]}: {self._name(i, record.node)} published cmd_vel with {field} = {value}; "
+            f"{where}: {self._name(i, record.node)} published cmd_vel with {field} = {value}; "
             "mailsim drives the robot with finite numbers, linear.x in m/s and angular.z in rad/s"
         )
 
@@ -635,25 +634,33 @@ class RosNodes:
         recorder.log(t, "mailsim", level, text)
 
     def _warn_unpublished(self, t: float) -> None:
-        for i, subs in enumerate(self.subs):
+        for i, subs in enumerate(self.heard):
             silent = sorted(topic for topic in subs if topic not in self.published)
             if silent:
                 offered = [topic.lstrip("/") for topic in OFFERED]
                 names = [topic.lstrip("/") for topic in silent]
-                fixes = [
-                    f"{name}:={close[0]}" for name in names if (close := difflib.get_close_matches(name, offered, 1))
-                ]
-                flag = "-r " if self.clients[i] == "rclpy" else ""  # ROS 2 remaps inside --ros-args only
-                if fixes:
-                    hint = "remap it: " + ("--ros-args " if flag else "") + " ".join(flag + fix for fix in fixes)
+                pairs = [(name, close[0]) for name in names if (close := difflib.get_close_matches(name, offered, 1))]
+                if self.clients[i] == "rclpy":
+                    hint = self._remapping(i, pairs or [("NAME", "camera_rgb")])
                 else:
-                    hint = f"remap a name with {'--ros-args -r ' if flag else ''}name:=mean_img_rgb"
+                    fixes = [f"{name}:={to}" for name, to in pairs]
+                    hint = f"remap it: {' '.join(fixes)}" if fixes else "remap a name with name:=camera_rgb"
+                    hint += ", after -- on the command line"
                 self._remark(
                     t,
                     "WARN",
                     f"{self._name(i)} subscribes to {', '.join(names)}, which nothing published; mailsim publishes "
-                    f"{', '.join(offered)} ({hint}, after -- on the command line)",
+                    f"{', '.join(offered)} ({hint})",
                 )
+
+    def _remapping(self, i: int, pairs: Sequence[tuple[str, str]]) -> str:
+        """How to remap ``pairs`` (from, to) for process ``i`` of ROS 2: in its launch file, or after ``--``. A name in
+        a namespace is remapped by its full name, to a full name (a relative one would be put in the namespace)."""
+        pairs = [(f"/{source}", f"/{target}") if "/" in source else (source, target) for source, target in pairs]
+        if self.runs[i].label is not None:
+            return f"remap it in the launch file: remappings=[{', '.join(repr(pair) for pair in pairs)}]"
+        rules = " ".join(f"-r {source}:={target}" for source, target in pairs)
+        return f"remap it: --ros-args {rules}, after -- on the command line"
 
     def _warn_undriven(self, t: float) -> None:
         """Nothing published on ``cmd_vel``: a velocity on a topic no node reads (a typo, likely), or none."""
@@ -677,11 +684,14 @@ class RosNodes:
                 if topic in self.ever_subscribed:
                     continue
                 name = topic.lstrip("/")
+                hint = f"remap the name with {name}:=cmd_vel"
+                if self.clients[i] == "rclpy":
+                    hint = self._remapping(i, [(name, "cmd_vel")])
                 self._remark(
                     t,
                     "WARN",
                     f"{self._name(i)} publishes {name} as {type_name}, which nothing subscribes to; mailsim drives "
-                    f"the robot from cmd_vel (remap the name with {name}:=cmd_vel)",
+                    f"the robot from cmd_vel ({hint})",
                 )
 
 
