@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from mailsim.ros.launch import NodeRun
 from mailsim.ros.process import NodeProcess
 from mailsim.ros.sim._mailsim_ros.protocol import Log, Op, Print, Reply
 
@@ -17,11 +18,12 @@ def line(idx: int) -> list[Any]:
     return ["/line_idx", "std_msgs/msg/UInt32", {"_t": "std_msgs/msg/UInt32", "data": idx}]
 
 
-class NodeRun:
+class NodeAlone:
     """The node file at ``path``, started with ``args``, waiting for mailsim's first command."""
 
     def __init__(self, path: Path, args: list[str] | None = None, seed: int = 0) -> None:
-        self.proc = NodeProcess(path, list(args or ()), sys.executable, 5.0, 0.02, seed, ahead=False)
+        self.path = path.resolve()
+        self.proc = NodeProcess(NodeRun.file(path, list(args or ())), sys.executable, 5.0, 0.02, seed, ahead=False)
         self.replies = [self.proc.receive()]
 
     def advance(self, now: float, until: float | None = None, msgs: list[list[Any]] | None = None) -> Reply:

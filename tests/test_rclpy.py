@@ -9,7 +9,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
-from rosnode import NodeRun, line
+from rosnode import NodeAlone, line
 from support import CliResult
 
 from mailsim.config import Setting
@@ -26,13 +26,13 @@ from std_msgs.msg import UInt32
 
 
 @pytest.fixture
-def run(tmp_path: Path) -> Iterator[Callable[..., NodeRun]]:
-    started: list[NodeRun] = []
+def run(tmp_path: Path) -> Iterator[Callable[..., NodeAlone]]:
+    started: list[NodeAlone] = []
 
-    def start(source: str, *args: str) -> NodeRun:
+    def start(source: str, *args: str) -> NodeAlone:
         path = tmp_path / f"node{len(started)}.py"
         path.write_text(HEAD + source, encoding="utf-8")
-        started.append(NodeRun(path, list(args)))
+        started.append(NodeAlone(path, list(args)))
         return started[-1]
 
     yield start
@@ -41,7 +41,7 @@ def run(tmp_path: Path) -> Iterator[Callable[..., NodeRun]]:
 
 
 def test_timers_come_before_subscriptions_and_a_wait_takes_one_message_per_subscription(
-    run: Callable[..., NodeRun],
+    run: Callable[..., NodeAlone],
 ) -> None:
     node = run("""
 rclpy.init()
@@ -59,7 +59,7 @@ while True:
     assert node.lines() == [(0.6, "timer"), (0.6, "a 1"), (0.6, "b 1"), (0.6, "a 2"), (0.6, "b 2")]
 
 
-def test_a_callback_that_blocks_sees_only_the_newest_depth_messages(run: Callable[..., NodeRun]) -> None:
+def test_a_callback_that_blocks_sees_only_the_newest_depth_messages(run: Callable[..., NodeAlone]) -> None:
     source = """
 import sys
 rclpy.init()
@@ -81,7 +81,7 @@ rclpy.spin(node)
 
 
 def test_a_best_effort_publisher_never_reaches_a_reliable_subscription_and_both_are_told(
-    run: Callable[..., NodeRun],
+    run: Callable[..., NodeAlone],
 ) -> None:
     node = run("""
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
@@ -105,7 +105,7 @@ rclpy.spin_once(node, timeout_sec=0.1)
     ]
 
 
-def test_a_timer_first_fires_a_period_after_it_starts_and_skips_what_it_missed(run: Callable[..., NodeRun]) -> None:
+def test_a_timer_first_fires_a_period_after_it_starts_and_skips_what_it_missed(run: Callable[..., NodeAlone]) -> None:
     node = run("""
 rclpy.init()
 node = Node("timer")
@@ -124,7 +124,7 @@ rclpy.spin(node)
 
 
 def test_the_node_s_clock_is_the_robot_s_wall_clock_and_time_follows_simulated_time(
-    run: Callable[..., NodeRun],
+    run: Callable[..., NodeAlone],
 ) -> None:
     node = run("""
 from rclpy.clock import Clock, ClockType
@@ -144,7 +144,7 @@ node.get_logger().info(f"{start.seconds_nanoseconds()} {(now - start).nanosecond
 
 
 def test_parameters_take_their_type_from_the_default_and_the_command_line_overrides_them(
-    run: Callable[..., NodeRun],
+    run: Callable[..., NodeAlone],
 ) -> None:
     source = """
 rclpy.init()
@@ -168,7 +168,7 @@ node.get_logger().info(f"{node.get_parameter('speed').value} {node.get_parameter
 
 
 def test_ctrl_c_with_rclpy_s_handler_shuts_the_context_down_and_without_it_the_finally_can_publish(
-    run: Callable[..., NodeRun],
+    run: Callable[..., NodeAlone],
 ) -> None:
     source = """
 import sys
@@ -209,7 +209,7 @@ finally:
 
 
 def test_a_spin_in_another_thread_ends_with_external_shutdown_and_the_main_thread_sleeps_on_a_rate(
-    run: Callable[..., NodeRun],
+    run: Callable[..., NodeAlone],
 ) -> None:
     node = run("""
 import threading
@@ -242,7 +242,7 @@ except KeyboardInterrupt:
 
 
 def test_reentrant_callbacks_overlap_under_a_multi_threaded_executor_and_exclusive_ones_do_not(
-    run: Callable[..., NodeRun],
+    run: Callable[..., NodeAlone],
 ) -> None:
     source = """
 import sys
@@ -270,7 +270,7 @@ executor.spin()
     assert seen["exclusive"] == [(0.0, "start 1"), (0.3, "end 1"), (0.3, "start 2"), (0.6, "end 2")]
 
 
-def test_a_callback_s_exception_ends_the_spin_and_the_node(run: Callable[..., NodeRun]) -> None:
+def test_a_callback_s_exception_ends_the_spin_and_the_node(run: Callable[..., NodeAlone]) -> None:
     node = run("""
 rclpy.init()
 node = Node("raiser")
@@ -285,7 +285,7 @@ rclpy.spin(node)
     assert reply.failure.text.rstrip().endswith("ValueError: bad reading 7")
 
 
-def test_rate_sleep_in_a_single_threaded_callback_stops_the_node_in_one_line(run: Callable[..., NodeRun]) -> None:
+def test_rate_sleep_in_a_single_threaded_callback_stops_the_node_in_one_line(run: Callable[..., NodeAlone]) -> None:
     node = run("""
 rclpy.init()
 node = Node("rater")
@@ -296,7 +296,7 @@ rclpy.spin(node)
     reply = node.advance(0.0, 0.5, [line(1)])
     assert reply.state is State.CRASHED
     assert reply.failure is not None
-    path = node.proc.path
+    path = node.path
     assert reply.failure.text == (
         f"{path}:9: rate.sleep() in a callback of the single-threaded executor that must run the rate's timer: it "
         "would wait for ever (on the robot the node hangs here); sleep with time.sleep, or spin the node in another "
@@ -304,7 +304,7 @@ rclpy.spin(node)
     )
 
 
-def test_logs_are_rclpy_s_format_with_throttle_once_and_skip_first(run: Callable[..., NodeRun]) -> None:
+def test_logs_are_rclpy_s_format_with_throttle_once_and_skip_first(run: Callable[..., NodeAlone]) -> None:
     node = run("""
 rclpy.init()
 node = Node("logger", namespace="robot")
@@ -326,7 +326,7 @@ for i in range(6):
     ]
 
 
-def test_init_twice_a_node_before_init_and_a_wrong_qos_fail_as_rclpy_fails(run: Callable[..., NodeRun]) -> None:
+def test_init_twice_a_node_before_init_and_a_wrong_qos_fail_as_rclpy_fails(run: Callable[..., NodeAlone]) -> None:
     node = run("""
 from std_msgs.msg import String
 for attempt in (
@@ -389,12 +389,13 @@ def test_a_twist_on_jazzy_leaves_the_robot_where_it_started(tmp_path: Path) -> N
 
     from mailsim import World, run_episode
     from mailsim.ros.bridge import RosNodes
+    from mailsim.ros.launch import NodeRun
 
     node = tmp_path / "twister.py"
     node.write_text(TWIST_NODE, encoding="utf-8")
     world = World.load(GALBRAITH)
     config = world.config([Setting("sim.max_time", 2.0, "test")])
-    result = run_episode(world, config, [7], 1, RosNodes([node]), controller_name="ros:twister.py")
+    result = run_episode(world, config, [7], 1, RosNodes([NodeRun.file(node)]), controller_name="ros:twister.py")
     assert len(result.trajectory) > 90
     assert (result.trajectory == result.trajectory[0]).all()
 
