@@ -282,8 +282,11 @@ def test_help_text_wraps_at_the_terminal_width_only(
 
 
 def test_ros_help_shows_the_nodes_own_arguments_in_its_usage(cli: Cli) -> None:
-    usage = next(line for line in cli("ros", "--help").out.splitlines() if "Usage:" in line)
-    assert usage.split() == ["Usage:", "mailsim", "ros", "[OPTIONS]", "{NODE.py...}", "[--", "ARGS]"]
+    lines = cli("ros", "--help").out.splitlines()
+    first = next(i for i, line in enumerate(lines) if "Usage:" in line)
+    usage = " ".join(lines[first : first + 2])  # the usage may wrap at the terminal's width
+    targets = "{NODE.py|PACKAGE_DIR[:EXE]|LAUNCH.launch.py...}"
+    assert usage.split() == ["Usage:", "mailsim", "ros", "[OPTIONS]", targets, "[--", "ARGS]"]
 
 
 # --- bad input: one line on stderr, exit 2, nothing on stdout -----------------------------------------
