@@ -654,7 +654,7 @@ EXAMPLE = ROOT / "examples" / "ros2" / "mail_delivery" / "launch" / "delivery.la
 """Example (c): a package with two nodes, a localizer publishing ``state`` and a driver delivering on it."""
 
 
-@pytest.mark.parametrize(("targets", "args"), [(["7", "9", "0"], []), (["3"], ["--", "targets:=[3]"])])
+@pytest.mark.parametrize(("targets", "args"), [(["7", "9", "0"], []), (["3"], [])])
 def test_the_example_package_s_launch_file_delivers_at_the_right_offices(
     cli: Callable[..., CliResult], targets: list[str], args: list[str]
 ) -> None:
@@ -673,7 +673,7 @@ def test_the_example_package_s_launch_gives_the_same_json_twice(cli: Callable[..
     runs = []
     for _ in range(2):
         result = cli("ros", EXAMPLE, "--map", "galbraith", "--deliver", "7", "--seed", "2", "--max-time", "115",
-                     "--json", "--", "targets:=[7]")  # fmt: skip
+                     "--json")  # fmt: skip
         data = json.loads(result.out)
         assert data["outcome"] == "success"
         del data["wall_time_s"]

@@ -1,22 +1,21 @@
 """The mail delivery: the localizer and the driver.
 
-    ros2 launch mail_delivery delivery.launch.py targets:=[7,9,0]
+    ros2 launch mail_delivery delivery.launch.py
     mailsim ros examples/ros2/mail_delivery/launch/delivery.launch.py --map galbraith --deliver 7 9 0
 
 The localizer reads the map from config/galbraith.yaml and the camera's mean colour as its own ``colour``; the
-driver takes the offices to deliver to from the launch argument ``targets``.
+driver's ``targets`` parameter, which mailsim gives every node that declares it, names the offices to deliver
+to (on the robot, its default, or ``ros2 param set /driver targets "[3]"`` before it starts driving).
 """
 
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
-from launch.substitutions import LaunchConfiguration, PathJoinSubstitution
+from launch.substitutions import PathJoinSubstitution
 from launch_ros.actions import Node
 from launch_ros.substitutions import FindPackageShare
 
 
 def generate_launch_description():
     return LaunchDescription([
-        DeclareLaunchArgument("targets", default_value="[7, 9, 0]", description="the offices to deliver to"),
         Node(
             package="mail_delivery",
             executable="localizer",
@@ -29,7 +28,7 @@ def generate_launch_description():
             package="mail_delivery",
             executable="driver",
             name="driver",
-            parameters=[{"targets": LaunchConfiguration("targets"), "speed": 0.1}],
+            parameters=[{"speed": 0.1}],
             output="screen",
         ),
     ])  # fmt: skip
