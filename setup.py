@@ -16,7 +16,9 @@ class BuildExt(build_ext):
     def build_extensions(self) -> None:
         # The camera's sums must be the numpy path's to the bit: no fused multiply-adds (camera_kernel.c).
         msvc = self.compiler.compiler_type == "msvc"
-        args = ["/O2", "/fp:precise"] if msvc else ["-O2", "-ffp-contract=off"]
+        # Nor may sin and cos of one angle become one sincos call: each must be the C library's own, which
+        # Python's math.sin and math.cos call.
+        args = ["/O2", "/fp:precise"] if msvc else ["-O2", "-ffp-contract=off", "-fno-builtin-sin", "-fno-builtin-cos"]
         for extension in self.extensions:
             extension.extra_compile_args = [*extension.extra_compile_args, *args]
         super().build_extensions()

@@ -15,7 +15,7 @@ gets frame noise (``rgb_noise``) and is clipped to 0-255; the line position gets
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from functools import cache
 from typing import Any
@@ -29,11 +29,14 @@ from mailsim.rng import Gaussian, Uniform
 from mailsim.world.raster import COVER_SCALE, Floor
 
 try:  # the gather compiled (setup.py); without it, numpy gives the same sums to the bit
-    from _mailsim_camera import footprint_sums as _footprint_sums  # type: ignore[import-not-found,unused-ignore]
+    from _mailsim_camera import Footprint as _Footprint  # type: ignore[import-not-found,unused-ignore]
 except ImportError:  # pragma: no cover - installs without a C compiler
-    _footprint_sums = None
+    _Footprint = None
 
-COMPILED = _footprint_sums is not None
+_footprint_sums = _Footprint
+"""What the cameras gather with: the compiled footprint's type, or None for numpy (tests set it to None)."""
+
+COMPILED = _Footprint is not None
 """Whether the camera gathers with its compiled loop (one call a frame) rather than numpy (about ten)."""
 
 __all__ = [
@@ -143,6 +146,14 @@ class Camera:
         self._width_px = floor.shape[1]
         self._inv_res = 1.0 / res
         self._n = n
+        # The compiled footprint holds the arrays and the floor's placement: a frame passes it the pose alone.
+        self._sums: Callable[[float, float, float], tuple[Sequence[float], float]] | None = (
+            None
+            if _Footprint is None
+            else _Footprint(
+                self._grid, self._columns, self._table, self._width_px, floor.x0, floor.y1, self._inv_res
+            ).sums
+        )
         self.reach = cfg.reach
         """Farthest floor point the camera looks at, from the axle, metres."""
         self.noise: CameraNoise | None = None
@@ -158,15 +169,12 @@ class Camera:
     def _gather(self, x: float, y: float, theta: float) -> tuple[Sequence[float], float]:
         """The footprint's [r, g, b, line, office, office_id] sums over the samples, and the line's column
         moment (its coverage weighted by each sample's column, in sixteenths)."""
+        if _footprint_sums is not None and self._sums is not None:
+            return self._sums(x, y, theta)  # the same operations as below, in C (camera_kernel.c)
         q = _ROT_Q
         c, d = round(math.cos(theta) * q) / q, -round(math.sin(theta) * q) / q
         inv, floor = self._inv_res, self.floor
         ox, oy = (x - floor.x0) * inv, (floor.y1 - y) * inv
-        if _footprint_sums is not None:
-            sums_and_moment: tuple[Sequence[float], float] = _footprint_sums(
-                self._grid, self._columns, self._table, self._width_px, c, d, ox, oy
-            )
-            return sums_and_moment
         z = self._z
         np.multiply(self._grid, complex(c, d), out=z)
         np.add(z, complex(ox, oy), out=z)
