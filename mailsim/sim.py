@@ -12,14 +12,13 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
-import pymunk
 
 from mailsim.camera import Camera, CameraNoise, CameraReading, read_together, stack_grids
 from mailsim.config import Config, Setting
 from mailsim.errors import ConfigError, UsageError
 from mailsim.frozen import frozen
 from mailsim.rng import Gaussian, SeedLike, Uniform, streams
-from mailsim.robot import AXLE_TO_CENTRE, FOOTPRINT, Pose, Robot, Velocity
+from mailsim.robot import AXLE_TO_CENTRE, FOOTPRINT, Pose, Robot, RobotSpace, Velocity
 from mailsim.source import parse_yaml, read_text
 from mailsim.world.bundled import resolve_map
 from mailsim.world.cache import cached_map
@@ -180,7 +179,7 @@ class Simulation:
     (1, 0.02)
     """
 
-    def __init__(self, world: World, config: Config, *, space: pymunk.Space | None = None) -> None:
+    def __init__(self, world: World, config: Config, *, space: RobotSpace | None = None) -> None:
         self.world, self.config = world, config
         self.dt = config.sim.dt
         self.robot = Robot(config.robot, config.motion, space)
@@ -254,13 +253,14 @@ class Simulation:
 
     def step(self, command: Velocity) -> CameraReading:
         """Drive ``command`` for one step and return the camera's next reading."""
-        self.robot.step(command, self.dt)
-        return self._read(self._moved())
+        self._pose = pose = self.robot.step(command, self.dt)
+        self.steps += 1
+        return self._read(pose)
 
     def _moved(self) -> Pose:
-        """Count the step the robot has just made; its pose now."""
+        """Count the step the robot has just made in a shared space; its pose now."""
         self.steps += 1
-        self._pose = pose = self.robot.pose
+        self._pose = pose = self.robot.read_pose()
         return pose
 
     def _on_floor(self, pose: Pose) -> bool:
@@ -320,7 +320,7 @@ class Lockstep:
 
     def __init__(self, world: World, dt: float) -> None:
         self.world, self.dt = world, dt
-        self.space = pymunk.Space()
+        self.space = RobotSpace()
         self._seeing: list[Camera] = []  # the cameras of the last step, and their stacked footprints
         self._grid: np.ndarray | None = None
 
