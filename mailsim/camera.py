@@ -67,6 +67,11 @@ _ROT_Q = float(2**30)
 _COL_SCALE = 2 * ROWS
 """Columns are shifted row by row in steps of 1 / (2 ROWS) of a column: scaled by this, they are integers."""
 
+_LEAST_COVER = LINE_MIN * COVER_SCALE
+"""The summed line coverage below which no line is seen."""
+_COLUMN_PX = IMAGE_WIDTH / COLS
+"""Image columns per sample column."""
+
 _reading = CameraReading._make
 """A CameraReading from its two fields, without the Python-level ``__new__`` (a frame is made every step)."""
 
@@ -165,6 +170,10 @@ class Camera:
         self.noise = noise
         self._visit = -1
         self._offset = (0.0, 0.0, 0.0)
+        # What a frame needs, bound once an episode: the frame then looks up nothing of the config or the noise.
+        cfg = self.cfg
+        self._rgb = (noise.gain, cfg.rgb_noise, noise.rgb)
+        self._line = (cfg.line_noise, noise.line, cfg.line_dropout, noise.dropout)
 
     def _gather(self, x: float, y: float, theta: float) -> tuple[Sequence[float], float]:
         """The footprint's [r, g, b, line, office, office_id] sums over the samples, and the line's column
@@ -187,9 +196,9 @@ class Camera:
     def _line_column(self, cover: float, moment: float) -> float:
         """The line's image column from the summed coverage (0-255 per sample) and its column moment;
         -1 when less than ``LINE_MIN`` samples' worth of line is in view."""
-        if cover < LINE_MIN * COVER_SCALE:
+        if cover < _LEAST_COVER:
             return -1.0
-        return (moment / (cover * _COL_SCALE) + 0.5) * (IMAGE_WIDTH / COLS)
+        return (moment / (cover * _COL_SCALE) + 0.5) * _COLUMN_PX
 
     def sample(self, x: float, y: float, theta: float) -> tuple[float, float, float, float]:
         """Noise-free (r, g, b, line column) at pose (x, y, theta); line column is -1 when unseen.
@@ -207,26 +216,14 @@ class Camera:
 
     def frame(self, sums: Sequence[float], moment: float) -> CameraReading:
         """The noisy frame of the footprint's ``sums`` and the line's column ``moment``, from a gather."""
-        cfg, noise = self.cfg, self.noise
-        assert noise is not None, "Camera.reset() gives the episode's noise first"
+        assert self.noise is not None, "Camera.reset() gives the episode's noise first"
         r, g, b, cover, office, office_id = sums
         n = self._n
         r, g, b = r / n, g / n, b / n
-        if cfg.patch_noise:
-            if office > 0.0:
-                visit = round(office_id / office) - 1  # one office in view at a time: an exact ratio
-                if visit != self._visit:
-                    s = cfg.patch_noise
-                    self._visit, self._offset = visit, (s * noise.patch(), s * noise.patch(), s * noise.patch())
-                dr, dg, db = self._offset
-                share = office / n  # the patch's share of the view
-                r, g, b = r + share * dr, g + share * dg, b + share * db
-            else:
-                self._visit = -1
-        gain = noise.gain
-        if cfg.rgb_noise:
-            s = cfg.rgb_noise
-            draw = noise.rgb
+        if self.cfg.patch_noise:
+            r, g, b = self._patched(r, g, b, office, office_id)
+        gain, s, draw = self._rgb
+        if s:
             r = gain * r + s * draw()
             g = gain * g + s * draw()
             b = gain * b + s * draw()
@@ -241,12 +238,26 @@ class Camera:
         col = self._line_column(cover, moment)
         if col < 0:
             return _reading((rgb, 0))
-        if cfg.line_noise:
-            col += cfg.line_noise * noise.line()
-        if cfg.line_dropout and noise.dropout() < cfg.line_dropout:
+        line_noise, line, dropout, lost = self._line
+        if line_noise:
+            col += line_noise * line()
+        if dropout and lost() < dropout:
             return _reading((rgb, 0))
         idx = round(col)
         return _reading((rgb, idx if 1 <= idx <= IMAGE_WIDTH else (1 if idx < 1 else IMAGE_WIDTH)))
+
+    def _patched(self, r: float, g: float, b: float, office: float, office_id: float) -> tuple[float, float, float]:
+        """The mean colour with the visited patch's colour offset, for its share of the view."""
+        if office <= 0.0:
+            self._visit = -1
+            return r, g, b
+        visit = round(office_id / office) - 1  # one office in view at a time: an exact ratio
+        if visit != self._visit:
+            s, patch = self.cfg.patch_noise, self.noise.patch  # type: ignore[union-attr]
+            self._visit, self._offset = visit, (s * patch(), s * patch(), s * patch())
+        dr, dg, db = self._offset
+        share = office / self._n  # the patch's share of the view
+        return r + share * dr, g + share * dg, b + share * db
 
 
 def stack_grids(cameras: Sequence[Camera]) -> np.ndarray:
