@@ -1,18 +1,22 @@
 """``mailsim localize``: the Bayes filter alone, on a sequence of observed colours."""
 
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from mailsim.cli.common import JsonOption, MapOption, SetOption, print_json
 from mailsim.config import parse_setting
 from mailsim.errors import ConfigError, UsageError, did_you_mean
-from mailsim.localize import MOVES, BayesLocalizer, Move, most_likely
 from mailsim.world.mapspec import MapSpec, load_map
 
+if TYPE_CHECKING:  # the filter (numpy) is imported when it runs: `localize --help` needs none of it
+    from mailsim.localize import Move
 
-def parse_observation(text: str, spec: MapSpec) -> tuple[Move, int]:
+
+def parse_observation(text: str, spec: MapSpec) -> "tuple[Move, int]":
     """``"orange"`` / ``"+orange"`` (moved forward), ``"=orange"`` (stayed), ``"-orange"`` (moved back)."""
+    from mailsim.localize import MOVES
+
     move: Move = "forward"
     name = text
     if text[:1] in MOVES:
@@ -68,6 +72,8 @@ def localize(
     sets: SetOption = None,
 ) -> int:
     """Run the discrete Bayes filter on OBS and print the belief after each observation."""
+    from mailsim.localize import BayesLocalizer, most_likely
+
     spec = load_map(map_path)
     settings = [parse_setting(s) for s in sets or ()]
     config = spec.config(settings)  # unknown keys and bad values first, with their own messages

@@ -11,10 +11,8 @@ from mailsim.cli.common import JsonOption, MapOption, cli_message, err, print_js
 from mailsim.cli.complete import complete_map
 from mailsim.errors import MailsimError, OutputError
 from mailsim.files import check_output, save_atomic
-from mailsim.plan.colours import confusions
-from mailsim.sim import World
 from mailsim.world.bundled import bundled_maps
-from mailsim.world.generate import SHAPES, generate_map
+from mailsim.world.generate import SHAPES
 from mailsim.world.mapspec import MapSpec, load_map
 
 maps_app = typer.Typer(help="Work with map files and the bundled maps.", no_args_is_help=True, add_completion=False)
@@ -34,6 +32,9 @@ def check(
 ) -> int:
     """Validate map files: one line per valid file (and a warning where the line would read as an
     office), one per problem of an invalid one; exit 2 if any is invalid."""
+    from mailsim.plan.colours import confusions  # the simulator loads only when a map is checked
+    from mailsim.sim import World
+
     bad = 0
     for path in paths:
         try:
@@ -135,6 +136,8 @@ def new(
     force: Annotated[bool, typer.Option("--force", help="Replace FILE.yaml if it exists.")] = False,
 ) -> int:
     """Generate a map: offices spaced for the report's timings, coloured from the seed; exit 2 on bad input."""
+    from mailsim.world.generate import generate_map
+
     # the parameters first: an existing file is worth a --force only for a map that can be made
     text = generate_map(offices=offices, colours=colours, seed=seed, size=size, shape=shape, doors=doors, name=out.stem)
     check_output(out, (".yaml", ".yml"), "--out")
@@ -156,6 +159,7 @@ def render(
 ) -> int:
     """Draw the rasterised map with its office ids and default start."""
     from mailsim.render.mapimage import draw_map  # drawing code loads only for this command
+    from mailsim.sim import World
 
     check_output(out, (".png",), "--out")
     world = World.load(map_path)

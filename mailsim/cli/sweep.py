@@ -4,22 +4,9 @@ import enum
 import sys
 from contextlib import nullcontext, redirect_stdout
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    ProgressColumn,
-    Task,
-    TaskID,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
-from rich.text import Text
 
 from mailsim.cli.common import (
     ControllerOption,
@@ -38,10 +25,10 @@ from mailsim.cli.common import (
 )
 from mailsim.config import setting_key
 from mailsim.errors import MailsimError
-from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, SweepProgress, SweepResult, WorkerDied, run_sweep
-from mailsim.sweep.grid import format_value
-from mailsim.sweep.worker import is_bad_input
 from mailsim.task import parse_targets
+
+if TYPE_CHECKING:  # the sweep (numpy, the simulator) and its progress bar (rich) load when a sweep runs
+    from mailsim.sweep import SweepProgress, SweepResult
 
 
 class Backend(enum.StrEnum):
@@ -106,7 +93,7 @@ def sweep(
     planner: PlannerOption = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
     batch: Annotated[
-        int,
+        int | None,
         typer.Option(
             "--batch",
             min=1,
@@ -114,7 +101,7 @@ def sweep(
             help="Episodes a worker advances in lock-step (default 1 with the compiled camera gather, else 16); "
             "the table is the same for any N.",
         ),
-    ] = BATCH_DEFAULT,
+    ] = None,
 ) -> int:
     """Run seeded episodes over a grid of settings; stream a row per episode to --out; summarise each cell.
 
@@ -122,6 +109,9 @@ def sweep(
     Exit 0 when the sweep completes, 2 on bad input, 3 when a worker process dies, 130 on Ctrl-C and 143
     on SIGTERM (then --resume finishes it).
     """
+    from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, WorkerDied, run_sweep
+    from mailsim.sweep.worker import is_bad_input
+
     bar = _ProgressBar(out, enabled=not quiet)
     try:
         # With --json, stdout holds the one object: what a controller prints goes to stderr.
@@ -145,7 +135,7 @@ def sweep(
                 address=address,
                 plot=plot,
                 progress=bar,
-                batch=batch,
+                batch=BATCH_DEFAULT if batch is None else batch,
             )
             planned = planner is not None or "controller.planner" in map(setting_key, [*(sets or ()), *(vary or ())])
             if controller != "seed" and planned:  # the sweep's input is good by now
@@ -180,8 +170,10 @@ def sweep(
     return 0
 
 
-def summary_lines(result: SweepResult) -> list[str]:
+def summary_lines(result: "SweepResult") -> list[str]:
     """The summary table: one line per cell."""
+    from mailsim.sweep.grid import format_value
+
     keys = list(result.grid.keys)
     head = ["cell", *keys, "episodes", "errors", "success", "95% CI", "wrong", "t mean (s)", "t p95 (s)"]
     body = []
@@ -219,26 +211,18 @@ def _secs(x: float | None) -> str:
     return "-" if x is None else f"{x:.1f}"
 
 
-class _RateColumn(ProgressColumn):
-    """Episodes per second."""
-
-    def render(self, task: Task) -> Text:
-        speed = task.finished_speed or task.speed
-        return Text("- ep/s" if speed is None else f"{speed:.1f} ep/s", style="progress.data.speed")
-
-
 class _ProgressBar:
     """The sweep's progress callback: a rich bar on stderr with rate and ETA."""
 
     def __init__(self, out: Path, *, enabled: bool) -> None:
         self.out, self.enabled = out, enabled
-        self._progress: Progress | None = None
-        self._task: TaskID | None = None
+        self._progress: Any = None  # a rich Progress, once the sweep has begun
+        self._task: Any = None
         self._started = False
         self._seed: int | None = None
         """a drawn root seed not yet said"""
 
-    def __call__(self, p: SweepProgress) -> None:
+    def __call__(self, p: "SweepProgress") -> None:
         if p.done > p.resumed:
             self._say_seed()
         if not self._started:
@@ -248,17 +232,7 @@ class _ProgressBar:
             if p.resumed:
                 err(f"mailsim: resuming {self.out}: {p.resumed} of {p.total} episodes already done")
             if self.enabled:
-                self._progress = Progress(
-                    TextColumn("sweep"),
-                    BarColumn(),
-                    MofNCompleteColumn(),
-                    _RateColumn(),
-                    TimeElapsedColumn(),
-                    TextColumn("ETA"),
-                    TimeRemainingColumn(),
-                    TextColumn("{task.fields[errors]} errors"),
-                    console=Console(stderr=True),
-                )
+                self._progress = _progress()
                 self._progress.start()
                 self._task = self._progress.add_task("sweep", total=p.total, completed=p.done, errors=p.errors)
             return
@@ -281,6 +255,41 @@ class _ProgressBar:
         if discard:
             self._seed = None
         self._say_seed()
+
+
+def _progress() -> Any:
+    """The rich progress bar on stderr, with rate and ETA (rich is imported only when a bar is shown)."""
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        ProgressColumn,
+        Task,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+    from rich.text import Text
+
+    class RateColumn(ProgressColumn):
+        """Episodes per second."""
+
+        def render(self, task: Task) -> Text:
+            speed = task.finished_speed or task.speed
+            return Text("- ep/s" if speed is None else f"{speed:.1f} ep/s", style="progress.data.speed")
+
+    return Progress(
+        TextColumn("sweep"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        RateColumn(),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        TextColumn("{task.fields[errors]} errors"),
+        console=Console(stderr=True),
+    )
 
 
 def register(app: typer.Typer) -> None:

@@ -23,11 +23,13 @@ import math
 import re
 import textwrap
 from collections.abc import Sequence
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from mailsim.errors import UsageError, did_you_mean, param
 from mailsim.frozen import frozen
+
+if TYPE_CHECKING:  # numpy is imported where a map is coloured: `maps new --help` needs none of it
+    import numpy as np
 
 __all__ = [
     "CLEARANCE",
@@ -248,6 +250,8 @@ def colour_offices(n_offices: int, n_colours: int, seed: int) -> list[int]:
     """Palette indices for ``n_offices``, every colour used, from ``seed``: of :data:`CANDIDATES` drawn
     without a run of more than :data:`MAX_RUN` offices of one colour around the loop, the one with the
     shortest :func:`localizing_window` (the first of equals)."""
+    import numpy as np
+
     rng = np.random.default_rng(np.random.SeedSequence(seed))
     best: list[int] = []
     best_window = math.inf
