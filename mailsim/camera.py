@@ -96,8 +96,11 @@ def single_threaded_blas() -> Iterator[None]:
     only inside the block, so a program using mailsim keeps its own numpy as it set it. Without
     threadpoolctl the block runs with BLAS as it is: the camera's sums are exact integers, so the
     results are the same to the bit, only slower on a busy machine.
+
+    With the compiled gather the camera makes no products at all: the block runs as it is, without
+    importing threadpoolctl or searching the process for its BLAS (some 10 ms of a command's start).
     """
-    pools = _threadpools()
+    pools = None if _footprint_sums is not None else _threadpools()
     if pools is None:
         yield
         return

@@ -596,7 +596,8 @@ def run_episode(
         record_trajectory: keep every pose (for pictures).
         on_event: called with each event as it is recorded (see :class:`Episode`).
 
-    BLAS runs on one thread during the episode (see :func:`~mailsim.camera.single_threaded_blas`).
+    With the numpy camera gather, BLAS runs on one thread during the episode (see
+    :func:`~mailsim.camera.single_threaded_blas`).
 
     Returns:
         The scored :class:`EpisodeResult`.

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 import pytest
 
+from mailsim import camera as camera_module
 from mailsim.camera import CameraReading
 from mailsim.cli.common import cli_message
 from mailsim.config import Config, apply_settings, parse_setting
@@ -221,9 +222,12 @@ class _CountsBlasThreads(SeedController):
         return super().act(reading, t)
 
 
-def test_blas_is_single_threaded_in_an_episode_and_given_back_after(galbraith: World) -> None:
+def test_blas_is_single_threaded_in_an_episode_and_given_back_after(
+    galbraith: World, monkeypatch: pytest.MonkeyPatch
+) -> None:
     from threadpoolctl import threadpool_limits
 
+    monkeypatch.setattr(camera_module, "_footprint_sums", None)  # the numpy gather, whose products BLAS makes
     with threadpool_limits(limits=2, user_api="blas"):  # a library user's own setting
         before = blas_threads()
         controller = _CountsBlasThreads()
@@ -231,6 +235,18 @@ def test_blas_is_single_threaded_in_an_episode_and_given_back_after(galbraith: W
         assert controller.seen == [1] * len(before)
         assert blas_threads() == before
     assert before  # numpy's BLAS was found, so the checks above checked something
+
+
+@pytest.mark.skipif(not camera_module.COMPILED, reason="the compiled gather is not built here (no C compiler)")
+def test_with_the_compiled_gather_an_episode_leaves_blas_as_it_is(galbraith: World) -> None:
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=2, user_api="blas"):
+        before = blas_threads()
+        controller = _CountsBlasThreads()
+        run_episode(galbraith, configure(galbraith, "sim.max_time=1"), [7], 1, controller)
+        assert controller.seen == before  # no camera products to keep on one thread, nor a search for BLAS
+    assert before
 
 
 # --- why an episode ended, and when its task was finished ----------------------------------------------
