@@ -6,12 +6,16 @@ Prints the median over the repeats of the episode loop alone (headless, in-proce
 loaded), and of the whole ``mailsim run --map maps/galbraith.yaml --deliver 7 9 0`` command in a fresh
 process (start-up, imports, map loading included; the map cache warm), with the command's peak memory.
 
-Then the ratios that hold from machine to machine, each measured in this run:
+Then the ratios that hold from machine to machine, each measured in this run beside its goal:
 
 - start-up overhead: the command's wall time minus its episode's own ``wall_time_s``, as a multiple
-  of ``python -c "import numpy, pymunk"``;
+  of ``python -c "import numpy, pymunk"`` (goal: at most 1.3x);
+- ``mailsim --help``, ``--version``, shell completion and an argument error, each as a multiple of that
+  import (goal: at most 1.0x: none of them loads a numeric library);
 - two demo episodes at once: each one's speed as a share of one run alone (medians of alternating
   rounds), next to the same share for a pure-Python loop, which says whether the two cores were free.
+
+A pure-Python loop run alone and two at once, first and last (``cores.py``), says how loaded the machine was.
 """
 
 from __future__ import annotations
@@ -25,6 +29,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+import cores
 
 ROOT = Path(__file__).resolve().parent.parent
 MAP = ROOT / "maps" / "galbraith.yaml"
@@ -67,19 +73,35 @@ def episode_loop(repeat: int) -> None:
         print(f"  the same episodes with the numpy gather: {ratio:.2f}x the compiled gather's wall time")
 
 
-DEMO = [sys.executable, "-m", "mailsim", "run", "--map", str(MAP), "--deliver", "7", "9", "0", "--seed", "1", "-q"]
+MAILSIM = [sys.executable, "-m", "mailsim"]
+DEMO = [*MAILSIM, "run", "--map", str(MAP), "--deliver", "7", "9", "0", "--seed", "1", "-q"]
+IMPORT = [sys.executable, "-c", "import numpy, pymunk"]
+COMPLETION = {"_MAILSIM_COMPLETE": "complete_bash", "COMP_WORDS": "mailsim run --map gal", "COMP_CWORD": "3"}
+LIGHT = {  # what a user waits for before any work: each should cost no more than the import above
+    "mailsim --help": ([*MAILSIM, "--help"], None, 0),
+    "mailsim --version": ([*MAILSIM, "--version"], None, 0),
+    "completion of --map gal": (MAILSIM, COMPLETION, 0),
+    "an argument error (run --bogus)": ([*MAILSIM, "run", "--bogus"], None, 2),
+}
+STARTUP_GOAL, LIGHT_GOAL = 1.3, 1.0
 
 
-def _timed(command: list[str]) -> tuple[float, str, float]:
+def _timed(command: list[str], env: dict[str, str] | None = None, expect: int = 0) -> tuple[float, str, float]:
     """Wall seconds, stdout and peak resident memory (MB) of ``command`` in a fresh process."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    proc = subprocess.Popen(
+        command,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+        env=None if env is None else {**os.environ, **env},
+    )
     assert proc.stdout is not None
     out = proc.stdout.read()
     _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t0
     proc.returncode = os.waitstatus_to_exitcode(status)
-    if proc.returncode != 0:
+    if proc.returncode != expect:
         raise subprocess.CalledProcessError(proc.returncode, command)
     return wall, out, usage.ru_maxrss / 1024
 
@@ -90,23 +112,37 @@ def whole_command(repeat: int) -> None:
     compileall.compile_dir(ROOT / "mailsim", quiet=1)
     subprocess.run([*DEMO, "--json"], check=False, capture_output=True)  # warms the map cache
     walls, overheads, imports, peaks = [], [], [], []
-    for _ in range(repeat):  # interleaved, so that a change in the machine's load hits both alike
+    light: dict[str, list[float]] = {name: [] for name in LIGHT}
+    for _ in range(repeat):  # interleaved, so that a change in the machine's load hits all alike
         wall, out, peak = _timed([*DEMO, "--json"])
         walls.append(wall)
         peaks.append(peak)
         overheads.append(wall - json.loads(out)["wall_time_s"])
-        imports.append(_timed([sys.executable, "-c", "import numpy, pymunk"])[0])
+        imports.append(_timed(IMPORT)[0])
+        for name, (command, env, expect) in LIGHT.items():
+            light[name].append(_timed(command, env, expect)[0])
+    med = statistics.median
     print(f"whole `mailsim run` command ({repeat} runs, fresh process each, map cache warm, modules byte-compiled):")
-    print(f"  wall               median {statistics.median(walls):8.3f} s   (min {min(walls):.3f} s)")
-    print(f"  start-up overhead  median {statistics.median(overheads):8.3f} s   (wall minus the episode's wall_time_s)")
-    print(f"  import numpy, pymunk median {statistics.median(imports):6.3f} s")
-    ratio = statistics.median(overheads) / statistics.median(imports)
-    print(f"  start-up overhead / import numpy, pymunk: {ratio:.2f}x")
+    print(f"  wall               median {med(walls):8.3f} s   (min {min(walls):.3f} s)")
+    print(f"  start-up overhead  median {med(overheads):8.3f} s   (wall minus the episode's wall_time_s)")
+    print(f"  import numpy, pymunk median {med(imports):6.3f} s")
+    ratio = med(overheads) / med(imports)
+    goal = f"goal <= {STARTUP_GOAL}x: {_verdict(ratio, STARTUP_GOAL)}"
+    print(f"  start-up overhead / import numpy, pymunk: {ratio:.2f}x   ({goal})")
+    print(f"commands that do no work ({repeat} runs each, interleaved with the above), / import numpy, pymunk:")
+    for name, times in light.items():
+        ratio = med(times) / med(imports)
+        goal = f"goal <= {LIGHT_GOAL}x: {_verdict(ratio, LIGHT_GOAL)}"
+        print(f"  {name:32s} {med(times):6.3f} s  {ratio:5.2f}x   ({goal})")
     # every run's peak: one far above the others is a run that did more (rasterised its map, say)
     print(f"  peak memory        {max(peaks):8.1f} MB   (each run: {', '.join(f'{p:.1f}' for p in peaks)})")
 
 
-SPIN = "import time; t = time.perf_counter(); s = 0\nfor i in range(2_000_000): s += i\nprint(time.perf_counter() - t)"
+def _verdict(ratio: float, goal: float) -> str:
+    return "met" if ratio <= goal else "NOT met"
+
+
+SPIN = cores.SPIN
 
 
 def _episodes_child(episodes: int) -> float:
@@ -158,10 +194,12 @@ def main() -> None:
     if args.episodes_child:
         print(_episodes_child(args.episodes_child))
         return
-    print(f"python {sys.version.split()[0]} on {sys.platform}")
+    print(f"python {sys.version.split()[0]} on {sys.platform}; {cores.machine()}")
+    print(cores.check().line())
     episode_loop(args.repeat)
     whole_command(max(3, args.repeat // 3))
     two_at_once(args.pair_episodes, args.pair_rounds)
+    print(cores.check().line())
 
 
 if __name__ == "__main__":
