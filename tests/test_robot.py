@@ -11,9 +11,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from mailsim import robot as robot_module
 from mailsim.config import MotionConfig, RobotConfig
 from mailsim.rng import Gaussian
-from mailsim.robot import Command, Pose, Robot, unicycle_step
+from mailsim.robot import Command, Pose, Robot, RobotSpace, unicycle_step
 
 DT = 0.02
 START = Pose(1.0, -2.0, 0.3)
@@ -286,3 +287,60 @@ def test_a_fresh_robot_has_no_noise_until_given_some() -> None:
     robot.reset(START)
     drive(robot, Command(0.2, 0.5), 100)
     assert_pose(robot.pose, unicycle_step(START, 0.2, 0.5, 100 * DT))
+
+
+# --- the space: chipmunk's step directly, pymunk's own after an add or a remove --------------------------
+
+
+def test_the_direct_step_moves_a_robot_as_pymunks_own_step_does(monkeypatch: pytest.MonkeyPatch) -> None:
+    def poses_of(robot: Robot) -> list[Pose]:
+        robot.reset(START)
+        poses = [robot.step(Command(0.1 + 0.001 * k, 0.3 - 0.01 * k), DT) for k in range(200)]
+        assert poses[-1] == robot.pose
+        return poses
+
+    direct = poses_of(exact_robot())
+    monkeypatch.setattr(
+        RobotSpace, "step", lambda self, dt: (self.space.step(dt), setattr(self, "steps", self.steps + 1))
+    )
+    assert poses_of(exact_robot()) == direct  # to the bit
+
+
+def test_without_chipmunks_functions_the_robot_moves_the_same_through_pymunks_properties(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    def poses_of(robot: Robot) -> list[Pose]:
+        robot.reset(START)
+        return [robot.step(Command(0.2, -0.4), DT) for _ in range(100)]
+
+    direct = poses_of(exact_robot())
+    monkeypatch.setattr(robot_module, "_chipmunk", None)
+    assert poses_of(exact_robot()) == direct
+
+
+def test_a_robot_driven_after_its_shared_space_stepped_unread_turns_from_where_it_is() -> None:
+    # drive() takes the heading from the pose read after the last step; a space stepped since is read again.
+    space = RobotSpace()
+    a, b = (Robot(RobotConfig(), MotionConfig(speed_noise=0.0, turn_noise=0.0), space) for _ in range(2))
+    alone = exact_robot()
+    for robot in (a, b, alone):
+        robot.reset(START)
+    for _ in range(50):
+        a.drive(Command(0.1, 0.8), DT)
+        b.drive(Command(0.0, 0.0), DT)
+        space.step(DT)  # nobody reads the poses
+        alone.step(Command(0.1, 0.8), DT)
+    assert a.pose == alone.pose
+    assert b.pose == START
+
+
+def test_a_step_after_a_robot_leaves_its_shared_space_is_pymunks_own() -> None:
+    space = RobotSpace()
+    robots = [Robot(RobotConfig(), MotionConfig(), space) for _ in range(2)]
+    space.step(DT)
+    assert space._tidy
+    robots[0].detach()
+    assert not space._tidy  # pymunk lets go of the removed shape in its own step
+    space.step(DT)
+    assert space._tidy
+    assert not space.space._removed_shapes
