@@ -387,9 +387,10 @@ class Episode:
         controller = self.controller
         if controller is None:
             raise RuntimeError("this episode's actions come from outside: step() it")
-        act, step = controller.act, self.step
+        act, step, sim = controller.act, self.step, self.sim
+        dt = sim.dt
         while not self.done:
-            step(act(self.reading, self.t))
+            step(act(self.reading, sim.steps * dt))  # self.t, without its two property calls a step
         self.close()  # before scoring, so that what the controller reports as it closes is in the result
         return self.result()
 
@@ -425,7 +426,7 @@ class Episode:
     def _moved(self, reading: CameraReading, reward: float, action: Action) -> Step:
         """The second half of a step, once the simulation has moved and read ``reading``."""
         sim = self.sim
-        pose = sim.pose
+        pose = sim._pose  # sim.pose, without the property call a step
         self.reading = reading
         self._recent.append(pose)
         if reading.line_idx == 0:
