@@ -27,6 +27,7 @@
 #include <Python.h>
 #include <math.h>
 #include <stdint.h>
+#include <string.h>
 
 #pragma STDC FP_CONTRACT OFF
 
@@ -134,25 +135,54 @@ Footprint_sums(Footprint *self, PyObject *const *args, Py_ssize_t nargs)
     const int64_t *w = (const int64_t *)self->columns.buf;
     const uint8_t *t = (const uint8_t *)self->table.buf;
     const double xmax = (double)width, ymax = (double)self->rows, reach = self->reach;
-    /* Most poses keep every sample well inside the table: then no sample needs its own check. */
-    const int inside = ox - reach > -1.0 && ox + reach < xmax && oy - reach > -1.0 && oy + reach < ymax;
     int64_t s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, moment = 0;
-    for (Py_ssize_t i = 0; i < n; i++) {
-        const double a = g[2 * i], b = g[2 * i + 1];
-        const double re = a * c - b * d, im = a * d + b * c; /* exact */
-        const double px = re + ox, py = im + oy;             /* the one rounding */
-        if (!inside && !(px > -1.0 && px < xmax && py > -1.0 && py < ymax)) { /* truncates into the table */
-            PyErr_Format(PyExc_IndexError, "footprint_sums: sample %zd falls off the floor table", i);
-            return NULL;
+    /* Most poses keep every sample well inside the table, a row away from its end: then no sample needs its
+     * own check, and each pixel's six bytes can be read as one 8-byte word. */
+    const int inside = ox - reach > -1.0 && ox + reach < xmax && oy - reach > -1.0 && oy + reach < ymax - 1.0;
+    if (inside && PY_LITTLE_ENDIAN) {
+        /* The six channels summed two words at a time: bytes 0, 2, 4 in the 16-bit lanes of one, 1, 3, 5
+         * in the other's, emptied into the 64-bit sums before 257 samples of 255 could overflow a lane. */
+        const uint64_t lanes = 0x00FF00FF00FF00FFULL;
+        for (Py_ssize_t start = 0; start < n; start += 256) {
+            const Py_ssize_t stop = n - start < 256 ? n : start + 256;
+            uint64_t even = 0, odd = 0;
+            for (Py_ssize_t i = start; i < stop; i++) {
+                const double a = g[2 * i], b = g[2 * i + 1];
+                const double re = a * c - b * d, im = a * d + b * c; /* exact */
+                const double px = re + ox, py = im + oy;             /* the one rounding */
+                const uint8_t *p = t + 6 * ((Py_ssize_t)py * width + (Py_ssize_t)px);
+                uint64_t word;
+                memcpy(&word, p, sizeof word);
+                even += word & lanes;
+                odd += (word >> 8) & lanes;
+                moment += w[i] * p[3];
+            }
+            s0 += (int64_t)(even & 0xFFFF);
+            s2 += (int64_t)((even >> 16) & 0xFFFF);
+            s4 += (int64_t)((even >> 32) & 0xFFFF);
+            s1 += (int64_t)(odd & 0xFFFF);
+            s3 += (int64_t)((odd >> 16) & 0xFFFF);
+            s5 += (int64_t)((odd >> 32) & 0xFFFF);
         }
-        const uint8_t *p = t + 6 * ((Py_ssize_t)py * width + (Py_ssize_t)px);
-        s0 += p[0];
-        s1 += p[1];
-        s2 += p[2];
-        s3 += p[3];
-        s4 += p[4];
-        s5 += p[5];
-        moment += w[i] * p[3];
+    }
+    else {
+        for (Py_ssize_t i = 0; i < n; i++) {
+            const double a = g[2 * i], b = g[2 * i + 1];
+            const double re = a * c - b * d, im = a * d + b * c; /* exact */
+            const double px = re + ox, py = im + oy;             /* the one rounding */
+            if (!(px > -1.0 && px < xmax && py > -1.0 && py < ymax)) { /* truncates into the table */
+                PyErr_Format(PyExc_IndexError, "footprint_sums: sample %zd falls off the floor table", i);
+                return NULL;
+            }
+            const uint8_t *p = t + 6 * ((Py_ssize_t)py * width + (Py_ssize_t)px);
+            s0 += p[0];
+            s1 += p[1];
+            s2 += p[2];
+            s3 += p[3];
+            s4 += p[4];
+            s5 += p[5];
+            moment += w[i] * p[3];
+        }
     }
     PyObject *sums = PyTuple_New(6);
     if (sums == NULL)
