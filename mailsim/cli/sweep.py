@@ -98,8 +98,8 @@ def sweep(
             "--batch",
             min=1,
             metavar="N",
-            help="Episodes a worker advances in lock-step (default 1 with the compiled camera gather, else 16); "
-            "the table is the same for any N.",
+            help="Episodes a worker advances in lock-step where the camera gathers with numpy (default 16; the "
+            "compiled gather steps them one by one, which is faster); the table is the same for any N.",
         ),
     ] = None,
 ) -> int:

@@ -300,7 +300,7 @@ def _run(
         if not done[cell, episode]
     )
     chunker = _Chunker(tasks, chunk_size)
-    if chunk_size is None and plan.job.batch > 1:
+    if chunk_size is None and plan.job.batch > 1 and worker.lockstep_pays():
         # Rows' wall times are shared by the batch, so they cannot size chunks; a chunk holds two
         # batches (slots refill from it), fewer when that would leave workers idle.
         chunker.fixed = max(1, min(2 * plan.job.batch, -(-(plan.total - resumed) // (2 * plan.workers))))

@@ -20,7 +20,6 @@ from pathlib import Path
 from typing import Any
 
 from mailsim._version import __version__
-from mailsim.camera import COMPILED
 from mailsim.config import Config, Setting, check_value, lookup, parse_setting
 from mailsim.control.registry import ControllerSpec, check_planner
 from mailsim.episode import check_targets
@@ -42,11 +41,11 @@ __all__ = ["BATCH_DEFAULT", "Plan", "prepare"]
 
 START_DEFAULT = Setting("start.at", "random", "sweep default")
 
-BATCH_DEFAULT = 1 if COMPILED else 16
-"""Episodes a worker advances in lock-step, unless told otherwise (benchmarks/bench_sweep.py measures it).
-With the compiled camera gather a camera reads in one call, so a batch has nothing large left to share
-and its bookkeeping costs more than stepping the episodes one by one; with numpy's, 16 at a time share
-the gather's and the product's per-call overhead."""
+BATCH_DEFAULT = 16
+"""Episodes a worker advances in lock-step where the camera gathers with numpy, unless told otherwise: 16 at a
+time share the gather's and the product's per-call overhead (benchmarks/bench_sweep.py measures it). With the
+compiled gather a worker steps its episodes one by one whatever the batch
+(:func:`~mailsim.sweep.worker.lockstep_pays`)."""
 
 
 @frozen(eq=False)

@@ -7,9 +7,10 @@ spec, one :class:`~mailsim.config.Config` per cell, and the batch size. A worker
 runs; a controller that says it is ``reusable`` is made once per slot of the batch and reset for each
 episode, any other is made anew for each.
 
-A chunk's episodes run in lock-step, ``batch`` at a time (:class:`~mailsim.sim.Lockstep`): one pymunk
-space and one camera gather for all of them, each controller asked on its own reading; an episode that
-ends gives its slot to the next one. An episode with no other in flight (batch 1, or the last of a chunk)
+Where the camera gathers with numpy, a chunk's episodes run in lock-step, ``batch`` at a time
+(:class:`~mailsim.sim.Lockstep`): one pymunk space and one camera gather for all of them, each controller
+asked on its own reading; an episode that ends gives its slot to the next one. An episode with no other in
+flight (batch 1, the last of a chunk, or any episode where the gather is compiled: see :func:`lockstep_pays`)
 runs on its own, as :func:`~mailsim.episode.run_episode` runs it. Every episode's row is the row it would
 have alone, to the bit, except ``wall_time_s``, which is the wall time it was in flight (shared with the
 batch).
@@ -33,6 +34,7 @@ from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from mailsim import camera
 from mailsim.camera import single_threaded_blas
 from mailsim.config import Config
 from mailsim.control.base import Controller
@@ -50,6 +52,7 @@ __all__ = [
     "error_row",
     "init_worker",
     "is_bad_input",
+    "lockstep_pays",
     "run_chunk",
     "run_remote",
     "run_tasks",
@@ -201,6 +204,14 @@ def run_remote(job: Job, tasks: Sequence[Task]) -> list[Row]:
         return run_tasks(job, tasks)
 
 
+def lockstep_pays() -> bool:
+    """Whether stepping episodes in lock-step is faster here than one by one: only where the camera gathers
+    with numpy, whose per-call overhead a batch shares. The compiled gather reads a camera in one call,
+    so a batch would share only one pymunk step and cost more in bookkeeping than it saves (about 13% more
+    instructions an episode at batch 8: benchmarks/bench_sweep.py)."""
+    return camera._footprint_sums is None
+
+
 def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
     """Run ``tasks``, ``job.batch`` at a time in lock-step, taking the next one as a slot frees up;
     yields each one's row as it finishes."""
@@ -210,6 +221,7 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
     waiting = iter(tasks)
     running: list[_Slot] = []
     locksteps: dict[float, Lockstep] = {}  # cells may vary sim.dt; episodes step with their own
+    batch = max(1, job.batch) if lockstep_pays() else 1
 
     def fail(task: Task, exc: BaseException, wall0: float) -> None:
         if is_bad_input(exc):  # the same in every episode: the sweep's input, not this episode's crash
@@ -278,7 +290,7 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
     with single_threaded_blas():
         try:
             while True:
-                while len(running) < max(1, job.batch) and start():
+                while len(running) < batch and start():
                     pass
                 yield from rows
                 rows.clear()
