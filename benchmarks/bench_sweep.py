@@ -1,11 +1,13 @@
 """Throughput and memory of ``mailsim sweep`` on the Galbraith demo (deliver 7 9 0, random starts).
 
-First, in one process: one worker's sweep throughput (the default batch, and each of ``--batches``)
-divided by the throughput of the very same episodes run one by one with ``run_episode``: the gain of
-batching, as a ratio that holds from machine to machine. Then the peak resident memory of a one-worker
-sweep of N and 4 N episodes, each in a fresh process (flat memory: about equal). With ``--scaling``,
-also episodes per second with 1 and 2 workers, the speed-up of the second worker and the speed-up
-that two bare ``run_episode`` loops get on this machine, the bound for it.
+First, in one process: one worker's sweep throughput divided by the throughput of the very same episodes
+run one by one with ``run_episode``: with the compiled camera gather (which steps a worker's episodes one by
+one), then with numpy's for the default batch and each of ``--batches``: the gain of batching, as a ratio that
+holds from machine to machine. Then the peak resident memory of a one-worker sweep of N and 4 N episodes, each
+in a fresh process (flat memory: about equal). With ``--scaling``, also episodes per second with 1 and 2
+workers, the speed-up of the second worker beside its goal (1.8x), the parent's and the workers' CPU time, and
+the speed-up that two bare ``run_episode`` loops get on this machine, the bound for it; a pure-Python loop run
+alone and two at once, before and after, says whether the two cores were free (``cores.py``).
 
     python benchmarks/bench_sweep.py                         # 400 episodes; memory at 100 and 400
     python benchmarks/bench_sweep.py --episodes 60 --batches 1,8,32 --small 30   # a quick look
@@ -27,6 +29,11 @@ import threading
 import time
 from pathlib import Path
 from typing import Any
+
+import cores
+
+SCALING_GOAL = 1.8
+"""Two workers should get through a sweep at least this many times as fast as one, with both cores free."""
 
 ROOT = Path(__file__).resolve().parent.parent
 MAP = ROOT / "maps" / "galbraith.yaml"
@@ -77,6 +84,7 @@ def one(episodes: int, workers: int, batch: int | None = None, *, memory_too: bo
     from mailsim.sweep import BATCH_DEFAULT, run_sweep
 
     memory = TreeMemory() if memory_too else None
+    own0, kids0 = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         result = run_sweep(
@@ -89,6 +97,7 @@ def one(episodes: int, workers: int, batch: int | None = None, *, memory_too: bo
             batch=BATCH_DEFAULT if batch is None else batch,
         )
         wall = time.perf_counter() - t0
+    own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
     peak, how = memory.stop() if memory is not None else (0, "not measured")
     stats = result.cells[0].stats
     return {
@@ -100,11 +109,16 @@ def one(episodes: int, workers: int, batch: int | None = None, *, memory_too: bo
         "memory": how,
         "success_rate": stats.success_rate,
         "errors": result.errors,
+        "parent_cpu_s": own.ru_utime + own.ru_stime - own0.ru_utime - own0.ru_stime,
+        "workers_cpu_s": kids.ru_utime + kids.ru_stime - kids0.ru_utime - kids0.ru_stime,
     }
 
 
-def batching_ratio(episodes: int, batches: list[int]) -> None:
-    """One worker's sweep throughput over that of the same episodes one by one, all in this process."""
+def batching_ratio(episodes: int, batches: list[int], gather: str) -> None:
+    """One worker's sweep throughput over that of the same episodes one by one, all in this process, with
+    the compiled camera gather (``gather="compiled"``: a worker steps episodes one by one, whatever the batch)
+    or with numpy's (each batch size)."""
+    from mailsim import camera
     from mailsim.config import Setting, apply_settings
     from mailsim.control.registry import load_controller
     from mailsim.episode import run_episode
@@ -112,21 +126,31 @@ def batching_ratio(episodes: int, batches: list[int]) -> None:
     from mailsim.sweep import BATCH_DEFAULT
     from mailsim.sweep.seeds import episode_seed
 
-    world, factory = World.load(MAP), load_controller("seed")
-    config = apply_settings(world.config(), [Setting("start.at", "random", "bench")])
-    t0 = time.perf_counter()
-    for e in range(episodes):  # the sweep's own episodes: cell 0, its seeds
-        run_episode(world, config, (7, 9, 0), episode_seed(2024, 0, e), factory(), record_trajectory=False)
-    alone = episodes / (time.perf_counter() - t0)
-    print(f"{episodes} random-start episodes one by one with run_episode: {alone:.2f} episodes/s")
-    for batch in dict.fromkeys([BATCH_DEFAULT, *batches]):
-        figures = one(episodes, 1, batch, memory_too=False)
-        mark = " (the default)" if batch == BATCH_DEFAULT else ""
-        print(
-            f"  sweep, 1 worker, batch {batch:>3}{mark}: {figures['episodes_per_s']:.2f} episodes/s, "
-            f"{figures['episodes_per_s'] / alone:.2f}x the one-by-one throughput",
-            flush=True,
-        )
+    if gather == "compiled" and not camera.COMPILED:
+        print("(no compiled camera gather here)")
+        return
+    kept = camera._footprint_sums
+    if gather == "numpy":
+        camera._footprint_sums = None
+    try:
+        world, factory = World.load(MAP), load_controller("seed")
+        config = apply_settings(world.config(), [Setting("start.at", "random", "bench")])
+        t0 = time.perf_counter()
+        for e in range(episodes):  # the sweep's own episodes: cell 0, its seeds
+            run_episode(world, config, (7, 9, 0), episode_seed(2024, 0, e), factory(), record_trajectory=False)
+        alone = episodes / (time.perf_counter() - t0)
+        print(f"{episodes} random-start episodes one by one with run_episode, {gather} gather: {alone:.2f} episodes/s")
+        for batch in dict.fromkeys([BATCH_DEFAULT, *batches]) if gather == "numpy" else [BATCH_DEFAULT]:
+            figures = one(episodes, 1, batch, memory_too=False)
+            mark = " (the default)" if batch == BATCH_DEFAULT else ""
+            what = f"batch {batch:>3}{mark}" if gather == "numpy" else "one by one, as always with this gather"
+            print(
+                f"  sweep, 1 worker, {what}: {figures['episodes_per_s']:.2f} episodes/s, "
+                f"{figures['episodes_per_s'] / alone:.2f}x the one-by-one throughput",
+                flush=True,
+            )
+    finally:
+        camera._footprint_sums = kept
 
 
 def raw_episodes(episodes: int) -> float:
@@ -198,17 +222,34 @@ def main() -> None:
         return
 
     t0 = time.perf_counter()
-    batching_ratio(args.episodes, [int(b) for b in args.batches.split(",") if b])
+    print(f"python {sys.version.split()[0]}, {cores.machine()}")
+    batches = [int(b) for b in args.batches.split(",") if b]
+    batching_ratio(args.episodes, batches, "compiled")
+    batching_ratio(args.episodes, batches, "numpy")
     small, large = run_child(args.small, 1), run_child(4 * args.small, 1)
     print(_line(small))
     print(_line(large))
     print(f"peak RSS, 1 worker: {large['peak_rss_mb'] / small['peak_rss_mb']:.2f}x at 4 times the episodes")
     if args.scaling:
+        before = cores.check()
+        print(before.line())
         one_w, two_w = run_child(args.episodes, 1), run_child(args.episodes, 2)
+        print(_line(one_w))
         print(_line(two_w))
-        print(f"speed-up of the second worker: {two_w['episodes_per_s'] / one_w['episodes_per_s']:.2f}x")
+        speedup = two_w["episodes_per_s"] / one_w["episodes_per_s"]
+        verdict = "met" if speedup >= SCALING_GOAL else "NOT met"
+        goal = f"goal >= {SCALING_GOAL}x with both cores free: {verdict}"
+        print(f"speed-up of the second worker: {speedup:.2f}x   ({goal})")
+        for figures in (one_w, two_w):
+            per = figures["episodes"]
+            print(
+                f"  {figures['workers']} worker(s): parent {figures['parent_cpu_s']:.2f} s CPU "
+                f"({figures['parent_cpu_s'] / figures['wall_s']:.0%} of a core over the sweep), worker processes "
+                f"{figures['workers_cpu_s']:.2f} s CPU ({1e3 * figures['workers_cpu_s'] / per:.0f} ms an episode)"
+            )
         scaling = machine_scaling(args.baseline)
         print(f"this machine's own 2-process scaling (bare run_episode loops, no sweep): {scaling:.2f}x")
+        print(cores.check().line())
     print(f"benchmark total: {time.perf_counter() - t0:.0f} s")
 
 
