@@ -12,7 +12,7 @@ from mailsim.cli.complete import complete_map
 from mailsim.errors import MailsimError, OutputError
 from mailsim.files import check_output, save_atomic
 from mailsim.world.bundled import bundled_maps
-from mailsim.world.generate import SHAPES
+from mailsim.world.generate import SHAPES, generate_map
 from mailsim.world.mapspec import MapSpec, load_map
 
 maps_app = typer.Typer(help="Work with map files and the bundled maps.", no_args_is_help=True, add_completion=False)
@@ -136,8 +136,6 @@ def new(
     force: Annotated[bool, typer.Option("--force", help="Replace FILE.yaml if it exists.")] = False,
 ) -> int:
     """Generate a map: offices spaced for the report's timings, coloured from the seed; exit 2 on bad input."""
-    from mailsim.world.generate import generate_map
-
     # the parameters first: an existing file is worth a --force only for a map that can be made
     text = generate_map(offices=offices, colours=colours, seed=seed, size=size, shape=shape, doors=doors, name=out.stem)
     check_output(out, (".yaml", ".yml"), "--out")
