@@ -34,7 +34,7 @@ from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from mailsim import camera
+import mailsim.camera as camera
 from mailsim.camera import single_threaded_blas
 from mailsim.config import Config
 from mailsim.control.base import Controller
