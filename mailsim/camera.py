@@ -15,7 +15,7 @@ gets frame noise (``rgb_noise``) and is clipped to 0-255; the line position gets
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from functools import cache
 from typing import Any
@@ -29,11 +29,14 @@ from mailsim.rng import Gaussian, Uniform
 from mailsim.world.raster import COVER_SCALE, Floor
 
 try:  # the gather compiled (setup.py); without it, numpy gives the same sums to the bit
-    from _mailsim_camera import footprint_sums as _footprint_sums  # type: ignore[import-not-found,unused-ignore]
+    from _mailsim_camera import Footprint as _Footprint  # type: ignore[import-not-found,unused-ignore]
 except ImportError:  # pragma: no cover - installs without a C compiler
-    _footprint_sums = None
+    _Footprint = None
 
-COMPILED = _footprint_sums is not None
+_footprint_sums = _Footprint
+"""What the cameras gather with: the compiled footprint's type, or None for numpy (tests set it to None)."""
+
+COMPILED = _Footprint is not None
 """Whether the camera gathers with its compiled loop (one call a frame) rather than numpy (about ten)."""
 
 __all__ = [
@@ -64,6 +67,11 @@ _ROT_Q = float(2**30)
 _COL_SCALE = 2 * ROWS
 """Columns are shifted row by row in steps of 1 / (2 ROWS) of a column: scaled by this, they are integers."""
 
+_LEAST_COVER = LINE_MIN * COVER_SCALE
+"""The summed line coverage below which no line is seen."""
+_COLUMN_PX = IMAGE_WIDTH / COLS
+"""Image columns per sample column."""
+
 _reading = CameraReading._make
 """A CameraReading from its two fields, without the Python-level ``__new__`` (a frame is made every step)."""
 
@@ -88,8 +96,11 @@ def single_threaded_blas() -> Iterator[None]:
     only inside the block, so a program using mailsim keeps its own numpy as it set it. Without
     threadpoolctl the block runs with BLAS as it is: the camera's sums are exact integers, so the
     results are the same to the bit, only slower on a busy machine.
+
+    With the compiled gather the camera makes no products at all: the block runs as it is, without
+    importing threadpoolctl or searching the process for its BLAS (some 10 ms of a command's start).
     """
-    pools = _threadpools()
+    pools = None if _footprint_sums is not None else _threadpools()
     if pools is None:
         yield
         return
@@ -143,6 +154,14 @@ class Camera:
         self._width_px = floor.shape[1]
         self._inv_res = 1.0 / res
         self._n = n
+        # The compiled footprint holds the arrays and the floor's placement: a frame passes it the pose alone.
+        self._sums: Callable[[float, float, float], tuple[Sequence[float], float]] | None = (
+            None
+            if _Footprint is None
+            else _Footprint(
+                self._grid, self._columns, self._table, self._width_px, floor.x0, floor.y1, self._inv_res
+            ).sums
+        )
         self.reach = cfg.reach
         """Farthest floor point the camera looks at, from the axle, metres."""
         self.noise: CameraNoise | None = None
@@ -154,19 +173,20 @@ class Camera:
         self.noise = noise
         self._visit = -1
         self._offset = (0.0, 0.0, 0.0)
+        # What a frame needs, bound once an episode: the frame then looks up nothing of the config or the noise.
+        cfg = self.cfg
+        self._rgb = (noise.gain, cfg.rgb_noise, noise.rgb)
+        self._line = (cfg.line_noise, noise.line, cfg.line_dropout, noise.dropout)
 
     def _gather(self, x: float, y: float, theta: float) -> tuple[Sequence[float], float]:
         """The footprint's [r, g, b, line, office, office_id] sums over the samples, and the line's column
         moment (its coverage weighted by each sample's column, in sixteenths)."""
+        if _footprint_sums is not None and self._sums is not None:
+            return self._sums(x, y, theta)  # the same operations as below, in C (camera_kernel.c)
         q = _ROT_Q
         c, d = round(math.cos(theta) * q) / q, -round(math.sin(theta) * q) / q
         inv, floor = self._inv_res, self.floor
         ox, oy = (x - floor.x0) * inv, (floor.y1 - y) * inv
-        if _footprint_sums is not None:
-            sums_and_moment: tuple[Sequence[float], float] = _footprint_sums(
-                self._grid, self._columns, self._table, self._width_px, c, d, ox, oy
-            )
-            return sums_and_moment
         z = self._z
         np.multiply(self._grid, complex(c, d), out=z)
         np.add(z, complex(ox, oy), out=z)
@@ -179,9 +199,9 @@ class Camera:
     def _line_column(self, cover: float, moment: float) -> float:
         """The line's image column from the summed coverage (0-255 per sample) and its column moment;
         -1 when less than ``LINE_MIN`` samples' worth of line is in view."""
-        if cover < LINE_MIN * COVER_SCALE:
+        if cover < _LEAST_COVER:
             return -1.0
-        return (moment / (cover * _COL_SCALE) + 0.5) * (IMAGE_WIDTH / COLS)
+        return (moment / (cover * _COL_SCALE) + 0.5) * _COLUMN_PX
 
     def sample(self, x: float, y: float, theta: float) -> tuple[float, float, float, float]:
         """Noise-free (r, g, b, line column) at pose (x, y, theta); line column is -1 when unseen.
@@ -199,26 +219,14 @@ class Camera:
 
     def frame(self, sums: Sequence[float], moment: float) -> CameraReading:
         """The noisy frame of the footprint's ``sums`` and the line's column ``moment``, from a gather."""
-        cfg, noise = self.cfg, self.noise
-        assert noise is not None, "Camera.reset() gives the episode's noise first"
+        assert self.noise is not None, "Camera.reset() gives the episode's noise first"
         r, g, b, cover, office, office_id = sums
         n = self._n
         r, g, b = r / n, g / n, b / n
-        if cfg.patch_noise:
-            if office > 0.0:
-                visit = round(office_id / office) - 1  # one office in view at a time: an exact ratio
-                if visit != self._visit:
-                    s = cfg.patch_noise
-                    self._visit, self._offset = visit, (s * noise.patch(), s * noise.patch(), s * noise.patch())
-                dr, dg, db = self._offset
-                share = office / n  # the patch's share of the view
-                r, g, b = r + share * dr, g + share * dg, b + share * db
-            else:
-                self._visit = -1
-        gain = noise.gain
-        if cfg.rgb_noise:
-            s = cfg.rgb_noise
-            draw = noise.rgb
+        if self.cfg.patch_noise:
+            r, g, b = self._patched(r, g, b, office, office_id)
+        gain, s, draw = self._rgb
+        if s:
             r = gain * r + s * draw()
             g = gain * g + s * draw()
             b = gain * b + s * draw()
@@ -233,12 +241,26 @@ class Camera:
         col = self._line_column(cover, moment)
         if col < 0:
             return _reading((rgb, 0))
-        if cfg.line_noise:
-            col += cfg.line_noise * noise.line()
-        if cfg.line_dropout and noise.dropout() < cfg.line_dropout:
+        line_noise, line, dropout, lost = self._line
+        if line_noise:
+            col += line_noise * line()
+        if dropout and lost() < dropout:
             return _reading((rgb, 0))
         idx = round(col)
         return _reading((rgb, idx if 1 <= idx <= IMAGE_WIDTH else (1 if idx < 1 else IMAGE_WIDTH)))
+
+    def _patched(self, r: float, g: float, b: float, office: float, office_id: float) -> tuple[float, float, float]:
+        """The mean colour with the visited patch's colour offset, for its share of the view."""
+        if office <= 0.0:
+            self._visit = -1
+            return r, g, b
+        visit = round(office_id / office) - 1  # one office in view at a time: an exact ratio
+        if visit != self._visit:
+            s, patch = self.cfg.patch_noise, self.noise.patch  # type: ignore[union-attr]
+            self._visit, self._offset = visit, (s * patch(), s * patch(), s * patch())
+        dr, dg, db = self._offset
+        share = office / self._n  # the patch's share of the view
+        return r + share * dr, g + share * dg, b + share * db
 
 
 def stack_grids(cameras: Sequence[Camera]) -> np.ndarray:

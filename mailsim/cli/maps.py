@@ -11,8 +11,6 @@ from mailsim.cli.common import JsonOption, MapOption, cli_message, err, print_js
 from mailsim.cli.complete import complete_map
 from mailsim.errors import MailsimError, OutputError
 from mailsim.files import check_output, save_atomic
-from mailsim.plan.colours import confusions
-from mailsim.sim import World
 from mailsim.world.bundled import bundled_maps
 from mailsim.world.generate import CLEARANCE, SHAPES, generate_map
 from mailsim.world.mapspec import MapSpec, load_map
@@ -37,6 +35,9 @@ def check(
 
     A valid file is also warned of (exit status still 0) where the line would read as an office, where an
     office is closer than 0.7 m to a curve, and where two palette colours are read for each other."""
+    from mailsim.plan.colours import confusions  # the simulator loads only when a map is checked
+    from mailsim.sim import World
+
     bad = 0
     for path in paths:
         try:
@@ -169,6 +170,7 @@ def render(
 ) -> int:
     """Draw the rasterised map with its office ids and default start."""
     from mailsim.render.mapimage import draw_map  # drawing code loads only for this command
+    from mailsim.sim import World
 
     check_output(out, (".png",), "--out")
     world = World.load(map_path)

@@ -20,7 +20,6 @@ from pathlib import Path
 from typing import Any
 
 from mailsim._version import __version__
-from mailsim.camera import COMPILED
 from mailsim.config import Config, Setting, check_value, lookup, parse_setting
 from mailsim.control.registry import ControllerSpec, check_planner
 from mailsim.episode import check_targets
@@ -39,23 +38,15 @@ from mailsim.sweep.worker import Job
 from mailsim.task import RandomTargets, Targets
 from mailsim.world.bundled import resolve_map
 
-__all__ = ["BATCH_DEFAULT", "Plan", "batch_default_said", "prepare"]
+__all__ = ["BATCH_DEFAULT", "Plan", "prepare"]
 
 START_DEFAULT = Setting("start.at", "random", "sweep default")
 
-BATCH_DEFAULT = 1 if COMPILED else 16
-"""Episodes a worker advances in lock-step, unless told otherwise (benchmarks/bench_sweep.py measures it).
-With the compiled camera gather a camera reads in one call, so a batch has nothing large left to share
-and its bookkeeping costs more than stepping the episodes one by one; with numpy's, 16 at a time share
-the gather's and the product's per-call overhead."""
-
-
-def batch_default_said() -> str:
-    """:data:`BATCH_DEFAULT` as ``--batch``'s help shows it: this install's, with the camera gather that makes it
-    so, and the other gather's."""
-    if COMPILED:
-        return f"{BATCH_DEFAULT} here, with the compiled camera gather; 16 with numpy's"
-    return f"{BATCH_DEFAULT} here, with numpy's camera gather; 1 with the compiled one"
+BATCH_DEFAULT = 16
+"""Episodes a worker advances in lock-step where the camera gathers with numpy, unless told otherwise: 16 at a
+time share the gather's and the product's per-call overhead (benchmarks/bench_sweep.py measures it). With the
+compiled gather a worker steps its episodes one by one whatever the batch
+(:func:`~mailsim.sweep.worker.lockstep_pays`)."""
 
 
 @frozen(eq=False)
