@@ -186,16 +186,15 @@ class Graph:
         return self.state is not State.RUNNING
 
 
-def _finite(value):
-    """Whether every number in a wire message is finite (no NaN, no infinity)."""
-    kind = type(value)
-    if kind is float:
-        return value - value == 0.0
-    if kind is dict:
-        return all(_finite(v) for v in value.values())
-    if kind is list:
-        return all(_finite(v) for v in value)
-    return True
+def _finite(wire):
+    """Whether the velocity a Twist or TwistStamped on the wire drives the robot with (``linear.x``,
+    ``angular.z``) is finite (no NaN, no infinity); True for another message, which mailsim refuses elsewhere."""
+    twist = wire.get("twist", wire)
+    try:
+        v, w = twist["linear"]["x"], twist["angular"]["z"]
+        return v - v == 0 and w - w == 0
+    except (KeyError, TypeError):
+        return True
 
 
 CMD_VEL = "/cmd_vel"

@@ -46,7 +46,6 @@ class MutuallyExclusiveCallbackGroup(CallbackGroup):
         self._active_entity = None
 
     def can_execute(self, entity):
-        assert id(entity) in self.entities
         return self._active_entity is None
 
     def beginning_execution(self, entity):

@@ -27,9 +27,7 @@ from _mailsim_ros.protocol import State
 from _mailsim_ros.sched import EPS, SCHED, Waiters
 from _mailsim_ros.unsupported import Unsupported
 
-from .guard_condition import GuardCondition
 from .signals import SIGINT_WAITERS
-from .subscription import Subscription
 from .task import Task
 from .utilities import get_default_context, timeout_sec_to_nsec
 
@@ -66,6 +64,94 @@ async def await_or_execute(callback, *args):
     return callback(*args)
 
 
+_COROUTINES = {}
+"""callback -> whether it is a coroutine function (asked once per callback: inspect's answer takes a while)"""
+
+
+def _is_coroutine(callback):
+    try:
+        return _COROUTINES[callback]
+    except KeyError:
+        import inspect
+
+        answer = _COROUTINES[callback] = inspect.iscoroutinefunction(callback)
+        return answer
+    except TypeError:  # not hashable
+        import inspect
+
+        return inspect.iscoroutinefunction(callback)
+
+
+class _Handler:
+    """A plain callback's work as an executor runs it, done when called (what rclpy's handler task does for it,
+    without a coroutine); a future of its outcome, as a task is."""
+
+    __slots__ = ("_done", "_exception", "_executing", "_guard", "_result", "_shutdown", "_take", "entity")
+
+    def __init__(self, entity, take, guard, shutdown):
+        self.entity, self._take, self._guard, self._shutdown = entity, take, guard, shutdown
+        self._done = self._executing = False
+        self._result = self._exception = None
+
+    def __call__(self):
+        if self._done or self._executing:
+            return
+        self._executing = True
+        entity, guard = self.entity, self._guard
+        try:
+            if self._shutdown or not entity.callback_group.beginning_execution(entity):
+                entity._executor_event = False
+                guard.trigger()
+                return
+            call = self._take(entity)
+            entity._executor_event = False
+            guard.trigger()
+            try:
+                if call is not None:
+                    callback, args = call
+                    self._result = callback(*args)
+            except Exception as exc:
+                self._exception = exc
+            finally:
+                entity.callback_group.ending_execution(entity)
+                guard.trigger()
+        finally:
+            self._executing = False
+            self._done = True
+
+    def done(self):
+        return self._done
+
+    def executing(self):
+        return self._executing
+
+    def exception(self):
+        return self._exception
+
+    def result(self):
+        if self._exception is not None:
+            raise self._exception
+        return self._result
+
+
+class _Wake:
+    """An executor's own guard condition (rclpy's ``Executor._guard``): it wakes the executor's waiting thread
+    when its work may have changed (a node added or removed, an entity made, a callback done, a shutdown).
+    It holds no flag: a thread that is not waiting gathers the executor's entities afresh before it waits, which
+    is all the flag would make it do."""
+
+    __slots__ = ("waiters",)
+
+    def __init__(self):
+        self.waiters = Waiters()
+
+    def trigger(self):
+        self.waiters.notify("guard")
+
+    def destroy(self):
+        pass
+
+
 class Executor:
     """The base class for an executor (a custom one defines :meth:`spin_once`)."""
 
@@ -77,7 +163,7 @@ class Executor:
         self._nodes = []
         self._tasks = []
         """(task, entity, node) in progress, oldest first"""
-        self._guard = GuardCondition(None, None, context=self._context)
+        self._guard = _Wake()
         self._is_shutdown = False
         self._cb_iter = None
         self._last_args = self._last_kwargs = None
@@ -155,41 +241,32 @@ class Executor:
         self.shutdown()
 
     # --- taking work ------------------------------------------------------------------------------
+    # Each take returns the callback to run and its arguments, or None when there is nothing to run; it is what
+    # rclpy's _take_* do, the entity taken off the wait list.
 
     def _take_timer(self, tmr):
         if tmr._destroyed:
             return None
         tmr._call()
-
-        async def _execute():
-            if tmr.callback is not None:
-                await await_or_execute(tmr.callback)
-
-        return _execute
+        return None if tmr.callback is None else (tmr.callback, ())
 
     def _take_subscription(self, sub):
         taken = sub._take()
         if taken is None:
             return None
-        msg, info = taken
-        args = (msg,) if sub._callback_type is Subscription.CallbackType.MessageOnly else (msg, info)
-
-        async def _execute():
-            await await_or_execute(sub.callback, *args)
-
-        return _execute
+        return sub.callback, taken
 
     def _take_guard_condition(self, gc):
         gc._executor_triggered = False
-
-        async def _execute():
-            if gc.callback is not None:
-                await await_or_execute(gc.callback)
-
-        return _execute
+        return None if gc.callback is None else (gc.callback, ())
 
     def _make_handler(self, entity, node, take):
+        """The work of a ready entity, as rclpy's handler task does it: the callback group's permission, the take,
+        the callback, the group's release, and a trigger of the executor's guard between them. A coroutine
+        callback runs in a :class:`Task` that resumes as it awaits; any other runs at once in a :class:`_Handler`."""
         entity._executor_event = True
+        if not _is_coroutine(entity.callback):
+            return _Handler(entity, take, self._guard, self._is_shutdown)
         guard = self._guard
 
         async def handler(entity, gc, is_shutdown):
@@ -202,7 +279,8 @@ class Executor:
             gc.trigger()
             try:
                 if call is not None:
-                    await call()
+                    callback, args = call
+                    await await_or_execute(callback, *args)
             finally:
                 entity.callback_group.ending_execution(entity)
                 gc.trigger()
@@ -221,51 +299,54 @@ class Executor:
         timeout = timeout_sec.timeout if isinstance(timeout_sec, TimeoutObject) else timeout_sec
         timeout_ns = timeout_sec_to_nsec(timeout)
         deadline = None if timeout_ns < 0 else SCHED.now + timeout_ns / 1e9
+        can_execute = self.can_execute
         yielded = False
         while not yielded and not self._is_shutdown and not condition():
             nodes_to_use = self.get_nodes() if nodes is None else nodes
-            tasks = list(self._tasks)
-            if tasks:
-                for task, entity, node in reversed(tasks):
+            if self._tasks:
+                for task, entity, node in reversed(list(self._tasks)):
                     if not task.executing() and not task.done() and (node is None or node in nodes_to_use):
                         yielded = True
                         yield task, entity, node
                 self._tasks = [t for t in self._tasks if not t[0].done()]
 
-            subs, timers, guards = [], [], []
+            gathered = []
+            """per node: its timers, subscriptions and guard conditions that may run now"""
             for node in nodes_to_use:
-                subs.extend(s for s in node._subscriptions if self.can_execute(s))
-                timers.extend(t for t in node._timers if self.can_execute(t))
-                for gc in node._guards:
-                    if self.can_execute(gc):
-                        if gc._executor_triggered:
-                            gc._triggered = True
-                        guards.append(gc)
-            guards.append(self._guard)
+                guards = [gc for gc in node._guards if can_execute(gc)]
+                for gc in guards:
+                    if gc._executor_triggered:  # triggered but not taken: it stays ready
+                        gc._triggered = True
+                timers = [t for t in node._timers if can_execute(t)]
+                subs = [s for s in node._subscriptions if can_execute(s)]
+                gathered.append((node, timers, subs, guards))
 
-            self._wait(subs, timers, guards, 0.0 if timeout_ns == 0 else deadline)
+            self._wait(gathered, 0.0 if timeout_ns == 0 else deadline)
             if self._is_shutdown:
                 raise ShutdownException()
             if not self._context.ok():
                 raise ExternalShutdownException()
 
-            subs_ready = {id(s) for s in subs if s.inbox.items}
-            timers_ready = {id(t) for t in timers if t.is_ready()}
-            for gc in guards:
-                if gc._triggered:
-                    gc._triggered = False
-                    gc._executor_triggered = gc is not self._guard
-
-            for node in nodes_to_use:
-                for tmr in node._timers:
-                    if id(tmr) in timers_ready and tmr.is_ready() and tmr.callback_group.can_execute(tmr):
+            # what is ready after the wait, node by node: timers, then subscriptions, then guard conditions
+            ready = []
+            for node, timers, subs, guards in gathered:
+                timers = [t for t in timers if t.is_ready()]
+                subs = [s for s in subs if s.inbox.items]
+                for gc in guards:
+                    if gc._triggered:
+                        gc._triggered = False
+                        gc._executor_triggered = True
+                ready.append((node, timers, subs, guards))
+            for node, timers, subs, guards in ready:
+                for tmr in timers:
+                    if tmr.is_ready() and tmr.callback_group.can_execute(tmr):
                         yielded = True
                         yield self._make_handler(tmr, node, self._take_timer), tmr, node
-                for sub in node._subscriptions:
-                    if id(sub) in subs_ready and sub.callback_group.can_execute(sub):
+                for sub in subs:
+                    if sub.callback_group.can_execute(sub):
                         yielded = True
                         yield self._make_handler(sub, node, self._take_subscription), sub, node
-                for gc in node._guards:
+                for gc in guards:
                     if gc._executor_triggered and gc.callback_group.can_execute(gc):
                         yielded = True
                         yield self._make_handler(gc, node, self._take_guard_condition), gc, node
@@ -277,21 +358,33 @@ class Executor:
         if condition():
             raise ConditionReachedException()
 
-    def _wait(self, subs, timers, guards, deadline):
-        """Wait until one of them is ready, the context shuts down, or ``deadline`` (None: no limit)."""
-        if any(s.inbox.items for s in subs) or any(t.is_ready() for t in timers) or any(g._triggered for g in guards):
-            return
+    def _wait(self, gathered, deadline):
+        """Wait until one of the gathered entities is ready, the executor is woken, the context shuts down, or
+        ``deadline`` comes (None: no limit)."""
+        due = []
+        waiters = [self._guard.waiters, self._context._waiters, SIGINT_WAITERS]
+        for _node, timers, subs, guards in gathered:
+            for tmr in timers:
+                if tmr.is_ready():
+                    return
+                if not tmr._canceled:
+                    due.append(tmr._next / 1e9)
+            for sub in subs:
+                if sub.inbox.items:
+                    return
+                waiters.append(sub.inbox.waiters)
+            for gc in guards:
+                if gc._triggered:
+                    return
+                waiters.append(gc._waiters)
         if not self._context.ok() or (deadline is not None and SCHED.now >= deadline - EPS):
             return
-        due = [d for d in (t.deadline() for t in timers) if d is not None]
         if deadline is not None:
             due.append(deadline)
-        registries = [s.inbox.register for s in subs] + [g._waiters.register for g in guards]
-        registries += [self._context._waiters.register, SIGINT_WAITERS.register]
 
         def register(task):
-            for add in registries:
-                add(task)
+            for waiting in waiters:
+                waiting.register(task)
 
         SCHED.wait(min(due) if due else None, register=register)
 

@@ -53,17 +53,21 @@ class Subscription:
         )
 
     def _take(self):
-        """The oldest message waiting, with its info; None when none waits."""
-        if not self.inbox.items:
+        """The arguments of the callback for the oldest message waiting (with its info, if the callback takes
+        it); None when none waits."""
+        items = self.inbox.items
+        if not items:
             return None
         self._received += 1
-        msg = self.inbox.items.popleft()
+        wire = items.popleft()
         if self.raw:
             import json
 
-            msg = json.dumps(msg).encode()
+            msg = json.dumps(wire).encode()
         else:
-            msg = from_wire(msg)
+            msg = from_wire(wire)
+        if self._callback_type is Subscription.CallbackType.MessageOnly:
+            return (msg,)
         from .clock import Clock
 
         stamp = Clock().now().nanoseconds
