@@ -31,7 +31,8 @@ def predict(belief: np.ndarray, probs: Sequence[float]) -> np.ndarray:
     Office ``i``'s mass goes to ``i-1``, ``i`` and ``i+1`` (cyclically) in those proportions.
     """
     p_prev, p_same, p_next = probs
-    return p_next * np.roll(belief, 1) + p_same * belief + p_prev * np.roll(belief, -1)
+    moved: np.ndarray = p_next * np.roll(belief, 1) + p_same * belief + p_prev * np.roll(belief, -1)
+    return moved
 
 
 def likelihood(office_colours: np.ndarray, colour: int, p_correct: float, n_colours: int) -> np.ndarray:
@@ -52,7 +53,8 @@ def update(belief: np.ndarray, weights: np.ndarray) -> np.ndarray:
     total = math.fsum(post.tolist())  # correctly rounded: the same on every machine
     if total <= 0.0:
         return np.full(len(belief), 1.0 / len(belief))
-    return post / total
+    normalised: np.ndarray = post / total
+    return normalised
 
 
 def most_likely(belief: Sequence[float] | np.ndarray) -> tuple[int, float]:

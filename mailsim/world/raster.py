@@ -65,7 +65,8 @@ class Floor:
     @property
     def line(self) -> np.ndarray:
         """(H, W) float32 coverage of the visible line, 0-1."""
-        return self._layer(3) / np.float32(COVER_SCALE)
+        coverage: np.ndarray = self._layer(3) / np.float32(COVER_SCALE)
+        return coverage
 
     @property
     def office(self) -> np.ndarray:
