@@ -8,6 +8,7 @@ import json
 import os
 import re
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -77,10 +78,14 @@ def test_two_workers_give_the_same_table(cli: Cli, tmp_path: Path, reference: Pa
 def test_dask_local_cluster_gives_the_same_table(cli: Cli, tmp_path: Path, reference: Path) -> None:
     pytest.importorskip("distributed")
     out = tmp_path / "dask.jsonl"  # and JSON Lines holds the same rows as CSV
-    result = cli(
-        "sweep", *DEMO, *GRID, "--episodes", "4", "--seed", "11", "--backend", "dask", "--workers", "2", "--out", out,
-        "-q",
-    )  # fmt: skip
+    with socket.socket() as taken:  # Dask's dashboard port held, as another cluster on the machine holds it
+        with contextlib.suppress(OSError):  # (held already)
+            taken.bind(("127.0.0.1", 8787))
+            taken.listen()
+        result = cli(
+            "sweep", *DEMO, *GRID, "--episodes", "4", "--seed", "11", "--backend", "dask", "--workers", "2",
+            "--out", out, "-q",
+        )  # fmt: skip
     assert result.code == 0, result.err
     grid = parse_vary(["camera.rgb_noise=2,30"])
     assert without_wall_time(read_table(out)) == without_wall_time(list(TableFile(reference, grid).rows()))

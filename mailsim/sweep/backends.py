@@ -169,7 +169,9 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
                     n_workers=workers,
                     threads_per_worker=1,
                     processes=True,
-                    dashboard_address=None,
+                    # The scheduler serves HTTP whatever this says (None means Dask's 8787, with a warning when
+                    # another cluster on the machine holds it): a free port of the loopback, unannounced.
+                    dashboard_address="127.0.0.1:0",
                     silence_logs=logging.WARNING,
                 )
             stack.callback(cluster.close)
