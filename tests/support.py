@@ -2,11 +2,24 @@
 
 from __future__ import annotations
 
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 GALBRAITH = ROOT / "maps" / "galbraith.yaml"
+
+_NOT_SOURCE = shutil.ignore_patterns(
+    ".git", "build", "dist", "*.egg-info", "__pycache__", ".*_cache", ".venv", "images", "results*", "out"
+)
+
+
+def copy_tree(dest: Path) -> Path:
+    """A copy of this tree's sources at ``dest``, to build from without leaving a build/ folder, stale or
+    new, in the tree."""
+    shutil.copytree(ROOT, dest, ignore=_NOT_SOURCE)
+    return dest
+
 
 SMALL_MAP = """\
 name: small

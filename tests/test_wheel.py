@@ -10,14 +10,10 @@ import venv
 from pathlib import Path
 
 import pytest
-from support import ROOT
+from support import ROOT, copy_tree
 
 # One worker builds the wheel once for the whole module.
 pytestmark = [pytest.mark.install, pytest.mark.xdist_group("wheel")]
-
-_IGNORE = shutil.ignore_patterns(
-    ".git", "build", "dist", "*.egg-info", "__pycache__", ".*_cache", ".venv", "images", "results*", "out"
-)
 
 
 def _run(*args: str | Path, cwd: Path, timeout: float = 300) -> subprocess.CompletedProcess[str]:
@@ -28,15 +24,16 @@ def _run(*args: str | Path, cwd: Path, timeout: float = 300) -> subprocess.Compl
 def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The ``bin`` folder of a fresh venv with the wheel of this tree installed (and its dependencies)."""
     tmp = tmp_path_factory.mktemp("wheel")
-    source = tmp / "source"  # a copy, so that no build/ folder, stale or new, is left in the tree
-    shutil.copytree(ROOT, source, ignore=_IGNORE)
+    source = copy_tree(tmp / "source")
     built = _run(sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", tmp / "dist", source, cwd=tmp)
     assert built.returncode == 0, built.stderr
     (wheel,) = (tmp / "dist").glob("mailsim-*.whl")
     env = tmp / "venv"
     venv.create(env, with_pip=False)  # this pip installs into it: no second pip to bootstrap
     python = env / ("Scripts" if sys.platform == "win32" else "bin") / "python"
-    done = _run(sys.executable, "-m", "pip", "--python", python, "install", "-q", wheel, cwd=tmp)
+    # At the tested versions, as the README's test command installs: a new release is .ci/newest's to find.
+    tested = ROOT / "tests" / "requirements" / "tested.txt"
+    done = _run(sys.executable, "-m", "pip", "--python", python, "install", "-q", "-c", tested, wheel, cwd=tmp)
     assert done.returncode == 0, done.stderr
     return python.parent
 
