@@ -6,8 +6,14 @@ import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
+from packaging.requirements import Requirement
+from packaging.utils import canonicalize_name
+from packaging.version import Version
+
 ROOT = Path(__file__).resolve().parent.parent
 GALBRAITH = ROOT / "maps" / "galbraith.yaml"
+REQUIREMENTS = ROOT / "tests" / "requirements"
+"""the constraints files: tested.txt (the README's test command installs with it) and lowest.txt"""
 
 _NOT_SOURCE = shutil.ignore_patterns(
     ".git", "build", "dist", "*.egg-info", "__pycache__", ".*_cache", ".venv", "images", "results*", "out"
@@ -45,3 +51,17 @@ class CliResult:
     code: int
     out: str
     err: str
+
+
+def pins(name: str) -> dict[str, Version]:
+    """The ``name==version`` lines of the constraints file ``name`` in :data:`REQUIREMENTS`, by canonical name."""
+    out: dict[str, Version] = {}
+    for line in (REQUIREMENTS / name).read_text(encoding="utf-8").splitlines():
+        text = line.split("#", 1)[0].strip()
+        if not text:
+            continue
+        requirement = Requirement(text)
+        (spec,) = requirement.specifier  # one exact version a line
+        assert spec.operator == "==", line
+        out[canonicalize_name(requirement.name)] = Version(spec.version)
+    return out

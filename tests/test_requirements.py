@@ -9,9 +9,8 @@ import tomllib
 from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
 from packaging.version import Version
-from support import ROOT
+from support import ROOT, pins
 
-REQUIREMENTS = ROOT / "tests" / "requirements"
 TOOLS = ("ruff", "mypy", "types-pyyaml")
 """the linter, the type checker and the stubs it reads: exact versions, moved on purpose"""
 
@@ -21,20 +20,6 @@ def declared() -> list[Requirement]:
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["project"]
     texts = [*project["dependencies"], *(r for extra in project["optional-dependencies"].values() for r in extra)]
     return [r for r in map(Requirement, texts) if canonicalize_name(r.name) != "mailsim"]
-
-
-def pins(name: str) -> dict[str, Version]:
-    """``name==version`` lines of a constraints file in tests/requirements, by canonical name."""
-    out: dict[str, Version] = {}
-    for line in (REQUIREMENTS / name).read_text(encoding="utf-8").splitlines():
-        text = line.split("#", 1)[0].strip()
-        if not text:
-            continue
-        requirement = Requirement(text)
-        (spec,) = requirement.specifier  # one exact version a line
-        assert spec.operator == "==", line
-        out[canonicalize_name(requirement.name)] = Version(spec.version)
-    return out
 
 
 def test_the_tested_set_pins_every_declared_package_within_its_bounds() -> None:
@@ -54,3 +39,18 @@ def test_the_tools_are_pinned_exactly_at_their_tested_versions() -> None:
     }
     assert set(TOOLS) <= set(exact)
     assert {name: tested[name] for name in exact} == exact
+
+
+def test_every_declared_package_has_a_lower_bound_or_an_exact_version() -> None:
+    for requirement in declared():
+        operators = {s.operator for s in requirement.specifier}
+        assert ">=" in operators or operators == {"=="}, str(requirement)
+
+
+def test_the_lowest_set_is_every_declared_lower_bound() -> None:
+    bounds = {
+        canonicalize_name(r.name): max(Version(s.version) for s in r.specifier if s.operator == ">=")
+        for r in declared()
+        if any(s.operator == ">=" for s in r.specifier)
+    }
+    assert pins("lowest.txt") == bounds
