@@ -1,10 +1,13 @@
 """The version sets the suite runs with, kept in agreement with pyproject.toml: tests/requirements/tested.txt
-(the README's test command installs with it) pins every declared package within its bounds, and the tools
-at the exact versions pyproject.toml names."""
+(the README's test command installs with it) pins every declared package within its bounds and the tools at
+the exact versions pyproject.toml names; lowest.txt is every lower bound. And .ci/newest, which runs the suite
+at the newest versions, names the release that broke it."""
 
 from __future__ import annotations
 
+import runpy
 import tomllib
+from collections.abc import Callable
 
 from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
@@ -54,3 +57,37 @@ def test_the_lowest_set_is_every_declared_lower_bound() -> None:
         if any(s.operator == ">=" for s in r.specifier)
     }
     assert pins("lowest.txt") == bounds
+
+
+def test_the_newest_check_names_the_release_that_broke_the_suite() -> None:
+    script = runpy.run_path(str(ROOT / ".ci" / "newest"))
+    newest = {"numpy": "2.5.0", "rich": "15.1.0", "ruff": "0.18.0", "new": "1.0"}
+    moved = script["changes"]({"numpy": "2.4.6", "rich": "15.0.0", "ruff": "0.17.8", "gone": "1.0"}, newest)
+    assert moved == [
+        ("gone", "1.0", ""),
+        ("new", "", "1.0"),
+        ("numpy", "2.4.6", "2.5.0"),
+        ("rich", "15.0.0", "15.1.0"),
+        ("ruff", "0.17.8", "0.18.0"),
+    ]
+    installed = dict(newest)
+
+    def blame(passes: Callable[[], bool]) -> tuple[str, list[str]]:
+        found = script["blame"](moved, installed.update, passes)
+        assert installed == newest  # left as it found them
+        return found
+
+    assert blame(lambda: installed["ruff"] == "0.17.8") == ("one", ["ruff"])
+    assert blame(lambda: installed["ruff"] == "0.17.8" and installed["numpy"] == "2.4.6") == (
+        "forward",
+        ["numpy", "ruff"],
+    )
+    assert blame(lambda: installed["ruff"] == "0.17.8" or installed["numpy"] == "2.4.6") == ("one", ["numpy", "ruff"])
+    at_newest = ("numpy", "rich", "ruff")
+    assert blame(lambda: sum(installed[n] == newest[n] for n in at_newest) < 2) == ("together", ["rich", "ruff"])
+    assert blame(lambda: False) == ("not a release", [])
+
+
+def test_the_newest_check_upgrades_the_tools_pyproject_pins() -> None:
+    script = runpy.run_path(str(ROOT / ".ci" / "newest"))
+    assert script["exact_pins"]((ROOT / "pyproject.toml").read_text(encoding="utf-8")) == sorted(TOOLS)
