@@ -310,14 +310,14 @@ def test_the_surrogate_replays_what_the_full_simulation_does_now() -> None:
     checked, done, k = 0, False, 0
     while not done:
         action = AgentAction.TURN_AROUND if k == 2 else AgentAction.DRIVE_ON
-        here = -1 if info["true_office"] is None else info["true_office"]  # the table's off-office mark
+        here = info["true_office"]  # -1 off every patch, as the table marks it
         key = (here, int(obs["direction"]), int(action))
         t0 = info["t"]
         obs, _, terminated, truncated, info = env.step(action)
         done, k = terminated or truncated or k >= 6, k + 1
         recorded = table.moves[key]
         steps = round((info["t"] - t0) / table.dt)
-        assert (-1 if info["true_office"] is None else info["true_office"]) in {o.office for o in recorded}
+        assert info["true_office"] in {o.office for o in recorded}
         lo, hi = min(o.steps for o in recorded), max(o.steps for o in recorded)
         assert 0.98 * lo <= steps <= 1.02 * hi, (key, steps, lo, hi)
         checked += 1

@@ -28,10 +28,25 @@ from mailsim.robot import Pose
 from mailsim.sim import World
 from mailsim.world.bundled import resolve_map
 
-__all__ = ["EpisodeSeeds", "Frame", "Setup", "world"]
+__all__ = ["OFF_OFFICE", "EpisodeSeeds", "Frame", "Setup", "office_info", "world"]
 
 RENDER_FPS = 50
 """frames per simulated second of ``render_mode="rgb_array"``: the seed's 50 Hz control loop"""
+
+OFF_OFFICE = -1
+"""``info["true_office"]`` where the robot is on no office patch (``info["on_office"]`` is False then)"""
+
+
+def office_info(office: int | None) -> dict[str, Any]:
+    """The ``true_office`` and ``on_office`` of an info dict, for ``office`` (None: on no patch).
+
+    One type each at every step, so that a vector env can batch them: Gymnasium makes an info key's array
+    from its first value, and an int there cannot take a None.
+
+    >>> office_info(3), office_info(None)
+    ({'true_office': 3, 'on_office': True}, {'true_office': -1, 'on_office': False})
+    """
+    return {"true_office": OFF_OFFICE if office is None else int(office), "on_office": office is not None}
 
 
 @lru_cache(maxsize=16)
@@ -130,7 +145,7 @@ class EpisodeSeeds:
         return child
 
     def info(self) -> dict[str, int]:
-        return {"seed": int(self.root or 0), "episode_index": self.index}
+        return {"seed": int(self.root or 0), "episode_index": int(self.index)}
 
 
 class Frame:

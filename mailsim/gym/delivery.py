@@ -18,7 +18,7 @@ from gymnasium import spaces
 from mailsim.control.seed import SeedController
 from mailsim.episode import Episode, EpisodeResult
 from mailsim.gym.agent import AgentAction, AgentPlanner, AwaitingAction
-from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup, settings_of
+from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup, office_info, settings_of
 from mailsim.messages import Direction
 from mailsim.plan import PlanningContext, Situation
 from mailsim.task import RandomTargets, targets_of
@@ -57,7 +57,9 @@ class MailDeliveryEnv(gym.Env[Any, np.int64]):
     the step took, plus ``right_bonus`` per right delivery, minus ``wrong_penalty`` per wrong one.
     Terminated when the controller has delivered everything or the robot left the map; truncated at
     ``sim.max_time``. ``info`` holds ground truth for evaluation, not for the agent: ``true_office`` (under
-    the axle), ``t``, ``targets``, ``right``, ``wrong``, ``seed``, ``episode_index``, and ``outcome`` at the end.
+    the axle; :data:`~mailsim.gym.common.OFF_OFFICE`, -1, on no patch), ``on_office``, ``t``, ``targets``,
+    ``right``, ``wrong``, ``seed``, ``episode_index``, each of one type at every step as a vector env needs,
+    and ``outcome`` once the episode is over.
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": RENDER_FPS}  # noqa: RUF012 - as gym.Env
@@ -246,11 +248,11 @@ class MailDeliveryEnv(gym.Env[Any, np.int64]):
         task, sim = episode.task, episode.sim
         right = sum(d.correct for d in task.deliveries)
         info: dict[str, Any] = {
-            "true_office": sim.true_office(),
-            "t": sim.t,
-            "targets": task.targets,
-            "right": right,
-            "wrong": len(task.deliveries) - right,
+            **office_info(sim.true_office()),
+            "t": float(sim.t),
+            "targets": tuple(task.targets),
+            "right": int(right),
+            "wrong": len(task.deliveries) - int(right),
             **self._seeds.info(),
         }
         if episode.done:

@@ -18,7 +18,7 @@ from gymnasium import spaces
 from mailsim.camera import CameraReading
 from mailsim.config import Config
 from mailsim.episode import Episode
-from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup, settings_of
+from mailsim.gym.common import RENDER_FPS, EpisodeSeeds, Frame, Setup, office_info, settings_of
 from mailsim.messages import Action
 
 __all__ = ["LineFollowEnv"]
@@ -50,7 +50,8 @@ class LineFollowEnv(gym.Env[np.ndarray, np.ndarray]):
     in units of the distance at top speed (so at most about 1 a step), minus ``lost_penalty`` when the line is lost.
     Terminated when the robot leaves the map; truncated at ``sim.max_time``. ``info`` holds ground truth
     for evaluation: ``s`` (arc length along the line, m), ``offset`` (signed distance from it, m, left
-    positive), ``true_office``, ``t``, ``seed``, ``episode_index``.
+    positive), ``true_office`` (:data:`~mailsim.gym.common.OFF_OFFICE`, -1, on no patch), ``on_office``,
+    ``t``, ``seed``, ``episode_index``: each of one type at every step, as a vector env needs.
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": RENDER_FPS}  # noqa: RUF012 - as gym.Env
@@ -168,9 +169,9 @@ class LineFollowEnv(gym.Env[np.ndarray, np.ndarray]):
         episode = self._episode
         assert episode is not None
         return {
-            "s": s,
-            "offset": offset,
-            "true_office": self.world.spec.office_at(s, offset),  # as sim.true_office(), without projecting again
-            "t": episode.t,
+            "s": float(s),
+            "offset": float(offset),
+            **office_info(self.world.spec.office_at(s, offset)),  # as sim.true_office(), without projecting again
+            "t": float(episode.t),
             **self._seeds.info(),
         }

@@ -37,7 +37,7 @@ from mailsim.episode import Episode, draw_targets
 from mailsim.errors import MailsimError, UsageError
 from mailsim.frozen import frozen
 from mailsim.gym.agent import AgentAction
-from mailsim.gym.common import world
+from mailsim.gym.common import OFF_OFFICE, office_info, world
 from mailsim.gym.delivery import MailDeliveryEnv
 from mailsim.localize import BayesLocalizer
 from mailsim.messages import Direction, Outcome
@@ -55,8 +55,6 @@ __all__ = [
     "sample_transitions",
 ]
 
-OFF_OFFICE = -1
-"""the office of an outcome whose measurement was made off every office patch"""
 ENDED = -2
 """the office of an outcome in which the episode ended before the next decision (the robot left the map)"""
 
@@ -217,9 +215,8 @@ def sample_transitions(
     dt = table.dt
 
     def here(obs: Any, info: Mapping[str, Any]) -> tuple[int, int]:
-        office = info["true_office"]
         colour = int(np.argmax(obs["colour"])) if obs["colour"].any() else -1
-        return (OFF_OFFICE if office is None else int(office)), colour
+        return int(info["true_office"]), colour  # OFF_OFFICE off every patch
 
     for k in range(episodes):
         obs, info = env.reset(seed=seed if k == 0 else None)  # type: ignore[arg-type]
@@ -260,7 +257,7 @@ class SurrogateDeliveryEnv(MailDeliveryEnv):
 
     ``reset(seed=s)`` draws the targets as ``MailDelivery-v0`` does for ``s`` (the same targets) and the
     start and every outcome from ``s``'s ``surrogate`` stream. ``info`` holds the same keys;
-    ``true_office`` is the table's (None off every office). ``render()`` returns None.
+    ``true_office`` is the table's (:data:`OFF_OFFICE` off every office). ``render()`` returns None.
     """
 
     metadata: dict[str, Any] = {"render_modes": [], "render_fps": MailDeliveryEnv.metadata["render_fps"]}  # noqa: RUF012
@@ -420,11 +417,11 @@ class SurrogateDeliveryEnv(MailDeliveryEnv):
         state = self._sur
         assert state is not None
         info: dict[str, Any] = {
-            "true_office": None if state.office < 0 else state.office,
-            "t": state.t,
-            "targets": state.targets,
-            "right": state.right,
-            "wrong": state.wrong,
+            **office_info(None if state.office < 0 else state.office),
+            "t": float(state.t),
+            "targets": tuple(state.targets),
+            "right": int(state.right),
+            "wrong": int(state.wrong),
             **self._seeds.info(),
         }
         if state.done:
