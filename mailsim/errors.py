@@ -26,6 +26,9 @@ rendered the same way: ``f"exists; pass {param('resume')} to continue it"``.
      ├── ControllerError   a controller that cannot be found or loaded
      │    └── ContractError    a running controller that broke the contract (a wrong answer to a call)
      └── OutputError       an output file that cannot be written
+
+:class:`MailsimWarning` (a ``UserWarning``) says what mailsim did without, and why: a map cache folder it
+would not trust. The command line prints it as one line, ``mailsim: warning: ...``.
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ __all__ = [
     "ControllerCrash",
     "ControllerError",
     "MailsimError",
+    "MailsimWarning",
     "MapError",
     "OutputError",
     "UsageError",
@@ -136,6 +140,10 @@ class ControllerCrash(Exception):
 
 class OutputError(MailsimError):
     """An output path that cannot be written."""
+
+
+class MailsimWarning(UserWarning):
+    """Something mailsim went on without, and said so once (a map cache folder it would not use)."""
 
 
 def closest(word: str, choices: Iterable[str]) -> str | None:

@@ -1,10 +1,13 @@
-"""The on-disk cache of maps and floors: same world as a fresh load, rebuilt when broken, off on request."""
+"""The on-disk cache of maps and floors: same world as a fresh load, rebuilt when broken, off on request, data
+only (a planted pickle runs nothing), and not used from a folder others can write or that is not the user's."""
 
 from __future__ import annotations
 
 import os
+import pickle
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +15,7 @@ import pytest
 from support import GALBRAITH
 
 from mailsim.camera import Camera
+from mailsim.errors import MailsimWarning
 from mailsim.sim import World
 
 
@@ -47,7 +51,7 @@ def mapped(world: World) -> bool:
 def test_a_cached_world_is_the_world_loaded_afresh(cache: Path, galbraith: World) -> None:
     first = World.load(GALBRAITH)
     entries = sorted(p.name for p in cache.iterdir())
-    assert [n.split(".", 1)[1] for n in entries] == ["floor.npy", "map.pickle"]
+    assert [n.split(".", 1)[1] for n in entries] == ["floor.npy", "map.json"]
     second = World.load(GALBRAITH)
     assert mapped(second)  # it came from the cache
     same_world(second, galbraith)
@@ -58,7 +62,7 @@ def test_a_broken_entry_is_rebuilt_silently(cache: Path, galbraith: World) -> No
     World.load(GALBRAITH)
     table, meta = sorted(cache.iterdir())
     table.write_bytes(table.read_bytes()[:1000])  # truncated
-    meta.write_bytes(b"not a pickle")
+    meta.write_bytes(b'{"format": 1, "spec": {"name": "galbraith"')  # cut short
     rebuilt = World.load(GALBRAITH)
     assert not mapped(rebuilt)
     same_world(rebuilt, galbraith)
@@ -101,3 +105,88 @@ def test_no_cache_flag_writes_nothing(cache: Path) -> None:
     done = subprocess.run([sys.executable, "-m", "mailsim", *args], capture_output=True, check=False)
     assert done.returncode == 1  # the episode ran (and timed out, as 2 s must)
     assert not cache.exists()
+
+
+class Planted:
+    """What an attacker with write access to a cache folder would leave there: unpickled, it runs a command."""
+
+    def __init__(self, command: str) -> None:
+        self.command = command
+
+    def __reduce__(self) -> tuple[object, tuple[str]]:
+        return os.system, (self.command,)
+
+
+def test_a_planted_pickle_runs_nothing_and_its_entry_is_rebuilt(cache: Path, tmp_path: Path) -> None:
+    World.load(GALBRAITH)  # filled as a run fills it
+    ran = tmp_path / "ran"
+    payload = pickle.dumps(Planted(f"touch {ran}"))
+    (table,) = cache.glob("*.floor.npy")
+    key = table.name.split(".")[0]
+    for name in (f"{key}.map.json", f"{key}.map.pickle"):  # (the second where mailsim once kept the map)
+        (cache / name).write_bytes(payload)
+    np.save(table, np.array([Planted(f"touch {ran}")], dtype=object), allow_pickle=True)
+    args = ["run", "--map", str(GALBRAITH), "--deliver", "7", "9", "0", "--seed", "1", "-q"]
+    env = {**os.environ, "MAILSIM_CACHE_DIR": str(cache)}
+    done = subprocess.run(
+        [sys.executable, "-m", "mailsim", *args], capture_output=True, text=True, env=env, check=False
+    )
+    assert not ran.exists()  # nothing in the cache was run
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.splitlines()[-1].startswith("success: all 3 delivered at the right offices")
+    assert done.stderr == ""  # rebuilt without a word
+    assert mapped(World.load(GALBRAITH))  # and written again, as data
+
+
+def test_a_folder_others_can_write_is_not_used_and_said_so_once(
+    cache: Path, galbraith: World, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.delenv("_MAILSIM_CACHE_REFUSED", raising=False)
+    cache.mkdir(mode=0o700)
+    cache.chmod(0o777)  # (mkdir's mode gives way to the umask)
+    with pytest.warns(MailsimWarning) as said:
+        world = World.load(GALBRAITH)
+    assert [str(w.message) for w in said] == [
+        f"not using the map cache {cache}: others can write it (drwxrwxrwx), and mailsim would load what it "
+        "holds; maps are loaded afresh (set MAILSIM_CACHE_DIR to a folder only you can write, or MAILSIM_NO_CACHE=1)"
+    ]
+    same_world(world, galbraith)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert not mapped(World.load(GALBRAITH))  # once: and never from the folder
+    assert list(cache.iterdir()) == []
+    cache.chmod(0o720)  # the group's write is as much a way in
+    monkeypatch.delenv("_MAILSIM_CACHE_REFUSED")
+    with pytest.warns(MailsimWarning, match=r"others can write it \(drwx-w----\)"):
+        World.load(GALBRAITH)
+
+
+def test_a_folder_of_another_user_is_not_used(cache: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("_MAILSIM_CACHE_REFUSED", raising=False)
+    cache.mkdir(mode=0o700)
+    owner = cache.stat().st_uid
+    monkeypatch.setattr(os, "getuid", lambda: owner + 1)  # as another user sees it
+    with pytest.warns(MailsimWarning, match=f"{cache}: it belongs to another user \\(uid {owner}\\)"):
+        assert not mapped(World.load(GALBRAITH))
+    assert list(cache.iterdir()) == []
+
+
+def test_the_command_line_says_so_in_one_line_and_a_sweep_s_workers_not_again(cache: Path, tmp_path: Path) -> None:
+    cache.mkdir(mode=0o700)
+    cache.chmod(0o777)
+    env = {**os.environ, "MAILSIM_CACHE_DIR": str(cache)}
+    env.pop("_MAILSIM_CACHE_REFUSED", None)
+    out = tmp_path / "t.csv"
+    args = ["sweep", "--map", str(GALBRAITH), "--deliver", "7", "--episodes", "2", "--workers", "2"]
+    args += ["--max-time", "5", "--seed", "1", "--out", str(out), "-q"]
+    done = subprocess.run(
+        [sys.executable, "-m", "mailsim", *args], capture_output=True, text=True, env=env, check=False
+    )
+    assert done.returncode == 0, done.stderr
+    warned = [line for line in done.stderr.splitlines() if "warning" in line]
+    assert warned == [
+        f"mailsim: warning: not using the map cache {cache}: others can write it (drwxrwxrwx), and mailsim would "
+        "load what it holds; maps are loaded afresh (set MAILSIM_CACHE_DIR to a folder only you can write, or "
+        "MAILSIM_NO_CACHE=1)"
+    ]
+    assert list(cache.iterdir()) == []

@@ -22,7 +22,14 @@ from typing import Annotated, Any
 import typer
 
 from mailsim._version import __version__
-from mailsim.cli.common import Terminated, cli_message, freeze_start_up, sigterm_as_interrupt, start_up
+from mailsim.cli.common import (
+    Terminated,
+    cli_message,
+    freeze_start_up,
+    sigterm_as_interrupt,
+    start_up,
+    warnings_as_lines,
+)
 from mailsim.errors import ContractError, ControllerCrash, MailsimError
 
 __all__ = ["COMMANDS", "app", "build_app", "main"]
@@ -212,7 +219,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt as exc:
         return _interrupted(exc)
     try:
-        with sigterm_as_interrupt() as terminated:
+        with sigterm_as_interrupt() as terminated, warnings_as_lines():
             status = command.main(args=args, prog_name="mailsim", standalone_mode=False)
         if terminated and status == 130:  # Typer returns 130 for any KeyboardInterrupt
             return _interrupted(Terminated())

@@ -6,6 +6,7 @@ import gc
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -15,7 +16,7 @@ from typing import Annotated, Any, TextIO
 import typer
 
 from mailsim.cli.complete import complete_map, complete_setting
-from mailsim.errors import MailsimError
+from mailsim.errors import MailsimError, MailsimWarning
 
 MapOption = Annotated[
     Path,
@@ -192,6 +193,23 @@ def cli_message(error: MailsimError) -> str:
 def err(line: str) -> None:
     """One line on stderr."""
     print(line, file=sys.stderr, flush=True)
+
+
+@contextmanager
+def warnings_as_lines() -> Iterator[None]:
+    """mailsim's own warnings (:class:`~mailsim.errors.MailsimWarning`) shown as the command line's own are,
+    one line ``mailsim: warning: ...`` on stderr; any other warning as Python shows it."""
+    with warnings.catch_warnings():
+        python_s = warnings.showwarning
+
+        def show(message: Warning | str, category: type[Warning], *where: Any, **more: Any) -> None:
+            if issubclass(category, MailsimWarning):
+                err(f"mailsim: warning: {message}")
+            else:
+                python_s(message, category, *where, **more)
+
+        warnings.showwarning = show
+        yield
 
 
 def warn_unread_planner(controller: object, name: str) -> None:
