@@ -12,7 +12,7 @@ from collections.abc import Callable
 from packaging.requirements import Requirement
 from packaging.utils import canonicalize_name
 from packaging.version import Version
-from support import ROOT, pins
+from support import REQUIREMENTS, ROOT, pins
 
 TOOLS = ("ruff", "mypy", "types-pyyaml")
 """the linter, the type checker and the stubs it reads: exact versions, moved on purpose"""
@@ -88,6 +88,11 @@ def test_the_newest_check_names_the_release_that_broke_the_suite() -> None:
     assert blame(lambda: False) == ("not a release", [])
 
 
-def test_the_newest_check_upgrades_the_tools_pyproject_pins() -> None:
+def test_the_newest_check_upgrades_the_tools_pyproject_pins_and_reads_pip_s_freeze() -> None:
     script = runpy.run_path(str(ROOT / ".ci" / "newest"))
     assert script["exact_pins"]((ROOT / "pyproject.toml").read_text(encoding="utf-8")) == sorted(TOOLS)
+    frozen = "Jinja2==3.1.6\nmailsim @ file:///home/me/mailsim\ntypes-PyYAML==6.0.12.20261217\n"
+    assert script["read_pins"](frozen) == {"jinja2": "3.1.6", "types-pyyaml": "6.0.12.20261217"}
+    assert {n: str(v) for n, v in pins("tested.txt").items()} == script["read_pins"](
+        (REQUIREMENTS / "tested.txt").read_text(encoding="utf-8")
+    )
