@@ -121,7 +121,10 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=10.0, help="wall seconds per measurement")
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
-    print(f"{os.cpu_count()} cores, {sys.platform}, {args.seconds:g} s a measurement, {args.workers} workers")
+    print(
+        f"{os.cpu_count()} cores, {sys.platform}, {args.seconds:g} s a measurement, {args.workers} workers, "
+        f"load average {load()} at the start"
+    )
     baselines = {
         "mailsim/LineFollow-v0": baseline_line(args.seconds),
         "mailsim/MailDelivery-v0": baseline_delivery(args.seconds),
@@ -142,6 +145,12 @@ def main() -> None:
     print(
         f"mailsim/MailDeliverySurrogate-v0 single: {fast:.0f} steps/s, {fast / full:.0f}x MailDelivery-v0's {full:.1f}"
     )
+    print(f"load average {load()} at the end (other work on the machine shifts the ratios)")
+
+
+def load() -> str:
+    """The machine's 1-minute load average, or ``?`` where the OS does not say."""
+    return f"{os.getloadavg()[0]:.1f}" if hasattr(os, "getloadavg") else "?"
 
 
 if __name__ == "__main__":
