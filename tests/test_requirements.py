@@ -96,3 +96,11 @@ def test_the_newest_check_upgrades_the_tools_pyproject_pins_and_reads_pip_s_free
     assert {n: str(v) for n, v in pins("tested.txt").items()} == script["read_pins"](
         (REQUIREMENTS / "tested.txt").read_text(encoding="utf-8")
     )
+
+
+def test_the_readme_s_test_command_installs_the_tested_set() -> None:
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = readme.split("## Quickstart", 1)[1].split("```sh\n", 1)[1].split("```", 1)[0]
+    commands = [line for line in block.splitlines() if line.strip()]  # as .ci/run reads them
+    assert len(commands) == 2
+    assert commands[1] == 'python -m pip install ".[test]" -c tests/requirements/tested.txt && python -m pytest'
