@@ -169,8 +169,8 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
                     n_workers=workers,
                     threads_per_worker=1,
                     processes=True,
-                    # The scheduler serves HTTP whatever this says (None means Dask's 8787, with a warning when
-                    # another cluster on the machine holds it): a free port of the loopback, unannounced.
+                    # The scheduler serves HTTP whatever this says: None takes Dask's 8787, and warns when another
+                    # cluster on the machine holds it. A free port of the loopback takes none from anyone.
                     dashboard_address="127.0.0.1:0",
                     silence_logs=logging.WARNING,
                 )
