@@ -285,8 +285,10 @@ def test_ros_help_shows_the_nodes_own_arguments_in_its_usage(cli: Cli) -> None:
     lines = cli("ros", "--help").out.splitlines()
     first = next(i for i, line in enumerate(lines) if "Usage:" in line)
     usage = " ".join(lines[first : first + 2])  # the usage may wrap at the terminal's width
-    targets = "{NODE.py|PACKAGE_DIR[:EXE]|LAUNCH.launch.py...}"
-    assert usage.split() == ["Usage:", "mailsim", "ros", "[OPTIONS]", targets, "[--", "ARGS]"]
+    targets = "NODE.py|PACKAGE_DIR[:EXE]|LAUNCH.launch.py..."
+    words = usage.split()
+    words[4] = words[4].removeprefix("{").removesuffix("}")  # Typer from 0.23 braces an argument taking many
+    assert words == ["Usage:", "mailsim", "ros", "[OPTIONS]", targets, "[--", "ARGS]"]
 
 
 # --- bad input: one line on stderr, exit 2, nothing on stdout -----------------------------------------
