@@ -18,14 +18,14 @@ import time
 from collections import deque
 from collections.abc import Callable, Sequence
 from types import TracebackType
-from typing import Any, NamedTuple, NoReturn
+from typing import Any, NamedTuple, NoReturn, Protocol
 
 import numpy as np
 
 from mailsim._version import __version__
 from mailsim.camera import single_threaded_blas
 from mailsim.config import Config, to_dict
-from mailsim.control.base import Controller, ControllerContext
+from mailsim.control.base import Controller, ControllerContext, MessageSink
 from mailsim.errors import ContractError
 from mailsim.frozen import frozen
 from mailsim.localize import most_likely
@@ -53,6 +53,7 @@ __all__ = [
     "Episode",
     "EpisodeResult",
     "Event",
+    "Observer",
     "Step",
     "check_targets",
     "run_episode",
@@ -193,16 +194,36 @@ def draw_targets(world: World, targets: Targets, seed: SeedLike) -> tuple[int, .
     return checked
 
 
+class Observer(Protocol):
+    """What watches an episode as it runs (a recorder): it is shown each step, each event and each ROS message,
+    and changes nothing. An :class:`Episode` given one calls it; given none, it pays nothing for it."""
+
+    def stepped(self, t: float, pose: Pose, action: Action | None, reading: CameraReading) -> None:
+        """At time ``t`` the robot stands at ``pose`` after driving ``action`` for a step (None: the start, before
+        the first step), and the camera reads ``reading``."""
+
+    def event(self, event: Event) -> None:
+        """``event`` was recorded (with its ground truth), as it happened."""
+
+    def message(self, t: float, topic: str, type_name: str, msg: dict[str, Any]) -> None:
+        """The controller sent or received a ROS message at ``t`` (see :data:`~mailsim.control.base.MessageSink`)."""
+
+
 class _Log:
     """The episode's :class:`~mailsim.control.base.Recorder`: events with ground truth added."""
 
     def __init__(
-        self, sim: Simulation, controller_name: str = "", on_event: Callable[[Event], None] | None = None
+        self,
+        sim: Simulation,
+        controller_name: str = "",
+        on_event: Callable[[Event], None] | None = None,
+        observer: Observer | None = None,
     ) -> None:
         self.sim = sim
         self.events: list[Event] = []
         self.controller_name = controller_name
         self._on_event = on_event
+        self._observer = observer
         self._colour_of = [o.colour for o in sim.world.spec.offices]
         self._names = sim.world.spec.colour_names
 
@@ -211,6 +232,8 @@ class _Log:
         self.events.append(event)
         if self._on_event is not None:
             self._on_event(event)
+        if self._observer is not None:
+            self._observer.event(event)
 
     def detected(self, t: float) -> None:
         self.add(Event(t, EventKind.DETECTED, {"true_office": self.sim.camera_office()}))
@@ -283,7 +306,9 @@ def _index_below(value: object, n: int) -> bool:
         return False
 
 
-def controller_context(sim: Simulation, targets: tuple[int, ...], recorder: _Log) -> ControllerContext:
+def controller_context(
+    sim: Simulation, targets: tuple[int, ...], recorder: _Log, messages: MessageSink | None = None
+) -> ControllerContext:
     """What a controller is told about ``sim``'s map and task at the start of an episode."""
     spec = sim.world.spec
     colours = spec.office_colours
@@ -299,6 +324,7 @@ def controller_context(sim: Simulation, targets: tuple[int, ...], recorder: _Log
         offices=tuple(OfficeSpot(o.s, o.length, c) for o, c in zip(spec.offices, colours, strict=True)),
         loop_length=spec.loop.length,
         odometry=_odometry(sim),
+        messages=messages,
     )
 
 
@@ -359,6 +385,9 @@ class Episode:
         lockstep: step this episode together with others on the same world (see :func:`step_together`).
         on_event: called with each event as it is recorded, from the controller's first report on (the CLI
             keeps the log lines so, and a crash leaves the log up to it).
+        observer: shown the start and every step, every event and every ROS message the controller hands to
+            :attr:`ControllerContext.messages <mailsim.control.base.ControllerContext.messages>` (a recorder:
+            see :class:`Observer`).
 
     Raises:
         UsageError: a target the map lacks; ConfigError: a config the map cannot carry (a camera that
@@ -380,6 +409,7 @@ class Episode:
         record_trajectory: bool = True,
         lockstep: Lockstep | None = None,
         on_event: Callable[[Event], None] | None = None,
+        observer: Observer | None = None,
     ) -> None:
         self.task = task = DeliveryTask(draw_targets(world, targets, seed), config.sim.max_time, config.sim.dt)
         self._max_steps = task.max_steps
@@ -387,8 +417,13 @@ class Episode:
         self.world, self.config, self.seed, self.controller_name = world, config, seed, controller_name
         self.sim = sim = Simulation(world, config) if lockstep is None else lockstep.simulation(config)
         self.reading = sim.reset(seed)
-        self._log = _Log(sim, controller_name, on_event)
-        self.context = controller_context(sim, self.task.targets, self._log)
+        self._observer = observer
+        if observer is not None:
+            observer.stepped(sim.t, sim.pose, None, self.reading)
+        self._log = _Log(sim, controller_name, on_event, observer)
+        self.context = controller_context(
+            sim, self.task.targets, self._log, None if observer is None else observer.message
+        )
         self._poses: list[Pose] | None = [sim.pose] if record_trajectory else None
         self._recent: deque[Pose] = deque([sim.pose], maxlen=RECENT_STEPS)
         self.terminated = sim.off_map  # a start past the floor's edge ends the episode before it begins
@@ -469,6 +504,8 @@ class Episode:
         sim = self.sim
         pose = sim._pose  # sim.pose, without the property call a step
         self.reading = reading
+        if self._observer is not None:
+            self._observer.stepped(sim.t, pose, action, reading)
         self._recent.append(pose)
         if reading.line_idx == 0:
             self._dark(abs(sim.robot.v) * sim.dt)  # the speed driven: the command within the robot's limits
@@ -628,6 +665,7 @@ def run_episode(
     controller_name: str = "seed",
     record_trajectory: bool = True,
     on_event: Callable[[Event], None] | None = None,
+    observer: Observer | None = None,
 ) -> EpisodeResult:
     """Run one episode of ``controller`` delivering to ``targets`` on ``world``.
 
@@ -640,6 +678,7 @@ def run_episode(
         controller_name: how the result names the controller.
         record_trajectory: keep every pose (for pictures).
         on_event: called with each event as it is recorded (see :class:`Episode`).
+        observer: shown every step, event and ROS message (a recorder: see :class:`Episode`).
 
     With the numpy camera gather, BLAS runs on one thread during the episode (see
     :func:`~mailsim.camera.single_threaded_blas`).
@@ -667,6 +706,7 @@ def run_episode(
             controller_name=controller_name,
             record_trajectory=record_trajectory,
             on_event=on_event,
+            observer=observer,
         ) as episode,
     ):
         return episode.play()

@@ -2,7 +2,8 @@
 
 Each episode a controller is :meth:`~Controller.reset` with a :class:`ControllerContext` (the map's
 offices, their colours and places along the loop, the delivery targets, the config, its own random
-stream and a :class:`Recorder` for the events it wants in the log), then asked to
+stream and a :class:`Recorder` for the events it wants in the log; while the episode is recorded, a
+:data:`MessageSink` for the ROS messages it sends and receives), then asked to
 :meth:`~Controller.act` on every camera reading. It answers an :class:`~mailsim.messages.Action`: the
 velocity command for the next step, a delivery if it makes one now, and ``done`` when it has finished.
 A controller that holds resources (a child process, a file) releases them in an optional ``close()``,
@@ -14,7 +15,7 @@ This module imports no numpy, pymunk or Pillow at run time: a light process can 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 from mailsim.config import Config, Timings
 from mailsim.frozen import frozen
@@ -23,7 +24,12 @@ from mailsim.messages import RGB, Action, CameraReading, Delivery, Direction, Od
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["Action", "Controller", "ControllerContext", "Delivery", "Recorder", "Timings"]
+__all__ = ["Action", "Controller", "ControllerContext", "Delivery", "MessageSink", "Recorder", "Timings"]
+
+MessageSink = Callable[[float, str, str, dict[str, Any]], None]
+"""Where a controller that speaks ROS hands each message it sends or receives, as ``sink(t, topic, type, msg)``:
+``t`` in simulated seconds, ``type`` as its client library names it (``std_msgs/Float64``,
+``std_msgs/msg/Float64``), ``msg`` JSON-ready and tagged with that type (``{"_t": type, "data": 1.0}``)."""
 
 
 class Recorder(Protocol):
@@ -70,6 +76,9 @@ class ControllerContext:
     """the loop's length along the line, metres"""
     odometry: Callable[[], Odometry] | None = None
     """the robot's wheel odometry now (what a ROS robot publishes on ``/odom``); None in hand-made contexts"""
+    messages: MessageSink | None = None
+    """where to hand the ROS messages the controller sends and receives while the episode is recorded; None when
+    it is not (then there is nothing to hand them to, and nothing to pay for)"""
 
     def inward_for(self, direction: Direction) -> float:
         """The doors' side while travelling ``direction``: +1 left, -1 right (it flips on a U-turn)."""

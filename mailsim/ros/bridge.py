@@ -227,6 +227,8 @@ class RosNodes:
         cfg: RosConfig = ctx.config.ros
         self.cfg, self.dt, self.recorder = cfg, ctx.config.sim.dt, ctx.recorder
         self.odometry = ctx.odometry
+        self.sink = ctx.messages
+        """where the messages the nodes send and receive go while the episode is recorded (None: it is not)"""
         self.n_targets, self.targets = len(ctx.targets), tuple(ctx.targets)
         python = interpreter(cfg.python)
         self.names: list[dict[int, str]] = [{} for _ in self.runs]
@@ -379,12 +381,16 @@ class RosNodes:
 
     def _contact(self, reading: CameraReading, t: float) -> None:
         if t >= self.next_frame - EPS:
+            sent: set[tuple[str, str]] = set()
             for i, subs in enumerate(self.subs):
                 for topic, type_name in subs.items():
                     if topic in OFFERED:
                         msg = camera_message(topic, type_name, reading)
                         if msg is not None:
                             self.routed[i].append([topic, type_name, msg])
+                            if self.sink is not None and (topic, type_name) not in sent:  # once for all its nodes
+                                sent.add((topic, type_name))
+                                self.sink(t, topic, type_name, msg)
                     elif topic in ROBOT and self.clients[i] == "rclpy":
                         msg = self._robot_message(topic, type_name, t)
                         if msg is not None:
@@ -577,6 +583,8 @@ class RosNodes:
             k += 1
             kind = type(record)
             if kind is Publish:
+                if self.sink is not None:
+                    self.sink(stamp, record.topic, record.type, record.msg)
                 if record.topic == CMD_VEL and record.type in self.drives[i]:
                     self.v, self.w, others = velocity(record.msg)
                     if not (math.isfinite(self.v) and math.isfinite(self.w)):
