@@ -31,7 +31,7 @@ LAYERS: list[set[str]] = [
     {"plan"},
     {"control"},
     {"task", "ros"},
-    {"episode"},
+    {"episode", "record"},
     {"render", "sweep"},
     {"cli", "gym"},
     {"__main__"},

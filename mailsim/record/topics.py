@@ -1,0 +1,277 @@
+"""A recording's topics and messages, in standard ROS types, for one ROS (a :class:`~mailsim.record.store.Store`).
+
+Times are simulated: a message at simulated time ``t`` is stamped, and logged in the bag, at
+``1600000000 s + t``, the wall clock a ROS node's process reads (so a node's own stamps and the recording's
+agree). Frames (:mod:`mailsim.record.observe`) give ``/clock``, ``/tf``, ``/odom``, the ground truth, the
+camera's view and, for a controller that speaks no ROS (every built-in one), the camera topics in the course's
+current types and ``/cmd_vel``; a ROS node's own messages stand for those. Events give ``/mailsim/events``,
+the belief, the state, ``/rosout`` and the delivery flags.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from typing import Any, NamedTuple
+
+from mailsim.messages import EventKind, Pose
+from mailsim.record import markers
+from mailsim.record.observe import Frame, Recording
+from mailsim.record.store import Store, ros2_name
+from mailsim.ros.process import WALL_EPOCH
+
+__all__ = ["EPOCH_NS", "Message", "Topic", "messages", "stamp_ns"]
+
+EPOCH_NS = round(WALL_EPOCH) * 1_000_000_000
+"""The recording's time 0: the wall clock of a ROS node's process at simulated time 0, nanoseconds."""
+TRAIL_PERIOD = 1.0
+"""simulated seconds between two messages of the trail"""
+ODOM, BASE, CAMERA = "odom", "base_footprint", "camera"
+"""the frames: the map's, the robot's (the wheel axle's midpoint, on the floor), the camera footprint's centre"""
+
+ROS1_LEVELS = {"DEBUG": 1, "INFO": 2, "WARN": 4, "ERROR": 8, "FATAL": 16}
+ROS2_LEVELS = {"DEBUG": 10, "INFO": 20, "WARN": 30, "ERROR": 40, "FATAL": 50}
+PRINTED = {"stdout": "INFO", "stderr": "ERROR"}
+"""the level in ``/rosout`` of what a node printed (its stream)"""
+_CONSOLE = re.compile(r"^\[[A-Z]+\](?: \[[^\]]*\])+: ")
+"""the prefix a client library prints before a log line's text: ``[INFO] [1600000006.58, 1600000006.58]: ``"""
+
+
+class Topic(NamedTuple):
+    name: str
+    type: str
+    """as rosbags names it: ``std_msgs/msg/String``"""
+    latched: bool = False
+    """published once, for late subscribers too (ROS 1's latch, ROS 2's transient-local durability)"""
+
+
+class Message(NamedTuple):
+    t_ns: int
+    """bag time, nanoseconds since the epoch"""
+    topic: str
+    message: object
+
+
+def stamp_ns(t: float) -> int:
+    """The bag time of simulated time ``t`` (seconds), nanoseconds."""
+    return EPOCH_NS + round(t * 1e9)
+
+
+class _Make:
+    """The recording's own messages, made directly from the store's classes (the frames' are many)."""
+
+    def __init__(self, store: Store) -> None:
+        self.store, self.ros2 = store, store.ros2
+        types: dict[str, Any] = store.types.types
+        self.Time = types["builtin_interfaces/msg/Time"]
+        self.Header = types["std_msgs/msg/Header"]
+        self.Vector3 = types["geometry_msgs/msg/Vector3"]
+        self.Point = types["geometry_msgs/msg/Point"]
+        self.Quaternion = types["geometry_msgs/msg/Quaternion"]
+        self.Pose = types["geometry_msgs/msg/Pose"]
+        self.Twist = types["geometry_msgs/msg/Twist"]
+        self.types = types
+        self.zeros = store.build("geometry_msgs/msg/PoseWithCovariance", {}).covariance  # type: ignore[attr-defined]
+
+    def time(self, ns: int) -> Any:
+        return self.Time(ns // 1_000_000_000, ns % 1_000_000_000)
+
+    def header(self, ns: int, frame: str) -> Any:
+        return self.Header(self.time(ns), frame) if self.ros2 else self.Header(0, self.time(ns), frame)
+
+    def header_dict(self, ns: int, frame: str) -> dict[str, Any]:
+        return {"stamp": {"_time": ns}, "frame_id": frame}
+
+    def pose(self, p: Pose) -> Any:
+        h = p.theta / 2
+        return self.Pose(self.Point(p.x, p.y, 0.0), self.Quaternion(0.0, 0.0, math.sin(h), math.cos(h)))
+
+    def twist(self, v: float, w: float) -> Any:
+        return self.Twist(self.Vector3(v, 0.0, 0.0), self.Vector3(0.0, 0.0, w))
+
+    def transform(self, ns: int, parent: str, child: str, x: float, y: float, theta: float) -> Any:
+        h = theta / 2
+        t = self.types["geometry_msgs/msg/Transform"](
+            self.Vector3(x, y, 0.0), self.Quaternion(0.0, 0.0, math.sin(h), math.cos(h))
+        )
+        return self.types["geometry_msgs/msg/TransformStamped"](self.header(ns, parent), child, t)
+
+    def tf(self, *transforms: Any) -> Any:
+        return self.types["tf2_msgs/msg/TFMessage"](list(transforms))
+
+    def array(self, values: list[float], label: str = "") -> Any:
+        dims = [{"label": label, "size": len(values), "stride": len(values)}] if label else []
+        return self.store.build("std_msgs/msg/Float64MultiArray", {"layout": {"dim": dims}, "data": values})
+
+    def string(self, text: str) -> Any:
+        return self.types["std_msgs/msg/String"](text)
+
+    def markers(self, items: list[dict[str, Any]]) -> Any:
+        return self.store.build("visualization_msgs/msg/MarkerArray", {"markers": items})
+
+    def log(self, ns: int, name: str, level: str, text: str, file: str = "") -> Any:
+        if self.ros2:
+            fields = {"stamp": {"_time": ns}, "level": ROS2_LEVELS[level], "name": name, "msg": text, "file": file}
+            return self.store.build("rcl_interfaces/msg/Log", fields)
+        fields = {"header": self.header_dict(ns, ""), "level": ROS1_LEVELS[level], "name": name, "msg": text}
+        return self.store.build("rosgraph_msgs/msg/Log", {**fields, "file": file})
+
+
+def messages(recording: Recording, store: Store) -> tuple[list[Topic], list[Message], list[str]]:
+    """The recording's topics, its messages in time order, and what was left out (one line each: a message
+    type this ROS lacks, a second type on one topic)."""
+    make = _Make(store)
+    out: list[Message] = []
+    topics: dict[str, Topic] = {}
+    left_out: list[str] = []
+
+    def add(t: float, topic: Topic, message: object) -> None:
+        topics.setdefault(topic.name, topic)
+        out.append(Message(stamp_ns(t), topic.name, message))
+
+    _static(recording, make, add)
+    _frames(recording, make, add)
+    _events(recording, make, add)
+    for t, name, type_name, msg in recording.messages:
+        kept = topics.get(name)
+        if not store.has(type_name):
+            note = f"{name}: {type_name} is not a standard message of ROS {'2 Jazzy' if store.ros2 else '1 Noetic'}"
+        elif kept is not None and kept.type != ros2_name(type_name):
+            note = f"{name}: a second type, {type_name}, on a topic recorded as {kept.type}"
+        else:
+            add(t, Topic(name, ros2_name(type_name)), store.build(type_name, msg))
+            continue
+        if note not in left_out:
+            left_out.append(note)
+    out.sort(key=lambda m: m.t_ns)  # stable: at one time, in the order made
+    return list(topics.values()), out, left_out
+
+
+def _static(recording: Recording, make: _Make, add: Any) -> None:
+    ns = stamp_ns(0.0)
+    camera = recording.config.camera
+    add(
+        0.0,
+        Topic("/tf_static", "tf2_msgs/msg/TFMessage", True),
+        make.tf(make.transform(ns, BASE, CAMERA, camera.ahead, 0.0, 0.0)),
+    )
+    add(
+        0.0,
+        Topic("/mailsim/map", "visualization_msgs/msg/MarkerArray", True),
+        make.markers(markers.map_markers(recording.world, make.header_dict(ns, ODOM))),
+    )
+
+
+def _frames(recording: Recording, make: _Make, add: Any) -> None:
+    ros2, own = make.ros2, not recording.speaks_ros
+    camera, dt = recording.config.camera, recording.dt
+    clock = Topic("/clock", "rosgraph_msgs/msg/Clock")
+    tf = Topic("/tf", "tf2_msgs/msg/TFMessage")
+    odom = Topic("/odom", "nav_msgs/msg/Odometry")
+    truth = Topic("/mailsim/ground_truth", "geometry_msgs/msg/PoseStamped")
+    view = Topic("/mailsim/camera_view", "visualization_msgs/msg/MarkerArray")
+    trail_topic = Topic("/mailsim/trail", "visualization_msgs/msg/MarkerArray")
+    cmd_vel = Topic("/cmd_vel", "geometry_msgs/msg/TwistStamped" if ros2 else "geometry_msgs/msg/Twist")
+    rgb_topic = Topic("/mean_img_rgb", "std_msgs/msg/Float64MultiArray")
+    line_topic = Topic("/line_idx", "std_msgs/msg/UInt32")
+    types: dict[str, Any] = make.types
+    Clock, Odometry, PoseStamped = (
+        types["rosgraph_msgs/msg/Clock"],
+        types["nav_msgs/msg/Odometry"],
+        types["geometry_msgs/msg/PoseStamped"],
+    )
+    PoseCov, TwistCov = types["geometry_msgs/msg/PoseWithCovariance"], types["geometry_msgs/msg/TwistWithCovariance"]
+    TwistStamped, UInt32 = types["geometry_msgs/msg/TwistStamped"], types["std_msgs/msg/UInt32"]
+    MarkerArray, ColorRGBA, Point = (
+        types["visualization_msgs/msg/MarkerArray"],
+        types["std_msgs/msg/ColorRGBA"],
+        types["geometry_msgs/msg/Point"],
+    )
+    store, zero = make.store, make.header_dict(0, CAMERA)
+    view_marker = store.template(
+        "visualization_msgs/msg/Marker", markers.camera_view(zero, camera.length, camera.width, (0, 0, 0))[0]
+    )
+    trail_marker = store.template("visualization_msgs/msg/Marker", markers.trail(zero, [])[0])
+    trail: list[Pose] = []
+    points: list[Any] = []
+    next_trail = 0.0
+    for frame in recording.kept_frames():
+        t, p = frame.t, frame.pose
+        ns = stamp_ns(t)
+        v, w = _driven(frame, dt)
+        pose = make.pose(p)
+        add(t, clock, Clock(make.time(ns)))
+        add(t, tf, make.tf(make.transform(ns, ODOM, BASE, p.x, p.y, p.theta)))
+        add(
+            t,
+            odom,
+            Odometry(make.header(ns, ODOM), BASE, PoseCov(pose, make.zeros), TwistCov(make.twist(v, w), make.zeros)),
+        )
+        add(t, truth, PoseStamped(make.header(ns, ODOM), pose))
+        rgb = frame.reading.rgb
+        tint = ColorRGBA(*(min(max(c / 255.0, 0.0), 1.0) for c in rgb), markers.VIEW_ALPHA)
+        add(t, view, MarkerArray([view_marker(header=make.header(ns, CAMERA), color=tint)]))
+        if own:
+            command = make.twist(*(frame.action[:2] if frame.action is not None else (0.0, 0.0)))
+            add(t, cmd_vel, TwistStamped(make.header(ns, BASE), command) if ros2 else command)
+            add(t, rgb_topic, make.array([float(c) for c in rgb]))
+            add(t, line_topic, UInt32(int(frame.reading.line_idx)))
+        if not trail or math.hypot(p.x - trail[-1].x, p.y - trail[-1].y) >= markers.TRAIL_SPACING:
+            trail.append(p)
+            points.append(Point(p.x, p.y, markers.TRAIL_HEIGHT))
+        if t >= next_trail - 1e-9 and len(trail) > 1:
+            now = points if trail[-1] is p else [*points, Point(p.x, p.y, markers.TRAIL_HEIGHT)]
+            add(t, trail_topic, MarkerArray([trail_marker(header=make.header(ns, ODOM), points=list(now))]))
+            next_trail = t + TRAIL_PERIOD
+
+
+def _driven(frame: Frame, dt: float) -> tuple[float, float]:
+    """The velocity the robot drove over the step that ended at ``frame``: (m/s forward, rad/s)."""
+    if frame.step == 0:
+        return 0.0, 0.0
+    a, b = frame.before, frame.pose
+    turn = math.remainder(b.theta - a.theta, math.tau)
+    mid = a.theta + turn / 2
+    return ((b.x - a.x) * math.cos(mid) + (b.y - a.y) * math.sin(mid)) / dt, turn / dt
+
+
+def _events(recording: Recording, make: _Make, add: Any) -> None:
+    events = Topic("/mailsim/events", "std_msgs/msg/String")
+    belief = Topic("/mailsim/belief", "std_msgs/msg/Float64MultiArray")
+    state = Topic("/mailsim/state", "std_msgs/msg/String")
+    rosout = Topic("/rosout", "rcl_interfaces/msg/Log" if make.ros2 else "rosgraph_msgs/msg/Log")
+    flags = Topic("/mailsim/deliveries", "visualization_msgs/msg/MarkerArray")
+    delivered: list[tuple[Pose, int, bool]] = []
+    line_of = recording.log_line
+    for kept in recording.events:
+        event, t = kept.event, kept.t
+        ns = stamp_ns(t)
+        add(t, events, make.string(kept.text))
+        if event is None:  # the crash
+            add(t, rosout, make.log(ns, "mailsim", "FATAL", json.loads(kept.text)["error"]))
+            continue
+        data = event.data
+        if event.kind is EventKind.MEASURED:
+            add(t, belief, make.array(data["belief"], "office"))
+        elif event.kind is EventKind.STATE:
+            add(t, state, make.string(data["state"]))
+        elif event.kind is EventKind.DELIVERED:
+            delivered.append((kept.pose, data["target"], bool(data["correct"])))
+            add(t, flags, make.markers(markers.delivery_flags(make.header_dict(ns, ODOM), delivered)))
+        if event.kind is EventKind.LOG:
+            printed = data["level"] in PRINTED
+            level = PRINTED.get(data["level"], data["level"])
+            level = level if level in ROS2_LEVELS else "INFO"
+            text = _CONSOLE.sub("", data["text"], count=1) if not printed else data["text"]
+            add(t, rosout, make.log(ns, data["node"], level, text, f"<{data['level']}>" if printed else ""))
+        elif line_of is not None and (line := line_of(event)) is not None:
+            add(
+                t, rosout, make.log(ns, "mailsim", "WARN" if event.kind is EventKind.LINE_LOST else "INFO", _bare(line))
+            )
+
+
+def _bare(line: str) -> str:
+    """A log line without its time (``/rosout`` has its own stamp): ``[  6.58 s] colour detected`` -> ``colour
+    detected``."""
+    return re.sub(r"^\[\s*[0-9.]+ s\] ", "", line, count=1)
