@@ -75,6 +75,15 @@ SpeedupOption = Annotated[
         "--speedup", min=0.1, help="Simulated seconds per second of a replay (default 20).", show_default=False
     ),
 ]
+RecordOption = Annotated[
+    Path | None,
+    typer.Option(
+        "--record",
+        metavar="OUT.mcap|OUT.bag",
+        help="Also record the episode as a ROS bag (the record extra): .mcap a ROS 2 bag (the folder OUT/), "
+        ".bag a ROS 1 bag.",
+    ),
+]
 QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="No log lines on stderr.")]
 DeliverOption = Annotated[
     list[str],
@@ -125,6 +134,8 @@ FLAGS = {
     "batch": "--batch",
     "seed": "--seed",
     "render": "--render",
+    "record": "--record",
+    "record_failures": "--record-failures",
     "planner": "--planner",
     "offices": "--offices",
     "colours": "--colours",

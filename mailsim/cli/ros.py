@@ -22,6 +22,7 @@ from mailsim.cli.common import (
     MaxTimeOption,
     NoiseOption,
     QuietOption,
+    RecordOption,
     RenderOption,
     SeedOption,
     SetOption,
@@ -80,6 +81,7 @@ def ros(
     fps: FpsOption = None,
     speedup: SpeedupOption = None,
     quiet: QuietOption = False,
+    record: RecordOption = None,
     node_args: Annotated[str, typer.Option(NODE_ARGS, hidden=True)] = "",
 ) -> int:
     """Run ROS nodes against the simulator; everything after -- is the nodes' own arguments (rospy's
@@ -111,6 +113,7 @@ def ros(
         fps=fps,
         speedup=speedup,
         quiet=quiet,
+        record=record,
     )
 
 

@@ -19,11 +19,13 @@ from mailsim.cli.common import (
     NoiseOption,
     PlannerOption,
     QuietOption,
+    RecordOption,
     RenderOption,
     SeedOption,
     SetOption,
     SpeedupOption,
     StartOption,
+    cli_message,
     err,
     print_json,
     start_up,
@@ -36,6 +38,7 @@ if TYPE_CHECKING:
 
     from mailsim.episode import EpisodeResult
     from mailsim.messages import Event
+    from mailsim.record import Recording
     from mailsim.sim import World
 
 RENDER_SUFFIXES = (".png", ".gif", ".mp4")
@@ -56,6 +59,7 @@ def run(
     fps: FpsOption = None,
     speedup: SpeedupOption = None,
     quiet: QuietOption = False,
+    record: RecordOption = None,
 ) -> int:
     """Run one episode: follow the line, localize, deliver; exit 0 if every delivery was right, else 1."""
     replay_only = [(flag, value) for flag, value in (("--fps", fps), ("--speedup", speedup)) if value is not None]
@@ -64,8 +68,8 @@ def run(
         raise UsageError(f"{flag} {value:g}: only used with --render OUT.gif or OUT.mp4 (a replay)")
     # With --json, stdout holds the one object: what a controller prints goes to stderr with the log.
     with _started_early(controller, sets or ()), redirect_stdout(sys.stderr) if json_out else nullcontext():
-        world, result = _episode(
-            map_path, deliver, seed, start, noise, sets, max_time, controller, planner, render, quiet
+        world, result, recording = _episode(
+            map_path, deliver, seed, start, noise, sets, max_time, controller, planner, render, quiet, record
         )  # fmt: skip
     from mailsim.cli.logs import summary_lines
 
@@ -73,6 +77,8 @@ def run(
         print_json(result.to_json())
     else:
         print("\n".join(summary_lines(result)), flush=True)
+    if record is not None and recording is not None:  # after the log and JSON, so a failure here loses neither
+        _write_recording(recording, record)
     if render is not None:  # after the log and JSON, so a failure here loses neither
         from mailsim.render import replay, summary
 
@@ -111,8 +117,14 @@ def _episode(
     planner: str | None,
     render: Path | None,
     quiet: bool,
-) -> "tuple[World, EpisodeResult]":  # a string: those modules load in here
-    """The command's episode, its log printed once it is over (unless ``quiet``): its world and result."""
+    record: Path | None = None,
+) -> "tuple[World, EpisodeResult, Recording | None]":  # a string: those modules load in here
+    """The command's episode, its log printed once it is over (unless ``quiet``): its world, its result and its
+    recording (if ``record``). A recording of an episode that crashed is written before the crash is raised."""
+    if record is not None:  # refused before the episode runs, not after
+        from mailsim.record import check_record
+
+        check_record(record, param("record"))
     if render is not None:  # refused before the episode runs, not after
         from mailsim.files import check_output
         from mailsim.render import replay  # drawing code loads only when a picture is asked for
@@ -149,12 +161,17 @@ def _episode(
     if seed is None:
         seed = fresh_seed()
     log = _EpisodeLog(event_line, quiet, [_drawn_seed(seed)] if drawn else [])
+    recording = None
+    if record is not None:
+        from mailsim.record import Recording
+
+        recording = Recording(world, config, log_line=event_line)
     try:
         with (
             single_threaded_blas(),
             Episode(
                 world, config, targets, seed, robot_controller, controller_name=controller,
-                record_trajectory=render is not None, on_event=log,
+                record_trajectory=render is not None, on_event=log, observer=recording,
             ) as episode,
         ):  # fmt: skip
             targets_now = " ".join(map(str, episode.task.targets))
@@ -163,15 +180,43 @@ def _episode(
     except SystemExit as exc:  # the controller's own exit(): a crash of its code, not this command's status
         log.print()
         report = "".join(traceback.format_exception(exc)).rstrip("\n")
-        raise ControllerCrash(f"{report}\nmailsim: the controller {controller!r} called exit()") from None
+        crash = ControllerCrash(f"{report}\nmailsim: the controller {controller!r} called exit()")
+        _record_crash(recording, record, crash)
+        raise crash from None
     except BaseException as exc:
         # Bad input (exit 2: a ROS node mailsim cannot run) is its one line alone; after anything else (a
         # crash, a broken contract, Ctrl-C) the log up to it, and how to repeat the episode.
         if not (isinstance(exc, MailsimError) and not isinstance(exc, ContractError)):
             log.print()
+            if not isinstance(exc, KeyboardInterrupt):
+                _record_crash(recording, record, exc)
         raise
     log.print()
-    return world, result
+    return world, result, recording
+
+
+def _write_recording(recording: "Recording", path: Path, crash: str = "") -> None:
+    from mailsim.record import write_record
+
+    written = write_record(recording, path, param("record"))
+    for line in written.left_out:
+        err(f"mailsim: warning: --record: left out {line}")
+    kind = "ROS 2 bag folder" if path.suffix.lower() == ".mcap" else "ROS 1 bag"
+    err(
+        f"mailsim: wrote {written.path}{'/' if kind.startswith('ROS 2') else ''} ({kind}{crash}: "
+        f"{written.messages} messages on {written.topics} topics, {written.bytes / 1e6:.1f} MB)"
+    )
+
+
+def _record_crash(recording: "Recording | None", path: Path | None, exc: BaseException) -> None:
+    """Write the recording of an episode that crashed with ``exc``, up to the crash (then the crash is raised)."""
+    if recording is None or path is None:
+        return
+    recording.crashed(exc)
+    try:
+        _write_recording(recording, path, ", up to the crash")
+    except MailsimError as failed:  # the crash is what the command reports
+        err(f"mailsim: warning: {cli_message(failed)}")
 
 
 def _drawn_seed(seed: int) -> str:

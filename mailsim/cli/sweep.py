@@ -99,6 +99,14 @@ def sweep(
     controller: ControllerOption = "seed",
     planner: PlannerOption = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    record_failures: Annotated[
+        Path | None,
+        typer.Option(
+            "--record-failures",
+            metavar="DIR",
+            help="Record each episode that does not succeed as a ROS 2 bag, DIR/cellC-seedS/ (the record extra).",
+        ),
+    ] = None,
     batch: Annotated[
         int | None,
         typer.Option(
@@ -117,6 +125,7 @@ def sweep(
     Exit 0 when the sweep completes, 2 on bad input, 3 when a worker process dies, 130 on Ctrl-C and 143
     on SIGTERM (then --resume finishes it).
     """
+    from mailsim.cli.logs import event_line
     from mailsim.sweep import BATCH_DEFAULT, SweepInterrupted, WorkerDied, run_sweep
     from mailsim.sweep.worker import is_bad_input
 
@@ -144,6 +153,8 @@ def sweep(
                 plot=plot,
                 progress=bar,
                 batch=BATCH_DEFAULT if batch is None else batch,
+                record_failures=record_failures,
+                log_line=event_line if record_failures is not None else None,
             )
             planned = planner is not None or "controller.planner" in map(setting_key, [*(sets or ()), *(vary or ())])
             if controller != "seed" and planned:  # the sweep's input is good by now
@@ -170,6 +181,8 @@ def sweep(
     if result.errors:
         theirs = "its message is" if result.errors == 1 else "their messages are"
         err(f"mailsim: warning: {counted(result.errors, 'episode')} crashed; {theirs} in the error column of {out}")
+    if record_failures is not None:
+        err(f"mailsim: each episode run now that did not succeed is recorded in {record_failures}/cellC-seedS/")
     note = "" if len(result.cells) == 1 else " (in cell 0; --json gives each cell's command)"
     err(f"mailsim: replay an episode from its seed with: {result.cells[0].reproduce}{note}")
     if json_out:

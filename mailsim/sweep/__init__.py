@@ -24,6 +24,7 @@ import numpy as np
 
 from mailsim.errors import MailsimError, OutputError, param
 from mailsim.frozen import frozen
+from mailsim.messages import Event
 from mailsim.rng import fresh_seed
 from mailsim.sweep import backends, worker
 from mailsim.sweep.backends import SweepError, WorkerDied
@@ -164,6 +165,8 @@ def run_sweep(
     progress: ProgressCallback | None = None,
     chunk_size: int | None = None,
     batch: int = BATCH_DEFAULT,
+    record_failures: str | Path | None = None,
+    log_line: Callable[[Event], str | None] | None = None,
 ) -> SweepResult:
     """Run ``episodes`` seeded episodes in every cell of the ``vary`` grid and summarise them.
 
@@ -194,6 +197,10 @@ def run_sweep(
             holds two batches' worth once ``batch`` > 1.
         batch: episodes a worker advances in lock-step (one physics space and one camera gather for
             all of them); the rows are the same for every batch size.
+        record_failures: a folder (made if missing) where each episode run now that does not succeed (a
+            crash included) is recorded, as the ROS 2 bag ``cellC-seedS/`` (see :mod:`mailsim.record`); the
+            rows are the same with or without it.
+        log_line: the text of an event's line in a recording's ``/rosout`` (the run's log).
 
     Returns:
         The per-cell summary; the table on disk is sorted and complete.
@@ -222,6 +229,8 @@ def run_sweep(
         address=address,
         plot=plot,
         batch=batch,
+        record_failures=record_failures,
+        log_line=log_line,
     )
     table = plan.table
     existing = table.exists()
@@ -256,6 +265,8 @@ def run_sweep(
 
     ran = 0
     if resumed < plan.total or not (existing and complete):
+        if plan.job.record_failures is not None:
+            Path(plan.job.record_failures).mkdir(exist_ok=True)
         ran = _run(plan, table, spec, seed, done, resumed, drawn, existing, progress, chunk_size)
         rows = table.finalize()
         complete = rows == plan.total

@@ -15,7 +15,7 @@ from __future__ import annotations
 import hashlib
 import os
 import shlex
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -27,7 +27,9 @@ from mailsim.errors import ConfigError, OutputError, UsageError, param
 from mailsim.files import check_output
 from mailsim.frozen import frozen
 from mailsim.layers import layered_settings, planner_setting
+from mailsim.messages import Event
 from mailsim.presets import NOISE_KEYS
+from mailsim.record import check_record_folder
 from mailsim.sim import World
 from mailsim.source import read_text
 from mailsim.sweep.backends import BACKENDS, check_dask
@@ -131,6 +133,8 @@ def prepare(
     address: str | None = None,
     plot: str | Path | None = None,
     batch: int = BATCH_DEFAULT,
+    record_failures: str | Path | None = None,
+    log_line: Callable[[Event], str | None] | None = None,
 ) -> Plan:
     """Check every input of a sweep and build its :class:`Plan`; writes nothing."""
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
@@ -190,6 +194,9 @@ def prepare(
         check_plot()
     if backend == "dask":
         check_dask()
+    folder = None if record_failures is None else Path(record_failures)
+    if folder is not None:
+        check_record_folder(folder, param("record_failures"))
 
     job = Job(
         map_text=map_text,
@@ -199,6 +206,8 @@ def prepare(
         controller=spec.portable().text,
         configs=configs,
         batch=batch,
+        record_failures=None if folder is None else str(folder.resolve()),
+        log_line=log_line,
     )
     spec_base = {
         "version": __version__,

@@ -16,7 +16,11 @@ have alone, to the bit, except ``wall_time_s``, which is the wall time it was in
 batch).
 
 An exception from the controller or the simulation ends only its own episode: the row records it in
-``error`` and the worker goes on with the next. Bad input found only once an episode runs (a
+``error`` and the worker goes on with the next.
+
+A job with ``record_failures`` records every episode (:class:`~mailsim.record.Recording`, each its own in a
+batch) and writes the recordings of those that did not succeed, crashes included, as ROS 2 bags named by
+cell and seed (``DIR/cell2-seed123/``); the others cost only the keeping. Bad input found only once an episode runs (a
 :class:`~mailsim.errors.ControllerError` that is not a :class:`~mailsim.errors.ContractError`: a ROS
 node importing something mailsim does not simulate, or subscribing to the camera in a type it does not
 publish) is no crash of one episode but the sweep's input: it is raised, and ends the sweep.
@@ -30,8 +34,9 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import mailsim.camera as camera
@@ -42,6 +47,8 @@ from mailsim.control.registry import ControllerSpec, make_controller
 from mailsim.episode import Episode, EpisodeResult, step_together
 from mailsim.errors import ContractError, ControllerError
 from mailsim.frozen import frozen
+from mailsim.messages import Event
+from mailsim.record import Recording, write_record
 from mailsim.sim import Lockstep, World
 from mailsim.task import RandomTargets
 
@@ -53,6 +60,7 @@ __all__ = [
     "init_worker",
     "is_bad_input",
     "lockstep_pays",
+    "recording_path",
     "run_chunk",
     "run_remote",
     "run_tasks",
@@ -79,6 +87,10 @@ class Job:
     """one per cell"""
     batch: int = 1
     """episodes a worker advances in lock-step"""
+    record_failures: str | None = None
+    """the folder where the episodes that do not succeed are recorded (None: none is)"""
+    log_line: Callable[[Event], str | None] | None = None
+    """the text of an event's line in a recording's ``/rosout`` (see :class:`~mailsim.record.Recording`)"""
 
 
 _worlds: dict[str, World] = {}
@@ -190,6 +202,16 @@ class _Slot:
     task: Task
     episode: Episode
     controller: Controller
+    recording: Recording | None = None
+
+
+def recording_path(folder: str | Path, cell: int, seed: int) -> Path:
+    """Where a sweep records its episode of ``cell`` and ``seed`` (a ROS 2 bag: the folder without ``.mcap``).
+
+    >>> recording_path("failed", 2, 123)
+    PosixPath('failed/cell2-seed123.mcap')
+    """
+    return Path(folder) / f"cell{cell}-seed{seed}.mcap"
 
 
 def run_tasks(job: Job, tasks: Sequence[Task]) -> list[Row]:
@@ -223,10 +245,18 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
     locksteps: dict[float, Lockstep] = {}  # cells may vary sim.dt; episodes step with their own
     batch = max(1, job.batch) if lockstep_pays() else 1
 
-    def fail(task: Task, exc: BaseException, wall0: float) -> None:
+    def fail(task: Task, exc: BaseException, wall0: float, recording: Recording | None = None) -> None:
         if is_bad_input(exc):  # the same in every episode: the sweep's input, not this episode's crash
             raise exc
         rows.append(error_row(*task, exc, time.perf_counter() - wall0, drawn))
+        if recording is not None:
+            recording.crashed(exc)
+            keep(task, recording)
+
+    def keep(task: Task, recording: Recording) -> None:
+        """Write the recording of ``task``, an episode that did not succeed."""
+        assert job.record_failures is not None
+        write_record(recording, recording_path(job.record_failures, task[0], task[2]))
 
     def start() -> bool:
         """Start the next task in a free slot; False when none is left."""
@@ -244,15 +274,16 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
         except (Exception, SystemExit) as exc:  # user controllers may raise anything, even exit()
             fail(task, exc, wall0)
             return True
+        recording = None if job.record_failures is None else Recording(world, config, log_line=job.log_line)
         try:
             episode = Episode(
                 world, config, job.targets, seed, controller, controller_name=job.controller,
-                record_trajectory=False, lockstep=lockstep,
+                record_trajectory=False, lockstep=lockstep, observer=recording,
             )  # fmt: skip
         except (Exception, SystemExit) as exc:
-            fail(task, exc, wall0)
+            fail(task, exc, wall0, recording)
             return True
-        slot = _Slot(task, episode, controller)
+        slot = _Slot(task, episode, controller, recording)
         if episode.done:  # a start past the floor's edge
             finish(slot)
         else:
@@ -261,9 +292,12 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
 
     def finish(slot: _Slot) -> None:
         try:
-            rows.append(episode_row(slot.episode.result(), *slot.task, drawn))
+            result = slot.episode.result()
+            rows.append(episode_row(result, *slot.task, drawn))
         finally:
             end(slot)
+        if slot.recording is not None and not result.success:
+            keep(slot.task, slot.recording)
 
     def end(slot: _Slot) -> None:
         slot.episode.close()
@@ -279,7 +313,7 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
                 try:
                     step(act(episode.reading, episode.t))  # the step refuses an action that breaks the contract
                 except (Exception, SystemExit) as exc:
-                    fail(slot.task, exc, episode._wall0)
+                    fail(slot.task, exc, episode._wall0, slot.recording)
                     end(slot)
                     return
         except BaseException:  # as the lock-step loop's own ``finally`` would for a slot in it
@@ -305,7 +339,7 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
                     try:
                         action = slot.controller.act(episode.reading, episode.t)
                     except (Exception, SystemExit) as exc:
-                        fail(slot.task, exc, episode._wall0)
+                        fail(slot.task, exc, episode._wall0, slot.recording)
                         end(slot)
                         continue
                     group = acting.setdefault(episode.sim.dt, ([], []))
@@ -320,7 +354,7 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
                         end(slots[k])
                     for k, slot in enumerate(slots):
                         if k in refused:
-                            fail(slot.task, refused[k], slot.episode._wall0)
+                            fail(slot.task, refused[k], slot.episode._wall0, slot.recording)
                         elif slot.episode.done:
                             finish(slot)
         finally:

@@ -1,0 +1,203 @@
+"""``--record`` on ``run`` and ``ros``, ``--record-failures`` on ``sweep``: what they write, and what they refuse."""
+
+from __future__ import annotations
+
+import csv
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+from support import GALBRAITH, ROOT, CliResult
+from test_record import EPOCH, read
+
+import mailsim.record
+
+Cli = Callable[..., CliResult]
+RUN = ("run", "--map", GALBRAITH, "--deliver", "7", "--seed", "1")
+PAIR = [ROOT / "examples" / "ros" / "pair_driver.py", ROOT / "examples" / "ros" / "pair_localizer.py"]
+
+
+@pytest.mark.parametrize(
+    ("name", "made", "kind"), [("ep.mcap", "ep", "ROS 2 bag folder"), ("ep.bag", "ep.bag", "ROS 1 bag")]
+)
+def test_run_records_the_episode(cli: Cli, tmp_path: Path, name: str, made: str, kind: str) -> None:
+    result = cli(*RUN, "--max-time", "20", "-q", "--record", tmp_path / name)
+    assert result.code == 1  # 20 s is too short to deliver
+    slash = "/" if kind.startswith("ROS 2") else ""
+    [line] = [line for line in result.err.splitlines() if "wrote" in line]
+    assert line.startswith(f"mailsim: wrote {tmp_path / made}{slash} ({kind}: ")
+    stream = read(tmp_path / made)
+    assert stream["/clock"][1][-1][0] == EPOCH + 20 * 10**9
+    assert json.loads(stream["/mailsim/events"][1][-1][1].data) == {"t": 20.0, "kind": "end", "outcome": "timeout"}
+    if slash:
+        assert sorted(p.name for p in (tmp_path / made).iterdir()) == ["ep.mcap", "metadata.yaml"]
+
+
+def test_a_recording_replaces_an_earlier_one(cli: Cli, tmp_path: Path) -> None:
+    assert cli(*RUN, "--max-time", "2", "-q", "--record", tmp_path / "ep.mcap").code == 1
+    assert cli(*RUN, "--max-time", "3", "-q", "--record", tmp_path / "ep.mcap").code == 1
+    assert read(tmp_path / "ep")["/clock"][1][-1][0] == EPOCH + 3 * 10**9
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ep"]  # nothing left of the writing
+
+
+REFUSED = {
+    "ep.txt": "--record {p}: unsupported extension '.txt'; expected .mcap (a ROS 2 bag) or .bag (a ROS 1 bag)",
+    "no/ep.bag": "--record {p}: folder '{d}' does not exist",
+    "file": "--record {p}: {d}/ep is a file; a ROS 2 bag is a folder of that name",
+    "folder": "--record {p}: folder '{d}/ep' holds more than a recording (notes.txt); record elsewhere or remove it",
+}
+
+
+@pytest.mark.parametrize(
+    ("name", "prepare", "message"),
+    [
+        ("ep.txt", None, REFUSED["ep.txt"]),
+        ("no/ep.bag", None, REFUSED["no/ep.bag"]),
+        ("ep.mcap", "file", REFUSED["file"]),
+        ("ep.mcap", "folder", REFUSED["folder"]),
+    ],
+)
+def test_record_refuses_a_bad_path_before_the_episode(
+    cli: Cli, tmp_path: Path, name: str, prepare: str | None, message: str
+) -> None:
+    if prepare == "file":
+        (tmp_path / "ep").write_text("mine")
+    elif prepare == "folder":
+        (tmp_path / "ep").mkdir()
+        (tmp_path / "ep" / "notes.txt").write_text("mine")
+    out = tmp_path / name
+    result = cli(*RUN, "--record", out)
+    assert (result.code, result.out) == (2, "")
+    assert result.err == f"mailsim: error: {message.format(p=out, d=tmp_path if prepare else out.parent)}\n"
+
+
+def test_record_without_rosbags_names_the_extra(cli: Cli, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(mailsim.record, "recorder_available", lambda: False)
+    out = tmp_path / "ep.mcap"
+    result = cli(*RUN, "--record", out)
+    assert (result.code, result.out) == (2, "")  # refused before the episode: no log, no summary
+    assert result.err == (
+        f"mailsim: error: --record {out}: writing a recording needs the 'record' extra: pip install 'mailsim[record]'\n"
+    )
+    sweep = cli(*SWEEP, "--out", tmp_path / "t.csv", "--record-failures", tmp_path / "failed")
+    assert (sweep.code, sweep.err) == (
+        2,
+        f"mailsim: error: --record-failures {tmp_path / 'failed'}: writing a recording needs the 'record' extra: "
+        "pip install 'mailsim[record]'\n",
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_crash_is_recorded_up_to_it(cli: Cli, tmp_path: Path) -> None:
+    module = tmp_path / "crashy.py"
+    module.write_text(
+        "from mailsim import SeedController\n"
+        "class Crashy(SeedController):\n"
+        "    def act(self, reading, t):\n"
+        "        if t > 1:\n"
+        "            raise ValueError('oops')\n"
+        "        return super().act(reading, t)\n"
+    )
+    result = cli(*RUN, "-q", "--controller", f"{module}:Crashy", "--record", tmp_path / "crash.bag")
+    assert result.code == 3
+    assert f"mailsim: wrote {tmp_path / 'crash.bag'} (ROS 1 bag, up to the crash: " in result.err
+    events = [json.loads(msg.data) for _, msg in read(tmp_path / "crash.bag")["/mailsim/events"][1]]
+    assert events[-1] == {"t": 1.02, "kind": "error", "error": "ValueError: oops"}
+
+
+def test_a_ros1_node_pair_s_recording_carries_their_own_topics(cli: Cli, tmp_path: Path) -> None:
+    """The pair of examples/ros: topics between the two nodes, the camera in each one's types, their logs."""
+    for name in ("pair.bag", "pair.mcap"):
+        result = cli("ros", *PAIR, "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--max-time", "20",
+                     "-q", "--record", tmp_path / name)  # fmt: skip
+        assert result.code == 1, result.err
+    ros1, ros2 = read(tmp_path / "pair.bag"), read(tmp_path / "pair")
+    for stream in (ros1, ros2):
+        types = {topic: kind for topic, (kind, _) in stream.items()}
+        assert {topic: types[topic] for topic in ("/driver/at_office", "/localizer/decision", "/cmd_vel")} == {
+            "/driver/at_office": "std_msgs/msg/String",
+            "/localizer/decision": "std_msgs/msg/String",
+            "/cmd_vel": "geometry_msgs/msg/Twist",  # as the driver publishes it, in either format
+        }
+        assert {topic: types[topic] for topic in ("/mean_img_rgb", "/line_idx", "/camera_rgb")} == {
+            "/mean_img_rgb": "std_msgs/msg/Float64MultiArray",  # the driver's
+            "/line_idx": "std_msgs/msg/UInt32",
+            "/camera_rgb": "std_msgs/msg/String",  # the localizer's
+        }
+        [(asked, at_office)] = stream["/driver/at_office"][1]
+        [(answered, decision)] = stream["/localizer/decision"][1]
+        assert (at_office.data, decision.data) == ("measure", "drive")
+        assert EPOCH + 12 * 10**9 < asked <= answered < EPOCH + 14 * 10**9  # after 3 s rolling and 3 s standing
+        rosout = [(msg.name, msg.msg) for t, msg in stream["/rosout"][1]]
+        assert ("localizer", "colour 1: office 8, p = 0.297") in rosout  # the node's own line, its prefix cut
+        camera = stream["/camera_rgb"][1]
+        assert camera[0][1].data.startswith("r:")
+        assert len(camera) == len(stream["/line_idx"][1])
+    assert ros1["/rosout"][1]
+    assert ros1["/rosout"][0] == "rosgraph_msgs/msg/Log"
+
+
+SWEEP = ("sweep", "--map", GALBRAITH, "--deliver", "7", "--episodes", "3", "--seed", "5", "-q")
+
+
+def rows(path: Path) -> list[dict[str, Any]]:
+    with path.open() as f:
+        return [{k: v for k, v in row.items() if k != "wall_time_s"} for row in csv.DictReader(f)]
+
+
+@pytest.mark.parametrize("options", [("--workers", "1"), ("--workers", "2", "--batch", "2")])
+def test_a_sweep_records_exactly_the_episodes_that_did_not_succeed(
+    cli: Cli, tmp_path: Path, options: tuple[str, ...]
+) -> None:
+    failed = tmp_path / "failed"
+    args = [*SWEEP, "--vary", "sim.max_time=40,200", *options]
+    recorded = cli(*args, "--out", tmp_path / "with.csv", "--record-failures", failed)
+    assert recorded.code == 0, recorded.err
+    plain = cli(*args, "--out", tmp_path / "without.csv")
+    table = rows(tmp_path / "with.csv")
+    assert table == rows(tmp_path / "without.csv")  # recording changes no row
+    not_succeeded = {f"cell{r['cell']}-seed{r['seed']}" for r in table if r["success"] != "true"}
+    assert len(not_succeeded) == 4  # all three of 40 s, one of 200 s
+    assert {p.name for p in failed.iterdir()} == not_succeeded
+    for row in table:
+        name = f"cell{row['cell']}-seed{row['seed']}"
+        if name in not_succeeded:
+            end = json.loads(read(failed / name)["/mailsim/events"][1][-1][1].data)
+            assert end == {"t": float(row["sim_time_s"]), "kind": "end", "outcome": row["outcome"]}
+    assert f"each episode run now that did not succeed is recorded in {failed}/cellC-seedS/" in recorded.err
+    assert plain.code == 0
+
+
+def test_a_sweep_records_a_crashed_episode(cli: Cli, tmp_path: Path) -> None:
+    module = tmp_path / "crashy.py"
+    module.write_text(
+        "from mailsim import SeedController\n"
+        "class Crashy(SeedController):\n"
+        "    def act(self, reading, t):\n"
+        "        if t > 1 and self.ctx.rng.random() < 0.01:\n"
+        "            raise ValueError('oops')\n"
+        "        return super().act(reading, t)\n"
+    )
+    failed = tmp_path / "failed"
+    result = cli(*SWEEP, "--max-time", "30", "--workers", "1", "--controller", f"{module}:Crashy",
+                 "--out", tmp_path / "t.csv", "--record-failures", failed)  # fmt: skip
+    assert result.code == 0
+    table = rows(tmp_path / "t.csv")
+    errors = [r for r in table if r["outcome"] == "error"]
+    assert errors  # the controller's own stream makes it crash early in each episode
+    for row in errors:
+        last = json.loads(read(failed / f"cell{row['cell']}-seed{row['seed']}")["/mailsim/events"][1][-1][1].data)
+        assert (last["kind"], last["error"]) == ("error", "ValueError: oops")
+    assert len(list(failed.iterdir())) == len(table)  # the others timed out: not succeeded either
+
+
+def test_record_failures_refuses_a_file(cli: Cli, tmp_path: Path) -> None:
+    (tmp_path / "failed").write_text("mine")
+    result = cli(*SWEEP, "--out", tmp_path / "t.csv", "--record-failures", tmp_path / "failed")
+    assert (result.code, result.err) == (
+        2,
+        f"mailsim: error: --record-failures {tmp_path / 'failed'}: is a file; expected a folder for the recordings\n",
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["failed"]
