@@ -9,9 +9,11 @@ directory is replaced only when it holds nothing but an earlier recording.
 from __future__ import annotations
 
 import contextlib
+import gc
 import os
 import shutil
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -56,6 +58,22 @@ def write_bag(recording: Recording, path: Path, what: str = "") -> Written:
         OutputError: the bag cannot be written there (``what`` names the option it came from).
     """
     ros2 = path.suffix.lower() == ".mcap"
+    with _collector_paused():  # tens of thousands of messages, none in a cycle: freed as they go
+        return _write(recording, path, what, ros2)
+
+
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if collecting:
+            gc.enable()
+
+
+def _write(recording: Recording, path: Path, what: str, ros2: bool) -> Written:
     store = Store(ros2)
     topics, stream, left_out = messages(recording, store)
     final = bag_path(path)

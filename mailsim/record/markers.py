@@ -19,7 +19,7 @@ ARROW, CUBE, CYLINDER, LINE_STRIP, TEXT, TRIANGLES = 0, 1, 3, 4, 9, 11
 """visualization_msgs/Marker types"""
 STEP = 0.02
 """metres between the points that draw the line and the patches"""
-TRAIL_SPACING = 0.05
+TRAIL_SPACING = 0.1
 """metres between the trail's points"""
 RIGHT, WRONG = (40, 170, 60), (220, 40, 40)
 TRAIL_COLOUR = (30, 120, 220)

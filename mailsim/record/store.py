@@ -51,7 +51,7 @@ class Store:
         if "tf2_msgs/msg/TFMessage" not in self.types.fielddefs:
             self.types.register(get_types_from_msg(TF_MESSAGE, "tf2_msgs/msg/TFMessage"))
         self._builders: dict[str, Build] = {}
-        self._serialize: dict[str, Callable[[object], bytes]] = {}
+        self._serialize: dict[str, Callable[[object], memoryview]] = {}
 
     def has(self, type_name: str) -> bool:
         """Whether this ROS has the message type ``type_name`` (named in either form)."""
@@ -83,19 +83,18 @@ class Store:
 
         return make
 
-    def serialize(self, type_name: str, message: object) -> bytes:
+    def serialize(self, type_name: str, message: object) -> memoryview:
         """``message`` as this ROS puts it in a bag: CDR (little-endian, as on every machine) or ROS 1's."""
-        name = ros2_name(type_name)
-        serialize = self._serialize.get(name)
+        serialize = self._serialize.get(type_name)
         if serialize is None:
-            serialize = self._serialize[name] = self._serializer(name)
+            serialize = self._serialize[type_name] = self._serializer(ros2_name(type_name))
         return serialize(message)
 
-    def _serializer(self, name: str) -> Callable[[object], bytes]:
+    def _serializer(self, name: str) -> Callable[[object], memoryview]:
         store = self.types
         if self.ros2:
-            return lambda message: bytes(store.serialize_cdr(message, name, little_endian=True))
-        return lambda message: bytes(store.serialize_ros1(message, name))
+            return lambda message: store.serialize_cdr(message, name, little_endian=True)
+        return lambda message: store.serialize_ros1(message, name)
 
     # --- builders ------------------------------------------------------------------------------
 

@@ -15,6 +15,8 @@ import math
 import re
 from typing import Any, NamedTuple
 
+import numpy as np
+
 from mailsim.messages import EventKind, Pose
 from mailsim.record import markers
 from mailsim.record.observe import Frame, Recording
@@ -71,6 +73,9 @@ class _Make:
         self.Quaternion = types["geometry_msgs/msg/Quaternion"]
         self.Pose = types["geometry_msgs/msg/Pose"]
         self.Twist = types["geometry_msgs/msg/Twist"]
+        self.Transform = types["geometry_msgs/msg/Transform"]
+        self.TransformStamped = types["geometry_msgs/msg/TransformStamped"]
+        self.TFMessage = types["tf2_msgs/msg/TFMessage"]
         self.types = types
         self.zeros = store.build("geometry_msgs/msg/PoseWithCovariance", {}).covariance  # type: ignore[attr-defined]
 
@@ -90,15 +95,14 @@ class _Make:
     def twist(self, v: float, w: float) -> Any:
         return self.Twist(self.Vector3(v, 0.0, 0.0), self.Vector3(0.0, 0.0, w))
 
-    def transform(self, ns: int, parent: str, child: str, x: float, y: float, theta: float) -> Any:
+    def transform(self, header: Any, child: str, x: float, y: float, theta: float) -> Any:
+        """``geometry_msgs/TransformStamped`` to ``child`` from the frame of ``header``."""
         h = theta / 2
-        t = self.types["geometry_msgs/msg/Transform"](
-            self.Vector3(x, y, 0.0), self.Quaternion(0.0, 0.0, math.sin(h), math.cos(h))
-        )
-        return self.types["geometry_msgs/msg/TransformStamped"](self.header(ns, parent), child, t)
+        t = self.Transform(self.Vector3(x, y, 0.0), self.Quaternion(0.0, 0.0, math.sin(h), math.cos(h)))
+        return self.TransformStamped(header, child, t)
 
     def tf(self, *transforms: Any) -> Any:
-        return self.types["tf2_msgs/msg/TFMessage"](list(transforms))
+        return self.TFMessage(list(transforms))
 
     def array(self, values: list[float], label: str = "") -> Any:
         dims = [{"label": label, "size": len(values), "stride": len(values)}] if label else []
@@ -126,9 +130,10 @@ def messages(recording: Recording, store: Store) -> tuple[list[Topic], list[Mess
     topics: dict[str, Topic] = {}
     left_out: list[str] = []
 
-    def add(t: float, topic: Topic, message: object) -> None:
-        topics.setdefault(topic.name, topic)
-        out.append(Message(stamp_ns(t), topic.name, message))
+    def add(ns: int, topic: Topic, message: object) -> None:
+        if topic.name not in topics:
+            topics[topic.name] = topic
+        out.append(Message(ns, topic.name, message))
 
     _static(recording, make, add)
     _frames(recording, make, add)
@@ -140,7 +145,7 @@ def messages(recording: Recording, store: Store) -> tuple[list[Topic], list[Mess
         elif kept is not None and kept.type != ros2_name(type_name):
             note = f"{name}: a second type, {type_name}, on a topic recorded as {kept.type}"
         else:
-            add(t, Topic(name, ros2_name(type_name)), store.build(type_name, msg))
+            add(stamp_ns(t), Topic(name, ros2_name(type_name)), store.build(type_name, msg))
             continue
         if note not in left_out:
             left_out.append(note)
@@ -152,12 +157,12 @@ def _static(recording: Recording, make: _Make, add: Any) -> None:
     ns = stamp_ns(0.0)
     camera = recording.config.camera
     add(
-        0.0,
+        ns,
         Topic("/tf_static", "tf2_msgs/msg/TFMessage", True),
-        make.tf(make.transform(ns, BASE, CAMERA, camera.ahead, 0.0, 0.0)),
+        make.tf(make.transform(make.header(ns, BASE), CAMERA, camera.ahead, 0.0, 0.0)),
     )
     add(
-        0.0,
+        ns,
         Topic("/mailsim/map", "visualization_msgs/msg/MarkerArray", True),
         make.markers(markers.map_markers(recording.world, make.header_dict(ns, ODOM))),
     )
@@ -196,33 +201,32 @@ def _frames(recording: Recording, make: _Make, add: Any) -> None:
     trail: list[Pose] = []
     points: list[Any] = []
     next_trail = 0.0
+    Float64MultiArray = types["std_msgs/msg/Float64MultiArray"]
+    no_layout = store.build("std_msgs/msg/MultiArrayLayout", {})
     for frame in recording.kept_frames():
         t, p = frame.t, frame.pose
         ns = stamp_ns(t)
         v, w = _driven(frame, dt)
         pose = make.pose(p)
-        add(t, clock, Clock(make.time(ns)))
-        add(t, tf, make.tf(make.transform(ns, ODOM, BASE, p.x, p.y, p.theta)))
-        add(
-            t,
-            odom,
-            Odometry(make.header(ns, ODOM), BASE, PoseCov(pose, make.zeros), TwistCov(make.twist(v, w), make.zeros)),
-        )
-        add(t, truth, PoseStamped(make.header(ns, ODOM), pose))
+        in_odom = make.header(ns, ODOM)  # one header for every message of this frame in the frame
+        add(ns, clock, Clock(in_odom.stamp))
+        add(ns, tf, make.tf(make.transform(in_odom, BASE, p.x, p.y, p.theta)))
+        add(ns, odom, Odometry(in_odom, BASE, PoseCov(pose, make.zeros), TwistCov(make.twist(v, w), make.zeros)))
+        add(ns, truth, PoseStamped(in_odom, pose))
         rgb = frame.reading.rgb
         tint = ColorRGBA(*(min(max(c / 255.0, 0.0), 1.0) for c in rgb), markers.VIEW_ALPHA)
-        add(t, view, MarkerArray([view_marker(header=make.header(ns, CAMERA), color=tint)]))
+        add(ns, view, MarkerArray([view_marker(header=make.header(ns, CAMERA), color=tint)]))
         if own:
             command = make.twist(*(frame.action[:2] if frame.action is not None else (0.0, 0.0)))
-            add(t, cmd_vel, TwistStamped(make.header(ns, BASE), command) if ros2 else command)
-            add(t, rgb_topic, make.array([float(c) for c in rgb]))
-            add(t, line_topic, UInt32(int(frame.reading.line_idx)))
+            add(ns, cmd_vel, TwistStamped(make.header(ns, BASE), command) if ros2 else command)
+            add(ns, rgb_topic, Float64MultiArray(no_layout, np.array(rgb, dtype=np.float64)))
+            add(ns, line_topic, UInt32(int(frame.reading.line_idx)))
         if not trail or math.hypot(p.x - trail[-1].x, p.y - trail[-1].y) >= markers.TRAIL_SPACING:
             trail.append(p)
             points.append(Point(p.x, p.y, markers.TRAIL_HEIGHT))
         if t >= next_trail - 1e-9 and len(trail) > 1:
             now = points if trail[-1] is p else [*points, Point(p.x, p.y, markers.TRAIL_HEIGHT)]
-            add(t, trail_topic, MarkerArray([trail_marker(header=make.header(ns, ODOM), points=list(now))]))
+            add(ns, trail_topic, MarkerArray([trail_marker(header=in_odom, points=list(now))]))
             next_trail = t + TRAIL_PERIOD
 
 
@@ -247,27 +251,29 @@ def _events(recording: Recording, make: _Make, add: Any) -> None:
     for kept in recording.events:
         event, t = kept.event, kept.t
         ns = stamp_ns(t)
-        add(t, events, make.string(kept.text))
+        add(ns, events, make.string(kept.text))
         if event is None:  # the crash
-            add(t, rosout, make.log(ns, "mailsim", "FATAL", json.loads(kept.text)["error"]))
+            add(ns, rosout, make.log(ns, "mailsim", "FATAL", json.loads(kept.text)["error"]))
             continue
         data = event.data
         if event.kind is EventKind.MEASURED:
-            add(t, belief, make.array(data["belief"], "office"))
+            add(ns, belief, make.array(data["belief"], "office"))
         elif event.kind is EventKind.STATE:
-            add(t, state, make.string(data["state"]))
+            add(ns, state, make.string(data["state"]))
         elif event.kind is EventKind.DELIVERED:
             delivered.append((kept.pose, data["target"], bool(data["correct"])))
-            add(t, flags, make.markers(markers.delivery_flags(make.header_dict(ns, ODOM), delivered)))
+            add(ns, flags, make.markers(markers.delivery_flags(make.header_dict(ns, ODOM), delivered)))
         if event.kind is EventKind.LOG:
             printed = data["level"] in PRINTED
             level = PRINTED.get(data["level"], data["level"])
             level = level if level in ROS2_LEVELS else "INFO"
             text = _CONSOLE.sub("", data["text"], count=1) if not printed else data["text"]
-            add(t, rosout, make.log(ns, data["node"], level, text, f"<{data['level']}>" if printed else ""))
+            add(ns, rosout, make.log(ns, data["node"], level, text, f"<{data['level']}>" if printed else ""))
         elif line_of is not None and (line := line_of(event)) is not None:
             add(
-                t, rosout, make.log(ns, "mailsim", "WARN" if event.kind is EventKind.LINE_LOST else "INFO", _bare(line))
+                ns,
+                rosout,
+                make.log(ns, "mailsim", "WARN" if event.kind is EventKind.LINE_LOST else "INFO", _bare(line)),
             )
 
 
