@@ -1,6 +1,6 @@
 """What recording an episode costs: time against the same episode unrecorded, in one run, and the files' sizes.
 
-    python benchmarks/bench_record.py [--repeat 7] [--ros]
+    python benchmarks/bench_record.py [--repeat 7] [--ros] [--rate HZ]
 
 Each round runs the Galbraith demo (seed 1) three ways, in turn: unrecorded, then recorded and written as
 a ROS 2 bag (``.mcap``), then as a ROS 1 bag (``.bag``). It prints the medians of CPU time (the process's,
@@ -8,7 +8,8 @@ which a busy machine changes less than wall time) and of wall time, the ratio of
 unrecorded one, what the recording's parts cost (keeping the frames during the episode; making the
 messages, serialising them and writing the bag after it), and the sizes. The first write in a process also
 imports rosbags' typestore, once: that is measured apart. ``--ros`` does the same for a ROS node's episode
-(examples/ros/node_2022.py), whose recording carries its own messages.
+(examples/ros/node_2022.py), whose recording carries its own messages. ``--rate`` records at another camera
+rate than the default 8 Hz (``ros.camera_rate``; a ROS node's camera then runs at it too).
 
 The machine: its CPU model and core count, and the load average before and after.
 """
@@ -58,15 +59,16 @@ def typestore_import() -> float:
     return float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
 
 
-def rounds(repeat: int, ros: bool) -> None:
+def rounds(repeat: int, ros: bool, rate: float | None) -> None:
     from mailsim import SeedController, World
     from mailsim.cli.logs import event_line
+    from mailsim.config import parse_setting
     from mailsim.control.registry import ControllerSpec
     from mailsim.episode import run_episode
     from mailsim.record import Recording, write_record
 
     world = World.load(MAP)
-    config = world.config()
+    config = world.config([parse_setting(f"ros.camera_rate={rate}")] if rate else [])
     folder = Path(tempfile.mkdtemp(prefix="bench_record."))
 
     def controller() -> Any:
@@ -110,8 +112,11 @@ def rounds(repeat: int, ros: bool) -> None:
             times[suffix].append((cpu, wall))
             parts[suffix].append((out[0], out[2]))
             written[suffix] = out[4]
-    print(f"{'a ROS node (examples/ros/node_2022.py)' if ros else 'the seed controller'}: the demo, seed 1, "
-          f"{result.sim_time_s:.1f} s simulated, {result.steps} steps, {repeat} rounds (medians)")  # fmt: skip
+    who = "a ROS node (examples/ros/node_2022.py)" if ros else "the seed controller"
+    print(
+        f"{who}: the demo, seed 1, frames at {config.ros.camera_rate:g} Hz, {result.sim_time_s:.1f} s simulated, "
+        f"{result.steps} steps, {repeat} rounds (medians)"
+    )
     base_cpu = statistics.median(c for c, _ in times["plain"])
     base_wall = statistics.median(w for _, w in times["plain"])
     print(f"  unrecorded                 CPU {base_cpu:6.3f} s   wall {base_wall:6.3f} s")
@@ -179,11 +184,12 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=7)
     parser.add_argument("--ros", action="store_true", help="also a ROS node's episode")
+    parser.add_argument("--rate", type=float, default=None, help="ros.camera_rate, Hz (default: the config's, 8)")
     args = parser.parse_args()
     print(f"machine: {machine()}")
-    rounds(args.repeat, ros=False)
+    rounds(args.repeat, ros=False, rate=args.rate)
     if args.ros:
-        rounds(max(3, args.repeat // 2), ros=True)
+        rounds(max(3, args.repeat // 2), ros=True, rate=args.rate)
     commands(max(3, args.repeat // 2))
     print(f"machine after: {machine()}")
 
