@@ -201,3 +201,83 @@ def test_record_failures_refuses_a_file(cli: Cli, tmp_path: Path) -> None:
         f"mailsim: error: --record-failures {tmp_path / 'failed'}: is a file; expected a folder for the recordings\n",
     )
     assert sorted(p.name for p in tmp_path.iterdir()) == ["failed"]
+
+
+ROS2_NODE = """\
+import rclpy
+from geometry_msgs.msg import TwistStamped
+from rclpy.node import Node
+from std_msgs.msg import Float64, Float64MultiArray, String, UInt32
+
+
+class Follower(Node):
+    def __init__(self):
+        super().__init__("follower")
+        self.cmd = self.create_publisher(TwistStamped, "cmd_vel", 10)
+        self.state_pub = self.create_publisher(String, "state", 10)
+        self.error_pub = self.create_publisher(Float64, "error", 10)
+        self.create_subscription(Float64MultiArray, "mean_img_rgb", self.on_rgb, 1)
+        self.create_subscription(UInt32, "line_idx", self.on_line, 1)
+        self.rgb, self.state = None, None
+
+    def on_rgb(self, msg):
+        self.rgb = list(msg.data)
+
+    def on_line(self, msg):
+        state = "office" if self.rgb is not None and min(self.rgb) <= 210 else "line"
+        if state != self.state:
+            self.state = state
+            self.state_pub.publish(String(data=state))
+            self.get_logger().info(f"state: {state}")
+        error = 320.0 - msg.data
+        self.error_pub.publish(Float64(data=error))
+        out = TwistStamped()
+        out.header.stamp = self.get_clock().now().to_msg()
+        out.twist.linear.x = 0.1
+        out.twist.angular.z = 0.0055 * error
+        self.cmd.publish(out)
+
+
+def main():
+    rclpy.init()
+    node = Follower()
+    try:
+        rclpy.spin(node)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+main()
+"""
+
+
+def test_a_ros2_node_s_recording_carries_its_own_topics_stamped_by_its_own_clock(cli: Cli, tmp_path: Path) -> None:
+    node = tmp_path / "follower.py"
+    node.write_text(ROS2_NODE)
+    for name in ("f.mcap", "f.bag"):
+        result = cli("ros", node, "--map", GALBRAITH, "--deliver", "7", "--seed", "1", "--max-time", "10", "-q",
+                     "--record", tmp_path / name)  # fmt: skip
+        assert result.code == 1, result.err
+    for stream, info in ((read(tmp_path / "f"), 20), (read(tmp_path / "f.bag"), 2)):
+        types = {topic: kind for topic, (kind, _) in stream.items()}
+        assert {t: types[t] for t in ("/state", "/error", "/cmd_vel", "/mean_img_rgb", "/line_idx")} == {
+            "/state": "std_msgs/msg/String",
+            "/error": "std_msgs/msg/Float64",
+            "/cmd_vel": "geometry_msgs/msg/TwistStamped",
+            "/mean_img_rgb": "std_msgs/msg/Float64MultiArray",
+            "/line_idx": "std_msgs/msg/UInt32",
+        }
+        states = [(t, msg.data) for t, msg in stream["/state"][1]]
+        assert [s for _, s in states][:2] == ["line", "office"]
+        assert EPOCH + 6 * 10**9 < states[1][0] < EPOCH + 7 * 10**9  # the first office, at 6.6 s
+        lines = [t for t, _ in stream["/line_idx"][1]]
+        assert len(lines) == len(stream["/error"][1]) == len(stream["/cmd_vel"][1]) == 150  # 15 Hz for 10 s
+        assert [t for t, _ in stream["/tf"][1]] == [*lines, EPOCH + 10 * 10**9]  # its camera frames, the end
+        stamps = [(t, m.header.stamp.sec * 10**9 + m.header.stamp.nanosec) for t, m in stream["/cmd_vel"][1]]
+        assert all(t == stamp for t, stamp in stamps)  # the node's clock and the recording's agree
+        rosout = [(m.name, m.level, m.msg) for _, m in stream["/rosout"][1]]
+        assert ("follower", info, "state: line") in rosout
+        assert ("follower", info, "state: office") in rosout

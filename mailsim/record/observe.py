@@ -1,8 +1,11 @@
 """What a recording keeps as its episode runs: frames at the camera's rate, events, the controller's messages.
 
 :class:`Recording` is an :class:`~mailsim.episode.Observer`. It is called at every step, and keeps only the
-steps that fall on a camera frame (``ros.camera_rate``, on the steps a ROS node's camera frames fall on) and
-the last one: the whole episode at full rate would cost more to write than to run. Every event is kept as it
+steps that fall on a camera frame, and the last one: the whole episode at its full rate would cost more to write
+than to run. A ROS node's frames are those it was sent the camera topics at (the bridge's ``ros.camera_rate``,
+or the course's rate for its client library: 8 Hz for rospy, 15 Hz for rclpy); a controller that is sent none
+(every built-in one) has frames at ``ros.camera_rate``, or 8 Hz, as the bridge's camera without a client library,
+each on the first step at or after its time, as the bridge's frames fall. Every event is kept as it
 was when it happened (its JSON then: a ``line_lost`` later found again says so only in the result), and every
 message the controller hands over. Nothing is serialised until the episode is over and the recording written
 (:func:`mailsim.record.write`), so an episode whose recording is not wanted (a sweep's success) costs only
@@ -19,6 +22,7 @@ from typing import Any, NamedTuple
 from mailsim.config import Config
 from mailsim.messages import Action, CameraReading, Event, Pose
 from mailsim.ros.bridge import camera_rate
+from mailsim.ros.topics import OFFERED
 from mailsim.sim import World
 
 __all__ = ["Frame", "Recording"]
@@ -64,7 +68,7 @@ class Recording:
         self.world, self.config, self.log_line = world, config, log_line
         self.dt = config.sim.dt
         self.rate = config.ros.camera_rate or camera_rate(())
-        """frames a second: ros.camera_rate, or the bridge's camera rate without a client library (8 Hz)"""
+        """frames a second, while the controller is sent no camera messages"""
         self.frames: list[Frame] = []
         self.events: list[Kept] = []
         self.messages: list[tuple[float, str, str, dict[str, Any]]] = []
@@ -74,23 +78,22 @@ class Recording:
         self._next = 0
         """the step of the next frame"""
         self._pose = Pose(0.0, 0.0, 0.0)
-        self._last: tuple[Any, ...] | None = None
-        """the last step, when it is no frame (a plain tuple: made at every step)"""
+        self._last: tuple[Any, ...] = (0, 0.0, self._pose, self._pose, None, CameraReading((0.0, 0.0, 0.0), 0))
+        """the last step, as a frame's fields (a plain tuple: made at every step)"""
+        self._camera = False
+        """the controller is sent camera messages: they time the frames"""
 
     # --- the observer --------------------------------------------------------------------------
 
     def stepped(self, t: float, pose: Pose, action: Action | None, reading: CameraReading) -> None:
         step = self._step = self._step + 1
-        before = self._pose if step else pose
+        last = self._last = (step, t, pose, self._pose if step else pose, action, reading)
         self._pose = pose
-        if step >= self._next:
-            self.frames.append(Frame(step, t, pose, before, action, reading))
+        if step >= self._next and not self._camera:
+            self.frames.append(Frame._make(last))
             self._frame += 1
             # the first step at or after the frame's time, as the ROS bridge times its camera frames
             self._next = math.ceil(self._frame / self.rate / self.dt - 1e-6)
-            self._last = None
-        else:
-            self._last = (step, t, pose, before, action, reading)
 
     def event(self, event: Event) -> None:
         self.events.append(Kept(event, event.t, _json(event.to_json()), self._pose))
@@ -104,12 +107,18 @@ class Recording:
 
     def message(self, t: float, topic: str, type_name: str, msg: dict[str, Any]) -> None:
         self.messages.append((t, topic, type_name, msg))
+        if topic in OFFERED:  # a camera frame, sent at the step just observed
+            self._camera = True
+            if not self.frames or self.frames[-1].step != self._step:
+                self.frames.append(Frame._make(self._last))
 
     # --- what was kept -------------------------------------------------------------------------
 
     def kept_frames(self) -> list[Frame]:
         """The frames, and the last step if it fell between two."""
-        return self.frames if self._last is None else [*self.frames, Frame._make(self._last)]
+        if self._step < 0 or (self.frames and self.frames[-1].step == self._step):
+            return self.frames
+        return [*self.frames, Frame._make(self._last)]
 
     @property
     def speaks_ros(self) -> bool:
