@@ -148,7 +148,7 @@ def test_stamps_are_simulated_times(demo: Any, streams: dict[str, Stream], fmt: 
     for topic, (_, messages) in stream.items():
         for t, msg in messages:
             if topic in ("/tf", "/tf_static"):
-                assert [stamp(transform) for transform in msg.transforms] == [t]
+                assert {stamp(transform) for transform in msg.transforms} == {t}
             elif topic.startswith("/mailsim/") and msg.__msgtype__.endswith("MarkerArray"):
                 assert {stamp(marker) for marker in msg.markers} == {t}
             elif hasattr(msg, "header") or hasattr(msg, "stamp") or hasattr(msg, "clock"):
@@ -176,27 +176,43 @@ def test_odom_tf_and_the_ground_truth_are_the_robot_s_pose(demo: Any, streams: d
     result, _ = demo
     stream = streams["mcap"]
     steps = frame_steps(result, RATE)
-    truth = [result.trajectory[step] for step in steps]
-    for (_, odom), (_, tf), (_, gt), (x, y, theta) in zip(
-        stream["/odom"][1], stream["/tf"][1], stream["/mailsim/ground_truth"][1], truth, strict=True
+    x0, y0, theta0 = result.trajectory[0]
+    (start, camera) = stream["/tf_static"][1][0][1].transforms
+    assert [(f.header.frame_id, f.child_frame_id) for f in (start, camera)] == [
+        ("map", "odom"),
+        ("base_footprint", "camera"),
+    ]
+    assert (start.transform.translation.x, start.transform.translation.y) == (x0, y0)  # where the robot started
+    assert heading(start.transform.rotation) == pytest.approx(theta0, abs=1e-12)
+    assert camera.transform.translation.x == result.config.camera.ahead
+    for (_, odom), (_, tf), (_, truth), step in zip(
+        stream["/odom"][1], stream["/tf"][1], stream["/mailsim/ground_truth"][1], steps, strict=True
     ):
+        x, y, theta = result.trajectory[step]
         (transform,) = tf.transforms
         assert (odom.header.frame_id, odom.child_frame_id) == ("odom", "base_footprint")
         assert (transform.header.frame_id, transform.child_frame_id) == ("odom", "base_footprint")
-        for position, rotation in (
-            (odom.pose.pose.position, odom.pose.pose.orientation),
-            (transform.transform.translation, transform.transform.rotation),
-            (gt.pose.position, gt.pose.orientation),
-        ):
-            assert (position.x, position.y) == pytest.approx((x, y), abs=1e-12)
-            assert math.remainder(2 * math.atan2(rotation.z, rotation.w) - theta, math.tau) == pytest.approx(
-                0, abs=1e-9
-            )
-    (static,) = stream["/tf_static"][1][0][1].transforms
-    assert (static.header.frame_id, static.child_frame_id) == ("base_footprint", "camera")
-    assert static.transform.translation.x == result.config.camera.ahead
+        assert truth.header.frame_id == "map"
+        assert (truth.pose.position.x, truth.pose.position.y) == (x, y)
+        assert math.remainder(heading(truth.pose.orientation) - theta, math.tau) == pytest.approx(0, abs=1e-9)
+        # the odometry: the pose from the start, which map -> odom puts back where the robot is
+        ahead, left = odom.pose.pose.position.x, odom.pose.pose.position.y
+        mapped = (
+            x0 + ahead * math.cos(theta0) - left * math.sin(theta0),
+            y0 + ahead * math.sin(theta0) + left * math.cos(theta0),
+        )
+        assert mapped == pytest.approx((x, y), abs=1e-12)
+        assert math.remainder(heading(odom.pose.pose.orientation) + theta0 - theta, math.tau) == pytest.approx(
+            0, abs=1e-9
+        )
+        assert (transform.transform.translation.x, transform.transform.translation.y) == (ahead, left)
     speeds = sorted(odom.twist.twist.linear.x for _, odom in stream["/odom"][1])
     assert speeds[len(speeds) // 2] == pytest.approx(0.10, rel=0.03)  # the seed's 0.1 m/s, driven with noise
+
+
+def heading(q: Any) -> float:
+    """The yaw of a quaternion about the vertical."""
+    return 2 * math.atan2(q.z, q.w)
 
 
 def test_the_camera_topics_are_what_the_controller_read(galbraith: World, demo: Any, streams: Any) -> None:

@@ -1,6 +1,6 @@
 """What the recording draws for RViz and Foxglove: ``visualization_msgs/MarkerArray`` contents as dicts.
 
-Every marker is in the ``odom`` frame (the map's), except the camera's view, which is locked to the
+Every marker is in the ``map`` frame, except the camera's view, which is locked to the
 ``camera`` frame (the centre of the camera's footprint on the floor). Colours are RGBA in 0-1.
 """
 

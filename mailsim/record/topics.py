@@ -2,10 +2,12 @@
 
 Times are simulated: a message at simulated time ``t`` is stamped, and logged in the bag, at
 ``1600000000 s + t``, the wall clock a ROS node's process reads (so a node's own stamps and the recording's
-agree). Frames (:mod:`mailsim.record.observe`) give ``/clock``, ``/tf``, ``/odom``, the ground truth, the
-camera's view and, for a controller that speaks no ROS (every built-in one), the camera topics in the course's
-current types and ``/cmd_vel``; a ROS node's own messages stand for those. Events give ``/mailsim/events``,
-the belief, the state, ``/rosout`` and the delivery flags.
+agree). The frames are ``map`` (the map's), ``odom`` (where the robot started, as its wheels' odometry counts:
+``map`` to ``odom`` is static, no slip being simulated), ``base_footprint`` and ``camera`` (the centre of the
+camera's footprint). The steps kept at the camera's frames (:mod:`mailsim.record.observe`) give ``/clock``,
+``/tf``, ``/odom``, the ground truth, the camera's view and, for a controller that speaks no ROS (every built-in
+one), the camera topics in the course's current types and ``/cmd_vel``; a ROS node's own messages stand for
+those. Events give ``/mailsim/events``, the belief, the state, ``/rosout`` and the delivery flags.
 """
 
 from __future__ import annotations
@@ -29,8 +31,9 @@ EPOCH_NS = round(WALL_EPOCH) * 1_000_000_000
 """The recording's time 0: the wall clock of a ROS node's process at simulated time 0, nanoseconds."""
 TRAIL_PERIOD = 1.0
 """simulated seconds between two messages of the trail"""
-ODOM, BASE, CAMERA = "odom", "base_footprint", "camera"
-"""the frames: the map's, the robot's (the wheel axle's midpoint, on the floor), the camera footprint's centre"""
+MAP, ODOM, BASE, CAMERA = "map", "odom", "base_footprint", "camera"
+"""the frames: the map's; the wheels' odometry's, where the robot started (a ROS 2 node's ``/odom`` is in it); the
+robot's (the wheel axle's midpoint, on the floor); the centre of the camera's footprint"""
 
 ROS1_LEVELS = {"DEBUG": 1, "INFO": 2, "WARN": 4, "ERROR": 8, "FATAL": 16}
 ROS2_LEVELS = {"DEBUG": 10, "INFO": 20, "WARN": 30, "ERROR": 40, "FATAL": 50}
@@ -156,15 +159,20 @@ def messages(recording: Recording, store: Store) -> tuple[list[Topic], list[Mess
 def _static(recording: Recording, make: _Make, add: Any) -> None:
     ns = stamp_ns(0.0)
     camera = recording.config.camera
+    frames = recording.kept_frames()
+    x0, y0, theta0 = frames[0].pose if frames else (0.0, 0.0, 0.0)
     add(
         ns,
         Topic("/tf_static", "tf2_msgs/msg/TFMessage", True),
-        make.tf(make.transform(make.header(ns, BASE), CAMERA, camera.ahead, 0.0, 0.0)),
+        make.tf(
+            make.transform(make.header(ns, MAP), ODOM, x0, y0, theta0),  # where the robot started: no drift
+            make.transform(make.header(ns, BASE), CAMERA, camera.ahead, 0.0, 0.0),
+        ),
     )
     add(
         ns,
         Topic("/mailsim/map", "visualization_msgs/msg/MarkerArray", True),
-        make.markers(markers.map_markers(recording.world, make.header_dict(ns, ODOM))),
+        make.markers(markers.map_markers(recording.world, make.header_dict(ns, MAP))),
     )
 
 
@@ -203,16 +211,21 @@ def _frames(recording: Recording, make: _Make, add: Any) -> None:
     next_trail = 0.0
     Float64MultiArray = types["std_msgs/msg/Float64MultiArray"]
     no_layout = store.build("std_msgs/msg/MultiArrayLayout", {})
-    for frame in recording.kept_frames():
+    frames = recording.kept_frames()
+    start = frames[0].pose if frames else Pose(0.0, 0.0, 0.0)
+    cos0, sin0 = math.cos(start.theta), math.sin(start.theta)
+    for frame in frames:
         t, p = frame.t, frame.pose
         ns = stamp_ns(t)
         v, w = _driven(frame, dt)
-        pose = make.pose(p)
-        in_odom = make.header(ns, ODOM)  # one header for every message of this frame in the frame
+        dx, dy = p.x - start.x, p.y - start.y  # the wheels' odometry: the pose from where the robot started
+        odometry = Pose(cos0 * dx + sin0 * dy, cos0 * dy - sin0 * dx, math.remainder(p.theta - start.theta, math.tau))
+        in_odom, in_map = make.header(ns, ODOM), make.header(ns, MAP)  # shared by this frame's messages
         add(ns, clock, Clock(in_odom.stamp))
-        add(ns, tf, make.tf(make.transform(in_odom, BASE, p.x, p.y, p.theta)))
-        add(ns, odom, Odometry(in_odom, BASE, PoseCov(pose, make.zeros), TwistCov(make.twist(v, w), make.zeros)))
-        add(ns, truth, PoseStamped(in_odom, pose))
+        add(ns, tf, make.tf(make.transform(in_odom, BASE, *odometry)))
+        twist = TwistCov(make.twist(v, w), make.zeros)
+        add(ns, odom, Odometry(in_odom, BASE, PoseCov(make.pose(odometry), make.zeros), twist))
+        add(ns, truth, PoseStamped(in_map, make.pose(p)))
         rgb = frame.reading.rgb
         tint = ColorRGBA(*(min(max(c / 255.0, 0.0), 1.0) for c in rgb), markers.VIEW_ALPHA)
         add(ns, view, MarkerArray([view_marker(header=make.header(ns, CAMERA), color=tint)]))
@@ -226,7 +239,7 @@ def _frames(recording: Recording, make: _Make, add: Any) -> None:
             points.append(Point(p.x, p.y, markers.TRAIL_HEIGHT))
         if t >= next_trail - 1e-9 and len(trail) > 1:
             now = points if trail[-1] is p else [*points, Point(p.x, p.y, markers.TRAIL_HEIGHT)]
-            add(ns, trail_topic, MarkerArray([trail_marker(header=in_odom, points=list(now))]))
+            add(ns, trail_topic, MarkerArray([trail_marker(header=in_map, points=list(now))]))
             next_trail = t + TRAIL_PERIOD
 
 
@@ -262,7 +275,7 @@ def _events(recording: Recording, make: _Make, add: Any) -> None:
             add(ns, state, make.string(data["state"]))
         elif event.kind is EventKind.DELIVERED:
             delivered.append((kept.pose, data["target"], bool(data["correct"])))
-            add(ns, flags, make.markers(markers.delivery_flags(make.header_dict(ns, ODOM), delivered)))
+            add(ns, flags, make.markers(markers.delivery_flags(make.header_dict(ns, MAP), delivered)))
         if event.kind is EventKind.LOG:
             printed = data["level"] in PRINTED
             level = PRINTED.get(data["level"], data["level"])
