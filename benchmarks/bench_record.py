@@ -114,7 +114,8 @@ def rounds(repeat: int, ros: bool, rate: float | None) -> None:
             written[suffix] = out[4]
     who = "a ROS node (examples/ros/node_2022.py)" if ros else "the seed controller"
     print(
-        f"{who}: the demo, seed 1, frames at {config.ros.camera_rate:g} Hz, {result.sim_time_s:.1f} s simulated, "
+        f"{who}: the demo, seed 1, frames at {rate or 'the camera rate of'} {'Hz' if rate else 'its client library'}, "
+        f"{result.sim_time_s:.1f} s simulated, "
         f"{result.steps} steps, {repeat} rounds (medians)"
     )
     base_cpu = statistics.median(c for c, _ in times["plain"])

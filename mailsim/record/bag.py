@@ -73,8 +73,19 @@ def _collector_paused() -> Iterator[None]:
             gc.enable()
 
 
+_STORES: dict[bool, Store] = {}
+"""each ROS's store, made once: its serialisers are generated for each type when first used"""
+
+
+def _store(ros2: bool) -> Store:
+    store = _STORES.get(ros2)
+    if store is None:
+        store = _STORES[ros2] = Store(ros2)
+    return store
+
+
 def _write(recording: Recording, path: Path, what: str, ros2: bool) -> Written:
-    store = Store(ros2)
+    store = _store(ros2)
     topics, stream, left_out = messages(recording, store)
     final = bag_path(path)
     folder = final.parent if str(final.parent) else Path(".")
