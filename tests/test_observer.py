@@ -6,11 +6,11 @@ from typing import Any
 
 import pytest
 from support import ROOT
+from test_episode import comparable, configure
 
-from mailsim.config import Config, apply_settings, parse_setting
 from mailsim.control.registry import ControllerSpec
 from mailsim.control.seed import SeedController
-from mailsim.episode import Episode, EpisodeResult, run_episode, step_together
+from mailsim.episode import Episode, run_episode, step_together
 from mailsim.messages import Action, CameraReading, Event, Pose
 from mailsim.sim import Lockstep, World
 
@@ -33,16 +33,6 @@ class Watcher:
 
     def message(self, t: float, topic: str, type_name: str, msg: dict[str, Any]) -> None:
         self.messages.append((t, topic, type_name, msg))
-
-
-def configure(world: World, *settings: str) -> Config:
-    return apply_settings(world.config(), [parse_setting(s) for s in settings])
-
-
-def comparable(result: EpisodeResult) -> dict[str, Any]:
-    data = result.to_json()
-    del data["wall_time_s"]
-    return data
 
 
 def test_an_observer_is_shown_the_start_every_step_and_every_event(galbraith: World) -> None:

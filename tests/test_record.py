@@ -19,9 +19,9 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rosbags.highlevel import AnyReader
 from rosbags.typesys import Stores, get_typestore
+from test_episode import configure
 
 from mailsim.cli.logs import event_line
-from mailsim.config import Config, apply_settings, parse_setting
 from mailsim.control.seed import SeedController
 from mailsim.episode import EpisodeResult, run_episode
 from mailsim.messages import EventKind
@@ -60,10 +60,6 @@ FRAMED += ["/mailsim/camera_view"]
 """the topics with a message at every camera frame"""
 
 Stream = dict[str, tuple[str, list[tuple[int, Any]]]]
-
-
-def configure(world: World, *settings: str) -> Config:
-    return apply_settings(world.config(), [parse_setting(s) for s in settings])
 
 
 def read(path: Path) -> Stream:

@@ -90,16 +90,22 @@ def test_record_without_rosbags_names_the_extra(cli: Cli, tmp_path: Path, monkey
     assert list(tmp_path.iterdir()) == []
 
 
-def test_a_crash_is_recorded_up_to_it(cli: Cli, tmp_path: Path) -> None:
+def crashy(tmp_path: Path, when: str) -> Path:
+    """A module whose ``Crashy`` is the seed controller raising ``ValueError('oops')`` once ``when`` holds."""
     module = tmp_path / "crashy.py"
     module.write_text(
         "from mailsim import SeedController\n"
         "class Crashy(SeedController):\n"
         "    def act(self, reading, t):\n"
-        "        if t > 1:\n"
+        f"        if {when}:\n"
         "            raise ValueError('oops')\n"
         "        return super().act(reading, t)\n"
     )
+    return module
+
+
+def test_a_crash_is_recorded_up_to_it(cli: Cli, tmp_path: Path) -> None:
+    module = crashy(tmp_path, "t > 1")
     result = cli(*RUN, "-q", "--controller", f"{module}:Crashy", "--record", tmp_path / "crash.bag")
     assert result.code == 3
     assert f"mailsim: wrote {tmp_path / 'crash.bag'} (ROS 1 bag, up to the crash: " in result.err
@@ -171,15 +177,7 @@ def test_a_sweep_records_exactly_the_episodes_that_did_not_succeed(
 
 
 def test_a_sweep_records_a_crashed_episode(cli: Cli, tmp_path: Path) -> None:
-    module = tmp_path / "crashy.py"
-    module.write_text(
-        "from mailsim import SeedController\n"
-        "class Crashy(SeedController):\n"
-        "    def act(self, reading, t):\n"
-        "        if t > 1 and self.ctx.rng.random() < 0.01:\n"
-        "            raise ValueError('oops')\n"
-        "        return super().act(reading, t)\n"
-    )
+    module = crashy(tmp_path, "t > 1 and self.ctx.rng.random() < 0.01")  # each episode at its own time
     failed = tmp_path / "failed"
     result = cli(*SWEEP, "--max-time", "30", "--workers", "1", "--controller", f"{module}:Crashy",
                  "--out", tmp_path / "t.csv", "--record-failures", failed)  # fmt: skip
