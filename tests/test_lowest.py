@@ -2,7 +2,7 @@
 dependency, and every extra's packages, at the lowest version allowed (tests/requirements/lowest.txt) passes
 the core of this suite there: the golden episodes, the command line, the episode and its parts, the map
 cache, the pictures and replays, the sweep's tables and plot, a Dask cluster, the Gymnasium environments,
-the ROS nodes (rospy and rclpy, with the robot's packages and the message definitions) and the examples.
+the ROS nodes (rospy and rclpy, with the robot's packages and the message definitions), the recordings and the examples.
 
     python -m pytest -n0 tests/test_lowest.py
 
@@ -52,6 +52,7 @@ CORE = (
     "tests/test_ros_rospy.py::test_the_ros_extra_has_the_course_robot_s_packages",
     "tests/test_ros_messages.py",
     "tests/test_rclpy.py",
+    "tests/test_record.py",
     "tests/test_examples.py",
 )
 """what runs against the lowest versions: every module that touches a dependency, without the slow sweeps
