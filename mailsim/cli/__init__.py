@@ -166,7 +166,7 @@ def _plain_flags(command: typer.core.TyperCommand | typer.core.TyperGroup, paren
 REQUIREMENTS = {
     "numpy": "numpy>=1.26",
     "pymunk": "pymunk>=6.6",
-    "typer": "typer>=0.20,<0.29",
+    "typer": "typer>=0.20.1,<0.29",
     "yaml": "pyyaml>=6.0",
     "PIL": "pillow>=10.1",
     "rich": "rich>=13",
