@@ -330,7 +330,7 @@ class ControllerConfig:
 
 @frozen
 class RosConfig:
-    """The ROS bridge: how a rospy node's world behaves (``ros:NODE.py`` controllers only)."""
+    """The ROS bridge: how a ROS node's world behaves (``ros:NODE.py`` controllers only)."""
 
     camera_rate: float | None = _key(
         None,

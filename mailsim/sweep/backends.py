@@ -172,10 +172,11 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
                     # The scheduler serves HTTP whatever this says: None takes Dask's 8787, and warns when another
                     # cluster on the machine holds it. A free port of the loopback takes none from anyone.
                     dashboard_address="127.0.0.1:0",
-                    silence_logs=logging.WARNING,
+                    silence_logs=logging.CRITICAL,  # the nannies and the scheduler, in this process
                 )
             stack.callback(cluster.close)
             client = distributed.Client(cluster)
+            client.register_plugin(importlib.import_module("mailsim.sweep.daskquiet").QuietWorker())
         else:
             try:
                 client = distributed.Client(address, timeout=CONNECT_TIMEOUT_S)
