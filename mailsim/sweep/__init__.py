@@ -43,6 +43,7 @@ __all__ = [
     "CellStats",
     "CellSummary",
     "Grid",
+    "PlanRun",
     "SweepError",
     "SweepInterrupted",
     "SweepProgress",
@@ -51,6 +52,7 @@ __all__ = [
     "cell_stats",
     "episode_seed",
     "parse_vary",
+    "run_plan",
     "run_sweep",
     "wilson",
 ]
@@ -223,43 +225,9 @@ def run_sweep(
         plot=plot,
         batch=batch,
     )
-    table = plan.table
-    existing = table.exists()
-    drawn = complete = False
-    if existing:
-        stored, complete = read_sidecar(table.out)
-        if seed is None:
-            seed = stored.get("seed")
-            if not isinstance(seed, int):
-                raise OutputError(f"{param('resume')}: {table.out}: its spec has no seed; pass {param('seed')}")
-        check_same(stored, plan.spec(seed), table.out)
-    elif seed is None:
-        seed, drawn = fresh_seed(), True
-    if isinstance(seed, bool) or seed < 0:
-        raise MailsimError(f"{param('seed')} {seed}: expected a non-negative integer")
-    spec = plan.spec(seed)
-
-    done = np.zeros((plan.cells, plan.episodes), dtype=bool)
-    if existing:
-        for cell, episode, row_seed in table.scan():
-            if not (0 <= cell < plan.cells and 0 <= episode < plan.episodes):
-                raise OutputError(
-                    f"{param('resume')}: {table.out}: row (cell {cell}, episode {episode}) is not in this sweep"
-                )
-            if row_seed != episode_seed(seed, cell, episode):  # a row of another sweep, pasted in or edited
-                raise OutputError(
-                    f"{param('resume')}: {table.out}: row (cell {cell}, episode {episode}) has seed {row_seed}, "
-                    f"not this sweep's {episode_seed(seed, cell, episode)}"
-                )
-            done[cell, episode] = True
-    resumed = int(done.sum())
-
-    ran = 0
-    if resumed < plan.total or not (existing and complete):
-        ran = _run(plan, table, spec, seed, done, resumed, drawn, existing, progress, chunk_size)
-        rows = table.finalize()
-        complete = rows == plan.total
-        write_sidecar(table.out, spec, complete=complete)
+    done = run_plan(plan, seed=seed, progress=progress, chunk_size=chunk_size)
+    table, seed, complete = plan.table, done.seed, done.complete
+    ran, resumed, spec = done.ran, done.resumed, done.spec
     summaries = _summaries(plan, table, seed)
     panels: tuple[str, ...] = ()
     if plan.plot is not None:
@@ -278,6 +246,75 @@ def run_sweep(
     )
 
 
+@frozen
+class PlanRun:
+    """What :func:`run_plan` did: the table on disk is sorted, and complete when :attr:`complete`."""
+
+    seed: int
+    seed_drawn: bool
+    spec: dict[str, Any]
+    complete: bool
+    ran: int
+    """episodes run by this call"""
+    resumed: int
+    """episodes that were already in the table"""
+
+
+def run_plan(
+    plan: Plan,
+    *,
+    seed: int | None = None,
+    progress: ProgressCallback | None = None,
+    chunk_size: int | None = None,
+) -> PlanRun:
+    """Run the episodes of a checked ``plan`` that its table does not hold yet, and finish the table.
+
+    This is the engine under ``sweep`` and ``grade``: the table's spec is matched first when it exists (a
+    ``resume``), every row found is checked to be this plan's (its seed included), and only the missing
+    episodes run, on the plan's backend.
+    """
+    table = plan.table
+    existing = table.exists()
+    drawn = complete = False
+    if existing:
+        stored, complete = read_sidecar(table.out)
+        if seed is None:
+            seed = stored.get("seed")
+            if not isinstance(seed, int):
+                raise OutputError(f"{param('resume')}: {table.out}: its spec has no seed; pass {param('seed')}")
+        check_same(stored, plan.spec(seed), table.out)
+    elif seed is None:
+        seed, drawn = fresh_seed(), True
+    if isinstance(seed, bool) or seed < 0:
+        raise MailsimError(f"{param('seed')} {seed}: expected a non-negative integer")
+    spec = plan.spec(seed)
+
+    most = max((plan.episodes_in(cell) for cell in range(plan.cells)), default=0)
+    done = np.zeros((plan.cells, most), dtype=bool)
+    if existing:
+        for cell, episode, row_seed in table.scan():
+            if not (0 <= cell < plan.cells and 0 <= episode < plan.episodes_in(cell)):
+                raise OutputError(
+                    f"{param('resume')}: {table.out}: row (cell {cell}, episode {episode}) is not in this sweep"
+                )
+            expected = episode_seed(seed, plan.seed_cell(cell), episode)
+            if row_seed != expected:  # a row of another sweep, pasted in or edited
+                raise OutputError(
+                    f"{param('resume')}: {table.out}: row (cell {cell}, episode {episode}) has seed {row_seed}, "
+                    f"not this sweep's {expected}"
+                )
+            done[cell, episode] = True
+    resumed = int(done.sum())
+
+    ran = 0
+    if resumed < plan.total or not (existing and complete):
+        ran = _run(plan, table, spec, seed, done, resumed, drawn, existing, progress, chunk_size)
+        rows = table.finalize()
+        complete = rows == plan.total
+        write_sidecar(table.out, spec, complete=complete)
+    return PlanRun(seed=seed, seed_drawn=drawn, spec=spec, complete=complete, ran=ran, resumed=resumed)
+
+
 def _run(
     plan: Plan,
     table: TableFile,
@@ -294,9 +331,9 @@ def _run(
     if resumed == plan.total:  # all there, only the finishing is missing: no workers needed
         return 0
     tasks = (
-        (cell, episode, episode_seed(seed, cell, episode))
+        (cell, episode, episode_seed(seed, plan.seed_cell(cell), episode))
         for cell in range(plan.cells)
-        for episode in range(plan.episodes)
+        for episode in range(plan.episodes_in(cell))
         if not done[cell, episode]
     )
     chunker = _Chunker(tasks, chunk_size)
@@ -305,7 +342,7 @@ def _run(
         # batches (slots refill from it), fewer when that would leave workers idle.
         chunker.fixed = max(1, min(2 * plan.job.batch, -(-(plan.total - resumed) // (2 * plan.workers))))
     backend: AbstractContextManager[backends.Runner]
-    if plan.workers == 1 and plan.backend == "local":
+    if plan.workers == 1 and plan.backend == "local" and not plan.isolated:
         worker.prime(plan.job, plan.world)
         chunker.fixed = 1
         backend = backends.inprocess(plan.job)
@@ -313,7 +350,7 @@ def _run(
         backend = backends.pool(plan.job, plan.workers)
     else:
         backend = backends.dask(plan.job, plan.workers, plan.address)
-    values = [dict(zip(plan.grid.keys, plan.grid.values(c), strict=True)) for c in range(plan.cells)]
+    values = [plan.values(c) for c in range(plan.cells)]
     count, errors = resumed, 0
 
     def report() -> None:

@@ -66,16 +66,43 @@ class Plan:
     """the spec without its seed"""
     run_args: tuple[str, ...]
     """``mailsim run`` arguments shared by every cell"""
+    labels: tuple[dict[str, str], ...] = ()
+    """each cell's label columns (a grade's ``target`` and ``test``), when the cells are not the grid's"""
+    cell_episodes: tuple[int, ...] = ()
+    """each cell's episodes, when they differ (a grade's tests); empty: :attr:`episodes` each"""
+    seed_cells: tuple[int, ...] = ()
+    """whose seeds each cell's episodes take: cells that differ only in their controller (the controller axis of
+    a grade: its targets and baselines) take the same, so that they meet the same episodes and can be compared
+    pair by pair; empty: each cell its own"""
+    seed_secret: bool = False
+    """the spec kept beside the table holds the root seed's hash, not the seed (a grader's secret seed)"""
+    isolated: bool = False
+    """episodes run in worker processes even with one worker, so that a node's parent process holds nothing of
+    the command that started it (its command line, the rubric's seeds)"""
 
     @property
     def cells(self) -> int:
-        return len(self.grid)
+        return len(self.labels) if self.labels else len(self.grid)
+
+    def episodes_in(self, cell: int) -> int:
+        return self.cell_episodes[cell] if self.cell_episodes else self.episodes
+
+    def seed_cell(self, cell: int) -> int:
+        """The cell whose episode seeds ``cell`` takes."""
+        return self.seed_cells[cell] if self.seed_cells else cell
+
+    def values(self, cell: int) -> dict[str, Any]:
+        """The cell's label and varied values, as its rows hold them."""
+        varied = dict(zip(self.grid.keys, self.grid.values(cell), strict=True)) if len(self.grid.axes) else {}
+        return {**(self.labels[cell] if self.labels else {}), **varied}
 
     @property
     def total(self) -> int:
-        return self.cells * self.episodes
+        return sum(self.episodes_in(cell) for cell in range(self.cells))
 
     def spec(self, seed: int) -> dict[str, Any]:
+        if self.seed_secret:
+            return {**self.spec_base, "seed": {"sha256": hashlib.sha256(str(seed).encode()).hexdigest()}}
         return {**self.spec_base, "seed": seed}
 
     def title(self) -> str:

@@ -8,7 +8,8 @@ last line cut short by a kill; :meth:`TableFile.finalize` sorts the rows by (cel
 duplicates and replaces the output atomically, so a finished table's content does not depend on
 worker count, completion order or interruptions.
 
-Columns, in order: one per varied key (named by the key), then :data:`COLUMNS`.
+Columns, in order: any label columns (text naming a cell: a grade's ``target`` and ``test``), one per varied
+key (named by the key), then :data:`COLUMNS`.
 """
 
 from __future__ import annotations
@@ -75,8 +76,8 @@ class RowFormat(Protocol):
 class CsvRows:
     """CSV with a header; ``true``/``false``, an empty field for null, floats in full precision."""
 
-    def __init__(self, columns: Sequence[str], varied: Sequence[str]) -> None:
-        self.columns, self.varied = tuple(columns), frozenset(varied)
+    def __init__(self, columns: Sequence[str], varied: Sequence[str], labels: Sequence[str] = ()) -> None:
+        self.columns, self.varied, self.labels = tuple(columns), frozenset(varied), frozenset(labels)
 
     def _line(self, fields: Sequence[str]) -> str:
         buf = io.StringIO()
@@ -98,7 +99,7 @@ class CsvRows:
     def _parse(self, column: str, text: str) -> Any:
         if column in self.varied:
             return parse_value(text)
-        if column in ("outcome", "error", "targets"):
+        if column in ("outcome", "error", "targets") or column in self.labels:
             return text
         if text == "":
             return None
@@ -171,10 +172,12 @@ class TableFile:
     grid: Grid
     extra: tuple[str, ...] = ()
     """columns after :data:`COLUMNS`: ``targets`` when each episode draws its own"""
+    labels: tuple[str, ...] = ()
+    """text columns before the varied keys"""
 
     @property
     def columns(self) -> tuple[str, ...]:
-        return (*self.grid.keys, *COLUMNS, *self.extra)
+        return (*self.labels, *self.grid.keys, *COLUMNS, *self.extra)
 
     @property
     def parquet(self) -> bool:
@@ -189,7 +192,7 @@ class TableFile:
     def fmt(self) -> RowFormat:
         """The stream file's format."""
         if self.out.suffix.lower() == ".csv":
-            return CsvRows(self.columns, self.grid.keys)
+            return CsvRows(self.columns, self.grid.keys, self.labels)
         return JsonlRows(self.columns)
 
     def exists(self) -> bool:
@@ -286,14 +289,14 @@ class TableFile:
         pa: Any = importlib.import_module("pyarrow")  # untyped: an optional extra
         pq: Any = importlib.import_module("pyarrow.parquet")
 
-        fields = []
+        fields = [pa.field(label, pa.string()) for label in self.labels]
         for axis in self.grid.axes:
             numeric = all(isinstance(v, int | float) and not isinstance(v, bool) for v in axis.values)
             fields.append(pa.field(axis.key, pa.float64() if numeric else pa.string()))
         types = {c: pa.int64() for c in INT_COLUMNS} | {c: pa.float64() for c in FLOAT_COLUMNS}
         types |= {"success": pa.bool_(), "outcome": pa.string(), "error": pa.string(), "targets": pa.string()}
         schema = pa.schema([*fields, *(pa.field(c, types[c]) for c in (*COLUMNS, *self.extra))])
-        string_keys = {f.name for f in fields if f.type == pa.string()}
+        string_keys = {f.name for f in fields if f.type == pa.string()} - set(self.labels)
         columns = {c: [format_value(r[c]) if c in string_keys else r[c] for r in rows] for c in self.columns}
         table = pa.table(columns, schema=schema)
         save_atomic(self.out, lambda tmp: pq.write_table(table, tmp), param("out"))

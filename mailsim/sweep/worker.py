@@ -19,7 +19,13 @@ An exception from the controller or the simulation ends only its own episode: th
 ``error`` and the worker goes on with the next. Bad input found only once an episode runs (a
 :class:`~mailsim.errors.ControllerError` that is not a :class:`~mailsim.errors.ContractError`: a ROS
 node importing something mailsim does not simulate, or subscribing to the camera in a type it does not
-publish) is no crash of one episode but the sweep's input: it is raised, and ends the sweep.
+publish) is no crash of one episode but the sweep's input: it is raised, and ends the sweep, unless the job
+says to ``keep_going`` (a grade, where one submission's node that cannot run is that submission's failure).
+
+A job's cells may differ in more than their config: a grade's cells are its targets (controllers) times its
+tests, each test with a map and targets of its own (:class:`CellJob`). A worker keeps the worlds of the maps
+it has met and one controller spec at a time; a controller file's modules are forgotten when the worker moves
+on to another controller, so that two submissions' files of the same name never meet in one process.
 """
 
 from __future__ import annotations
@@ -32,6 +38,7 @@ import threading
 import time
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import mailsim.camera as camera
@@ -65,6 +72,18 @@ Row = dict[str, Any]
 
 
 @frozen(eq=False)
+class CellJob:
+    """What one cell runs when a job's cells differ in more than their config (a grade: its targets by its tests)."""
+
+    map_text: str
+    map_name: str
+    map_sha256: str
+    targets: tuple[int, ...] | RandomTargets
+    controller: str
+    """a registered name, ``module:Class``, ``/absolute/path.py:Class`` or a scheme's (``ros:...``)"""
+
+
+@frozen(eq=False)
 class Job:
     """One sweep's fixed inputs, as a worker needs them."""
 
@@ -79,6 +98,20 @@ class Job:
     """one per cell"""
     batch: int = 1
     """episodes a worker advances in lock-step"""
+    cells: tuple[CellJob, ...] = ()
+    """each cell's own map, targets and controller (one per cell), where they differ; empty: every cell runs
+    the job's"""
+    keep_going: bool = False
+    """bad input an episode finds (a node mailsim cannot run) is that episode's ``error`` row, as a crash is,
+    and the others go on"""
+    targets_column: bool = False
+    """every row has a ``targets`` column, drawn or not (a grade's tests mix both)"""
+
+    def cell(self, cell: int) -> CellJob:
+        """What ``cell`` runs."""
+        if self.cells:
+            return self.cells[cell]
+        return CellJob(self.map_text, self.map_name, self.map_sha256, self.targets, self.controller)
 
 
 _worlds: dict[str, World] = {}
@@ -86,11 +119,16 @@ _controllers: dict[str, _Controllers] = {}
 _job: Job | None = None
 
 
-def _world(job: Job) -> World:
+MAPS_KEPT = 8
+"""Worlds a worker keeps at once (a grade's tests on every bundled map need four)."""
+
+
+def _world(job: Job | CellJob) -> World:
     world = _worlds.get(job.map_sha256)
     if world is None:
         world = World.from_text(job.map_text, job.map_name)
-        _worlds.clear()  # one map at a time: a long-lived Dask worker must not collect floors
+        while len(_worlds) >= MAPS_KEPT:  # a long-lived Dask worker must not collect floors
+            del _worlds[next(iter(_worlds))]
         _worlds[job.map_sha256] = world
     return world
 
@@ -114,12 +152,43 @@ class _Controllers:
         if self.reusable:
             self._free.append(controller)
 
+    def forget(self) -> None:
+        """Drop the kept controllers and, for a controller file, the modules imported from its folder: the next
+        controller file of the same name (another submission's) imports its own."""
+        self._free.clear()
+        spec = ControllerSpec.parse(self.text)
+        if spec.kind != "file":
+            return
+        folder = str(Path(spec.module).resolve().parent)
+        for name, module in list(sys.modules.items()):
+            file = getattr(module, "__file__", None)
+            if isinstance(file, str) and os.path.dirname(os.path.abspath(file)).startswith(folder):
+                del sys.modules[name]
+        with contextlib.suppress(ValueError):
+            sys.path.remove(folder)
 
-def _controllers_of(job: Job) -> _Controllers:
+
+_broken: dict[str, BaseException] = {}
+"""Controller specs of the current job that could not be made here, with why: each of their episodes fails the
+same way."""
+_seen: list[Job | None] = [None]
+"""the job whose controllers :data:`_broken` speaks of"""
+
+
+def _controllers_of(job: Job | CellJob) -> _Controllers:
     controllers = _controllers.get(job.controller)
     if controllers is None:
-        controllers = _Controllers(job.controller)
-        _controllers.clear()  # one job's controller at a time, like the world
+        failed = _broken.get(job.controller)
+        if failed is not None:
+            raise failed
+        for kept in _controllers.values():
+            kept.forget()
+        _controllers.clear()  # one controller at a time, like the world
+        try:
+            controllers = _Controllers(job.controller)
+        except (Exception, SystemExit) as exc:
+            _broken[job.controller] = exc
+            raise
         _controllers[job.controller] = controllers
     return controllers
 
@@ -190,6 +259,8 @@ class _Slot:
     task: Task
     episode: Episode
     controller: Controller
+    map_sha256: str = ""
+    """the map its lock-step batch is of"""
 
 
 def run_tasks(job: Job, tasks: Sequence[Task]) -> list[Row]:
@@ -215,16 +286,19 @@ def lockstep_pays() -> bool:
 def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
     """Run ``tasks``, ``job.batch`` at a time in lock-step, taking the next one as a slot frees up;
     yields each one's row as it finishes."""
-    world, controllers = _world(job), _controllers_of(job)
-    drawn = isinstance(job.targets, RandomTargets)
+    if _seen[0] is not job:  # a controller that could not be made is retried by the next job
+        _broken.clear()
+        _seen[0] = job
+    drawn = job.targets_column or isinstance(job.targets, RandomTargets)
     rows: list[Row] = []  # finished since the last yield
     waiting = iter(tasks)
     running: list[_Slot] = []
-    locksteps: dict[float, Lockstep] = {}  # cells may vary sim.dt; episodes step with their own
+    # cells may vary sim.dt (and a grade's cells the map); episodes step with their own
+    locksteps: dict[tuple[str, float], Lockstep] = {}
     batch = max(1, job.batch) if lockstep_pays() else 1
 
     def fail(task: Task, exc: BaseException, wall0: float) -> None:
-        if is_bad_input(exc):  # the same in every episode: the sweep's input, not this episode's crash
+        if is_bad_input(exc) and not job.keep_going:  # the same in every episode: the sweep's input
             raise exc
         rows.append(error_row(*task, exc, time.perf_counter() - wall0, drawn))
 
@@ -235,24 +309,25 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
             return False
         cell, _, seed = task
         wall0 = time.perf_counter()
-        config = job.configs[cell]
-        lockstep = locksteps.get(config.sim.dt)
-        if lockstep is None:
-            lockstep = locksteps[config.sim.dt] = Lockstep(world, config.sim.dt)
+        config, runs = job.configs[cell], job.cell(cell)
         try:
-            controller = controllers.take()
+            world = _world(runs)
+            controller = _controllers_of(runs).take()
         except (Exception, SystemExit) as exc:  # user controllers may raise anything, even exit()
             fail(task, exc, wall0)
             return True
+        lockstep = locksteps.get((runs.map_sha256, config.sim.dt))
+        if lockstep is None:
+            lockstep = locksteps[(runs.map_sha256, config.sim.dt)] = Lockstep(world, config.sim.dt)
         try:
             episode = Episode(
-                world, config, job.targets, seed, controller, controller_name=job.controller,
+                world, config, runs.targets, seed, controller, controller_name=runs.controller,
                 record_trajectory=False, lockstep=lockstep,
             )  # fmt: skip
         except (Exception, SystemExit) as exc:
             fail(task, exc, wall0)
             return True
-        slot = _Slot(task, episode, controller)
+        slot = _Slot(task, episode, controller, runs.map_sha256)
         if episode.done:  # a start past the floor's edge
             finish(slot)
         else:
@@ -267,7 +342,9 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
 
     def end(slot: _Slot) -> None:
         slot.episode.close()
-        controllers.give_back(slot.controller)
+        kept = _controllers.get(job.cell(slot.task[0]).controller)
+        if kept is not None:  # (not when another controller was made meanwhile)
+            kept.give_back(slot.controller)
 
     def run_alone(slot: _Slot) -> None:
         """Run ``slot``'s episode to its end on its own: what the lock-step loop would do for one
@@ -299,7 +376,7 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
                 if len(running) == 1:  # nothing to step together with (batch 1, or the last one left)
                     run_alone(running.pop())
                     continue
-                acting: dict[float, tuple[list[_Slot], list[Any]]] = {}
+                acting: dict[tuple[str, float], tuple[list[_Slot], list[Any]]] = {}
                 for slot in running:
                     episode = slot.episode
                     try:
@@ -308,13 +385,13 @@ def stream(job: Job, tasks: Iterable[Task]) -> Iterator[Row]:
                         fail(slot.task, exc, episode._wall0)
                         end(slot)
                         continue
-                    group = acting.setdefault(episode.sim.dt, ([], []))
+                    group = acting.setdefault((slot.map_sha256, episode.sim.dt), ([], []))
                     group[0].append(slot)
                     group[1].append(action)
                 running = []
-                for dt, (slots, actions) in acting.items():
+                for key, (slots, actions) in acting.items():
                     refused: dict[int, ContractError] = {}  # actions their episodes refused: error rows
-                    step_together(locksteps[dt], [s.episode for s in slots], actions, refused.__setitem__)
+                    step_together(locksteps[key], [s.episode for s in slots], actions, refused.__setitem__)
                     running += [s for k, s in enumerate(slots) if k not in refused and not s.episode.done]
                     for k in refused:
                         end(slots[k])
@@ -338,8 +415,9 @@ def init_worker(job: Job) -> None:
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
     _job = job
-    _world(job)
-    _controllers_of(job)
+    if not job.cells:  # a grade's cells build their worlds and controllers as their episodes come
+        _world(job)
+        _controllers_of(job)
 
 
 def _exit_with_parent(parent: int, period_s: float = 0.5) -> None:
