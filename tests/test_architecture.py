@@ -33,6 +33,7 @@ LAYERS: list[set[str]] = [
     {"task", "ros"},
     {"episode"},
     {"render", "sweep"},
+    {"grade"},
     {"cli", "gym"},
     {"__main__"},
 ]

@@ -34,6 +34,7 @@ COMMANDS = {
     "maps": "maps",
     "config": "config_cmd",
     "sweep": "sweep",
+    "grade": "grade",
 }
 """Each command's name and its module in this package, in the order ``--help`` lists them."""
 HELP_NAMES = ["-h", "--help"]

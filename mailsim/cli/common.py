@@ -131,6 +131,9 @@ FLAGS = {
     "shape": "--shape",
     "doors": "--doors",
     "size": "--size",
+    "table": "--table",
+    "seed_file": "--seed-file",
+    "gradescope": "--gradescope",
 }
 """The command line's flag for each library parameter an error can name (see :class:`MailsimError`)."""
 

@@ -71,9 +71,10 @@ class Plan:
     cell_episodes: tuple[int, ...] = ()
     """each cell's episodes, when they differ (a grade's tests); empty: :attr:`episodes` each"""
     seed_cells: tuple[int, ...] = ()
-    """whose seeds each cell's episodes take: cells that differ only in their controller (the controller axis of
-    a grade: its targets and baselines) take the same, so that they meet the same episodes and can be compared
-    pair by pair; empty: each cell its own"""
+    """each cell's seed key, episode ``e`` taking :func:`~mailsim.sweep.seeds.episode_seed` (root, key, e): cells
+    that differ only in their controller (the controller axis of a grade: its targets and baselines on one test)
+    share one, so that they meet the same episodes and can be compared pair by pair; empty: each cell's own
+    index"""
     seed_secret: bool = False
     """the spec kept beside the table holds the root seed's hash, not the seed (a grader's secret seed)"""
     isolated: bool = False
@@ -88,7 +89,7 @@ class Plan:
         return self.cell_episodes[cell] if self.cell_episodes else self.episodes
 
     def seed_cell(self, cell: int) -> int:
-        """The cell whose episode seeds ``cell`` takes."""
+        """The seed key of ``cell``'s episodes."""
         return self.seed_cells[cell] if self.seed_cells else cell
 
     def values(self, cell: int) -> dict[str, Any]:
