@@ -134,6 +134,7 @@ FLAGS = {
     "table": "--table",
     "seed_file": "--seed-file",
     "gradescope": "--gradescope",
+    "python": "--python",
 }
 """The command line's flag for each library parameter an error can name (see :class:`MailsimError`)."""
 

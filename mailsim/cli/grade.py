@@ -76,6 +76,14 @@ def grade(
         ),
     ] = None,
     json_out: JsonOption = False,
+    python: Annotated[
+        str | None,
+        typer.Option(
+            "--python",
+            metavar="PATH",
+            help="Run ROS nodes under this interpreter (ros.python): e.g. a wrapper starting Python as another user.",
+        ),
+    ] = None,
     workers: Annotated[
         int | None,
         typer.Option("--workers", min=1, metavar="N", help="Worker processes (default: the CPU count)."),
@@ -129,6 +137,7 @@ def grade(
                 backend=backend,
                 workers=workers,
                 address=address,
+                python=python,
                 progress=bar,
             )
     except SweepInterrupted as stop:

@@ -141,6 +141,7 @@ def grade(
     workers: int | None = None,
     address: str | None = None,
     isolated: bool = True,
+    python: str | None = None,
     progress: Callable[[SweepProgress], None] | None = None,
 ) -> GradeResult:
     """Grade each of ``targets`` by ``rubric`` (default: :func:`~mailsim.grade.rubric.default_rubric`).
@@ -158,6 +159,8 @@ def grade(
         backend, workers, address: where the episodes run, as a sweep's.
         isolated: run the episodes in worker processes even with one worker (the command line always does: a
             node's parent process then holds nothing of the grader's command).
+        python: the interpreter ROS nodes run under (``ros.python``), e.g. a wrapper that starts Python as another
+            user; not part of any replay command, as it changes no episode.
         progress: called as the sweep's progress callback.
 
     Raises:
@@ -185,6 +188,7 @@ def grade(
         address=address,
         seed_secret=seed_file is not None,
         isolated=isolated,
+        python=python,
     )
     try:
         done = run_plan(planned.plan, seed=root, progress=progress)

@@ -101,6 +101,7 @@ def plan_grade(
     seed_secret: bool = False,
     isolated: bool = True,
     batch: int = BATCH_DEFAULT,
+    python: str | None = None,
 ) -> GradePlan:
     """Check every test of ``rubric`` (its map, targets and settings, with the rubric's lines) and build the plan;
     writes nothing."""
@@ -113,7 +114,9 @@ def plan_grade(
         raise UsageError(f"{param('workers')} {workers}: expected at least 1")
     if backend == "dask":
         check_dask()
-    tests = tuple(_prepare(test, i) for i, test in enumerate(rubric.tests))
+    if python is not None and os.sep in python:  # the workers run elsewhere
+        python = os.path.abspath(python)
+    tests = tuple(_prepare(test, i, python) for i, test in enumerate(rubric.tests))
 
     by_controller = {t.controller: t for t in targets}
     cells: list[Cell] = [Cell(target, i) for target in targets for i in range(len(tests))]
@@ -154,6 +157,7 @@ def plan_grade(
         ),
         keep_going=True,
         targets_column=True,
+        bare_folder=isolated,
     )
     spec_base = {
         "version": __version__,
@@ -182,7 +186,7 @@ def plan_grade(
     return GradePlan(plan, rubric, tests, tuple(targets), tuple(baselines), tuple(cells), temporary)
 
 
-def _prepare(test: TestSpec, index: int) -> PreparedTest:
+def _prepare(test: TestSpec, index: int, python: str | None = None) -> PreparedTest:
     where = test.lines.get("map", test.where)
     try:
         source = resolve_map(test.map)
@@ -200,6 +204,8 @@ def _prepare(test: TestSpec, index: int) -> PreparedTest:
     if test.max_time is not None:
         own.append(Setting("sim.max_time", test.max_time, test.lines["max_time"], f"tests[{index}].max_time"))
     settings = layered_settings(noise=test.noise, settings=own)
+    if python is not None:  # how nodes are started, not what they meet: no replay needs it
+        settings.append(Setting("ros.python", python, param("python"), "ros.python"))
     config = world.config(settings)
     check_planner(config, [*world.spec.defaults, *settings])
     checked = tuple((s.key, check_value(lookup(s.key, s.origin), s.value, s.origin)) for s in test.settings)

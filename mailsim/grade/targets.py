@@ -54,7 +54,7 @@ def resolve_target(text: str) -> Target:
     """The :class:`Target` ``text`` names.
 
     Raises:
-        UsageError: (``param="targets"``) nothing that can be graded, or several candidates in a folder.
+        UsageError: nothing that can be graded, or several candidates in a folder (naming the target).
         ControllerError: a ROS target that ``mailsim ros`` would refuse, with its message.
     """
     path = Path(text)
@@ -70,12 +70,11 @@ def resolve_target(text: str) -> Target:
         names = _controller_classes(path)
         hint = f": {text}:{names[0]}" if len(names) == 1 else " as FILE.py:Class"
         raise UsageError(
-            f"neither a ROS node (it imports no rospy or rclpy) nor a launch file; name a controller in it{hint}",
-            param="targets",
-            value=text,
+            f"{text}: neither a ROS node (it imports no rospy or rclpy) nor a launch file; name a controller in "
+            f"it{hint}"
         )
     if text.endswith(".py") and not path.exists():
-        raise UsageError("no such file", param="targets", value=text)
+        raise UsageError(f"{text}: no such file")
     spec = ControllerSpec.parse(text)
     if spec.kind == "scheme" and spec.module == "ros":
         from mailsim.ros.bridge import parse_node_spec
@@ -84,11 +83,11 @@ def resolve_target(text: str) -> Target:
         return _ros(text, files, Path(files[0]).parent if files else None, args)
     if spec.kind == "file":
         if not Path(spec.module).is_file():
-            raise UsageError(f"no such file {spec.module!r}", param="targets", value=text)
+            raise UsageError(f"{text}: no such file {spec.module!r}")
         defined = _top_level_names(Path(spec.module))
         if defined is not None and spec.attr not in defined:  # a file that does not compile is graded: it fails
             hint = did_you_mean(spec.attr, sorted(defined))
-            raise UsageError(f"{spec.module} defines no {spec.attr!r}.{hint}", param="targets", value=text)
+            raise UsageError(f"{text}: {spec.module} defines no {spec.attr!r}.{hint}")
     else:
         spec.load()  # an unknown name or module is refused now
     folder = Path(spec.module).resolve().parent if spec.kind == "file" else None
@@ -147,16 +146,12 @@ def _folder(text: str, folder: Path) -> Target:
             shown = ", ".join(os.path.relpath(f) for f in found[:4]) + (", ..." if len(found) > 4 else "")
             together = " (or run node files together: ros:A.py,B.py)" if what == "ROS node files" else ""
             raise UsageError(
-                f"a submission folder with {len(found)} {what} ({shown}); name the one to grade instead of the "
-                f"folder, e.g. mailsim grade {os.path.relpath(found[0])}{together}",
-                param="targets",
-                value=text,
+                f"{text}: a submission folder with {len(found)} {what} ({shown}); name the one to grade instead of the "
+                f"folder, e.g. mailsim grade {os.path.relpath(found[0])}{together}"
             )
     raise UsageError(
-        "nothing to grade in this folder: no launch file, ROS package, ROS node file (importing rospy or rclpy, "
-        "run as a script) or controller class (a class with an act method)",
-        param="targets",
-        value=text,
+        f"{text}: nothing to grade in this folder: no launch file, ROS package, ROS node file (importing rospy or "
+        "rclpy, run as a script) or controller class (a class with an act method)"
     )
 
 

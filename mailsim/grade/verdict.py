@@ -52,8 +52,9 @@ def reason(row: Row) -> str:
 
     >>> reason({"outcome": "timeout", "error": "", "wrong": 0, "missed": 2})
     'timed out with 2 targets not delivered'
-    >>> reason({"outcome": "error", "error": "ControllerCrash: mailsim: stopped node drive: it ran 1 s"})
-    'hung: stopped node drive: it ran 1 s'
+    >>> reason({"outcome": "error", "error": "ControllerCrash: mailsim: stopped node drive: thread 'cb' ran 1 s "
+    ...         "without waiting, at drive.py:9 in cb (using 0.9 s of CPU)"})
+    'hung: stopped node drive: it ran 1 s (ros.wall_guard) without waiting on ROS time'
     """
     outcome = str(row["outcome"])
     if outcome == "error":
@@ -78,14 +79,17 @@ def reason(row: Row) -> str:
     return text
 
 
+_STOPPED = re.compile(r"mailsim: stopped node (\S+): (?:thread .*? ran|its threads .*? ran) ([\d.]+) s ")
+"""The guard's report of a node it stopped (the thread, the place and the CPU it used follow)."""
 _FRAME = re.compile(r'File "([^"]+)", line (\d+), in \S+')
 
 
 def _crash(error: str) -> str:
     kind, _, message = error.partition(": ")
+    stopped = _STOPPED.match(message) if kind == "ControllerCrash" else None
+    if stopped is not None:  # which thread and where the guard found it move with the machine: not said here
+        return f"hung: stopped node {stopped[1]}: it ran {stopped[2]} s (ros.wall_guard) without waiting on ROS time"
     if kind == "ControllerCrash" and message.startswith("mailsim: stopped node"):
-        return _cut("hung: " + message.removeprefix("mailsim: "))
-    if kind == "ControllerCrash" and message.startswith("mailsim: stopped nodes"):
         return _cut("hung: " + message.removeprefix("mailsim: "))
     if kind == "ControllerCrash" and "Traceback" in message:
         frames = list(_FRAME.finditer(message))

@@ -30,6 +30,7 @@ on to another controller, so that two submissions' files of the same name never 
 
 from __future__ import annotations
 
+import atexit
 import contextlib
 import os
 import signal
@@ -106,6 +107,9 @@ class Job:
     and the others go on"""
     targets_column: bool = False
     """every row has a ``targets`` column, drawn or not (a grade's tests mix both)"""
+    bare_folder: bool = False
+    """a pool's worker processes work in an empty folder of their own, not in the command's: a node reading its
+    parent's working directory finds nothing there (a grade's seed file and rubric may lie in the command's)"""
 
     def cell(self, cell: int) -> CellJob:
         """What ``cell`` runs."""
@@ -415,6 +419,13 @@ def init_worker(job: Job) -> None:
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
     threading.Thread(target=_exit_with_parent, args=(os.getppid(),), daemon=True).start()
     _job = job
+    if job.bare_folder:
+        import shutil
+        import tempfile
+
+        folder = tempfile.mkdtemp(prefix="mailsim-worker-")
+        os.chdir(folder)
+        atexit.register(shutil.rmtree, folder, True)
     if not job.cells:  # a grade's cells build their worlds and controllers as their episodes come
         _world(job)
         _controllers_of(job)
