@@ -34,7 +34,7 @@ LAYERS: list[set[str]] = [
     {"episode"},
     {"render", "sweep"},
     {"grade"},
-    {"cli", "gym"},
+    {"cli", "gym", "pytest_plugin"},
     {"__main__"},
 ]
 """Bottom up; units in one layer do not import each other."""

@@ -351,3 +351,31 @@ def test_a_node_finds_no_secret_in_its_or_its_parent_s_command_line_environment_
     for leak in (secret, "secret-seeds", "hidden-rubric", str(grader)):
         assert leak not in text, leak
     assert "multiprocessing" in seen["parent_cmdline"]  # its parent is a worker process, not the grade command
+
+
+MINE = """\
+from helper import STOP
+
+from mailsim import SeedController
+from mailsim.messages import Action
+
+
+class Mine(SeedController):
+    def act(self, reading, t):
+        return Action(0.0, 0.0) if STOP else super().act(reading, t)
+"""
+
+
+def test_one_submission_s_files_do_not_change_another_s_results(tmp_path: Path) -> None:
+    """Two submissions' controllers import a module of the same name from their own folders, in one worker."""
+    for name, stop in (("a", False), ("b", True)):
+        submission(tmp_path / name, "mine.py", MINE)
+        (tmp_path / name / "helper.py").write_text(f"STOP = {stop}\n")
+    rubric = tmp_path / "r.yaml"
+    rubric.write_text(QUICK.format(episodes=1).replace("targets: [7]", "targets: [7]\n    max_time: 400"))
+    result = mailsim("grade", tmp_path / "a", tmp_path / "b", "--rubric", rubric, "--workers", "1", "--json", "-q")
+    assert result.returncode == 1, result.stderr
+    scores = {Path(t["target"]).name: t["score"] for t in json.loads(result.stdout)["targets"]}
+    assert scores == {"a": 1.0, "b": 0.0}
+    again = mailsim("grade", tmp_path / "b", tmp_path / "a", "--rubric", rubric, "--workers", "1", "--json", "-q")
+    assert {Path(t["target"]).name: t["score"] for t in json.loads(again.stdout)["targets"]} == scores

@@ -37,7 +37,7 @@ from mailsim.sweep.worker import CellJob, Job
 from mailsim.task import RandomTargets
 from mailsim.world.bundled import resolve_map
 
-__all__ = ["LABELS", "Cell", "GradePlan", "plan_grade", "replay_command"]
+__all__ = ["LABELS", "Cell", "GradePlan", "plan_grade", "replay", "replay_command"]
 
 LABELS = ("target", "test")
 """The label columns of a grade's table: which target (or baseline) ran the episode, in which test."""
@@ -241,15 +241,34 @@ def replay_command(target: Target, test: PreparedTest, seed: int) -> str:
     """The one-line command that replays the episode of ``target`` on ``test`` with ``seed``: ``mailsim ros ...``
     for a ROS target, ``mailsim run ...`` for a controller."""
     spec = test.spec
-    deliver = [str(test.targets)] if isinstance(test.targets, RandomTargets) else [str(t) for t in test.targets]
-    args = ["--map", spec.map, "--deliver", *deliver]
-    if spec.noise:
-        args += ["--noise", spec.noise]
-    for key, value in test.settings:
+    return replay(
+        target, map=spec.map, targets=test.targets, noise=spec.noise, settings=test.settings, start=spec.start,
+        max_time=spec.max_time, seed=seed,
+    )  # fmt: skip
+
+
+def replay(
+    target: Target,
+    *,
+    map: str,
+    targets: tuple[int, ...] | RandomTargets,
+    seed: int,
+    noise: str | None = None,
+    settings: Sequence[tuple[str, Any]] = (),
+    start: float | str | None = None,
+    max_time: float | None = None,
+) -> str:
+    """``mailsim ros ...`` or ``mailsim run ...``: the command that replays one episode of ``target``."""
+    deliver = [str(targets)] if isinstance(targets, RandomTargets) else [str(t) for t in targets]
+    args = ["--map", map, "--deliver", *deliver]
+    if noise:
+        args += ["--noise", noise]
+    for key, value in settings:
         args += ["--set", f"{key}={format_value(value)}"]
-    args += ["--start", format_value(spec.start)]
-    if spec.max_time is not None:
-        args += ["--max-time", format_value(spec.max_time)]
+    if start is not None:
+        args += ["--start", format_value(start)]
+    if max_time is not None:
+        args += ["--max-time", format_value(max_time)]
     args += ["--seed", str(seed)]
     if target.ros is not None:
         files, node_args = target.ros
