@@ -135,6 +135,7 @@ FLAGS = {
     "seed_file": "--seed-file",
     "gradescope": "--gradescope",
     "python": "--python",
+    "only": "--test",
 }
 """The command line's flag for each library parameter an error can name (see :class:`MailsimError`)."""
 

@@ -52,6 +52,14 @@ def grade(
         int | None,
         typer.Option("--episodes", min=1, metavar="N", help="Every test's episodes in place of the rubric's."),
     ] = None,
+    test: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--test",
+            metavar="NAME",
+            help="Run only this test of the rubric (repeatable); its episodes are those it has among all.",
+        ),
+    ] = None,
     junit: Annotated[
         Path | None, typer.Option("--junit", metavar="FILE.xml", help="JUnit XML: a testsuite per test.")
     ] = None,
@@ -132,6 +140,7 @@ def grade(
                 seed=seed,
                 seed_file=seed_file,
                 episodes=episodes,
+                only=test or (),
                 table=table,
                 resume=resume,
                 backend=backend,

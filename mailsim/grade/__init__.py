@@ -17,10 +17,11 @@ from __future__ import annotations
 import shutil
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from mailsim.errors import ConfigError, MailsimError, UsageError, param
+from mailsim.errors import ConfigError, MailsimError, UsageError, did_you_mean, param
 from mailsim.frozen import frozen
 from mailsim.grade.plan import GradePlan, PreparedTest, plan_grade, replay_command
 from mailsim.grade.rubric import Rubric, TestSpec, default_rubric, load_rubric
@@ -135,6 +136,7 @@ def grade(
     seed: int | None = None,
     seed_file: str | Path | None = None,
     episodes: int | None = None,
+    only: Sequence[str] = (),
     table: str | Path | None = None,
     resume: bool = False,
     backend: str = "local",
@@ -154,6 +156,7 @@ def grade(
         seed: the root seed, in place of the rubric's.
         seed_file: a file holding the root seed in place of the rubric's, kept secret: no output names it.
         episodes: every test's episodes, in place of the rubric's.
+        only: the names of the tests to run (default: all); each meets the episodes it meets among all.
         table: the episodes' table (``.csv``, ``.jsonl``, ``.parquet``), kept for ``resume``; None: a temporary one.
         resume: continue the grade whose table is ``table``.
         backend, workers, address: where the episodes run, as a sweep's.
@@ -170,7 +173,7 @@ def grade(
     wall0 = time.perf_counter()
     if not targets:
         raise UsageError("expected at least one target to grade", param="targets")
-    book = _rubric(rubric, hidden, episodes)
+    book = _rubric(rubric, hidden, episodes, only)
     if seed_file is not None and seed is not None:
         raise UsageError(f"{param('seed_file')}: the root seed is also given by {param('seed')}; give it in one place")
     root = read_seed_file(seed_file) if seed_file is not None else book.seed if seed is None else seed
@@ -209,29 +212,31 @@ def grade(
     )
 
 
-def _rubric(rubric: Rubric | str | Path | None, hidden: str | Path | None, episodes: int | None) -> Rubric:
+def _rubric(
+    rubric: Rubric | str | Path | None, hidden: str | Path | None, episodes: int | None, only: Sequence[str]
+) -> Rubric:
     book = default_rubric() if rubric is None else rubric if isinstance(rubric, Rubric) else load_rubric(rubric)
     tests = list(book.tests)
     if hidden is not None:
         extra = load_rubric(hidden, hidden=True)
-        names = {t.name for t in tests}
+        public = {t.name for t in tests}
         for test in extra.tests:
-            if test.name in names:
-                raise ConfigError(
-                    f"{test.lines.get('name', test.where)}: test name {test.name!r} is also in {book.source}"
-                )
-        tests += extra.tests
+            if test.name in public:
+                where = test.lines.get("name", test.where)
+                raise ConfigError(f"{where}: test name {test.name!r} is also in {book.source}")
+        tests += [replace(t, key=len(book.tests) + t.key) for t in extra.tests]
+    if only:
+        names = [t.name for t in tests]
+        for name in only:
+            if name not in names:
+                hint = did_you_mean(name, names) or f" It has: {', '.join(names)}."
+                raise UsageError(f"{param('only')} {name}: no such test in {book.source}.{hint}")
+        tests = [t for t in tests if t.name in only]
     if episodes is not None:
         if episodes < 1:
             raise UsageError(f"{param('episodes')} {episodes}: expected at least 1")
-        tests = [_with_episodes(t, episodes) for t in tests]
+        tests = [replace(t, episodes=episodes) for t in tests]
     return Rubric(book.seed, tuple(tests), book.source)
-
-
-def _with_episodes(test: TestSpec, episodes: int) -> TestSpec:
-    from dataclasses import replace
-
-    return replace(test, episodes=episodes)
 
 
 def _baselines(book: Rubric, targets: Sequence[Target]) -> list[Target]:

@@ -2,7 +2,7 @@
 
 Each test of the rubric becomes one cell per controller that runs it: every target runs every test, and a
 baseline runs the tests whose ``beats`` names it (a baseline that is also a target shares that target's cells).
-The cells of one test share its seed key, the test's index in the rubric: episode ``e`` of test ``t`` has the
+The cells of one test share its seed key, the test's place in the rubric: episode ``e`` of test ``t`` has the
 seed ``episode_seed(root, t, e)`` (``SeedSequence(root, spawn_key=(t, e))``, as a sweep's cells spawn theirs),
 whichever controller runs it, so a target and its baseline meet the same episodes, pair by pair.
 """
@@ -49,7 +49,7 @@ class Cell:
 
     target: Target
     test: int
-    """the test's index in the rubric (its seed key)"""
+    """the test's index among those graded"""
     baseline: bool = False
 
 
@@ -179,7 +179,7 @@ def plan_grade(
         run_args=(),
         labels=tuple({"target": c.target.name, "test": tests[c.test].spec.name} for c in cells),
         cell_episodes=tuple(tests[c.test].spec.episodes for c in cells),
-        seed_cells=tuple(c.test for c in cells),
+        seed_cells=tuple(tests[c.test].spec.key for c in cells),
         seed_secret=seed_secret,
         isolated=isolated,
     )

@@ -154,6 +154,9 @@ class TestSpec:
     """``rubric.yaml:12``: where the test is written, for messages"""
     lines: Mapping[str, str] = field(default_factory=dict)
     """``file:line`` of each of its keys"""
+    key: int = 0
+    """its seed key: its place among the rubric's tests (the hidden ones after them), which a test chosen alone
+    (``--test``) keeps, so that it meets the same episodes"""
 
     @property
     def baselines(self) -> tuple[str, ...]:
@@ -303,6 +306,7 @@ class _Reader:
             visibility=visibility,
             where=self.doc.where(path),
             lines={key: self.doc.where((*path, key)) for key in test},
+            key=int(path[1]),
         )
 
     def targets(self, value: Any, path: KeyPath) -> tuple[int, ...] | RandomTargets:

@@ -14,7 +14,8 @@ A target is resolved to the controller spec the sweep engine runs (``seed``, ``m
      its one executable;
   3. its ROS node files (Python files importing rospy or rclpy that run as a script, ``if __name__ ==
      "__main__"``): the one there is;
-  4. its controller classes (a top-level class with an ``act`` method, in a Python file): the one there is.
+  4. its controller classes (a public top-level class with an ``act`` method or a base named ``...Controller``,
+     such as ``SeedController``, in a Python file): the one there is.
 
   Two or more at the rule that decides are refused in one line that lists them and says how to pick one: name
   it instead of the folder (or join node files to run together: ``ros:A.py,B.py``).
@@ -151,7 +152,7 @@ def _folder(text: str, folder: Path) -> Target:
             )
     raise UsageError(
         f"{text}: nothing to grade in this folder: no launch file, ROS package, ROS node file (importing rospy or "
-        "rclpy, run as a script) or controller class (a class with an act method)"
+        "rclpy, run as a script) or controller class (a class with an act method, or a ...Controller's subclass)"
     )
 
 
@@ -223,7 +224,7 @@ def _runs_as_script(path: Path) -> bool:
 
 
 def _controller_classes(path: Path) -> list[str]:
-    """The public top-level classes of the file that define ``act``."""
+    """The public top-level classes of the file that define ``act`` or derive from a ``...Controller``."""
     tree = _tree(path)
     if tree is None or _ros_client(path):
         return []
@@ -232,7 +233,10 @@ def _controller_classes(path: Path) -> list[str]:
         for node in tree.body
         if isinstance(node, ast.ClassDef)
         and not node.name.startswith("_")
-        and any(isinstance(f, ast.FunctionDef) and f.name == "act" for f in node.body)
+        and (
+            any(isinstance(f, ast.FunctionDef) and f.name == "act" for f in node.body)
+            or any(ast.unparse(base).endswith("Controller") for base in node.bases)
+        )
     ]
 
 

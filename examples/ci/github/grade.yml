@@ -1,0 +1,28 @@
+# A team's GitHub Actions workflow: grade the node on every push and pull request, show the grade in the run's
+# summary, report each criterion as a JUnit test, and keep the failing episodes' table and reports.
+# Copy it to .github/workflows/grade.yml and rubric.yaml to the repository's root; "mailsim grade ." grades the
+# repository's own launch file, package, node file or controller (docs/grading.md says which it picks).
+name: grade
+on: [push, pull_request]
+jobs:
+  grade:
+    runs-on: ubuntu-latest
+    steps:
+      - uses: actions/checkout@v4
+      - uses: actions/setup-python@v5
+        with:
+          python-version: "3.12"
+      - name: Install mailsim
+        # the course's copy of mailsim, e.g. "mailsim @ git+https://github.com/COURSE/mailsim"
+        run: python -m pip install "${MAILSIM_PACKAGE:-mailsim}"
+      - name: Grade
+        run: mailsim grade . --rubric rubric.yaml --junit grade.xml --summary "$GITHUB_STEP_SUMMARY" --out grades.csv
+      - name: Keep the failing episodes
+        if: failure()
+        uses: actions/upload-artifact@v4
+        with:
+          name: failing-episodes
+          path: |
+            grade.xml
+            grades.csv
+            grades.episodes.csv
