@@ -274,6 +274,9 @@ def test_targets_are_resolved_by_the_documented_rule_and_ambiguity_refused(tmp_p
     assert launch.controller.endswith("mail_delivery/launch/delivery.launch.py")
     assert resolve_target(str(EXAMPLES / "ros2" / "mail_delivery") + ":driver").controller.startswith("ros:")
     assert resolve_target("seed").controller == "seed"
+    pair = resolve_target(f"ros:{EXAMPLES}/ros/pair_driver.py,{EXAMPLES}/ros/pair_localizer.py")
+    assert pair.ros is not None
+    assert [Path(f).name for f in pair.ros[0]] == ["pair_driver.py", "pair_localizer.py"]
     assert resolve_target(str(EXAMPLES / "bang_bang.py") + ":make").controller.endswith("bang_bang.py:make")
 
     two = tmp_path / "two"

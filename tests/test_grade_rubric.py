@@ -66,7 +66,9 @@ def test_the_default_rubric_is_the_demo_and_random_targets_on_every_bundled_map(
     rubric = default_rubric()
     assert [t.name for t in rubric.tests] == ["demo", *(f"{name} random" for name in bundled_maps())]
     demo = rubric.tests[0]
-    assert (demo.map, demo.targets, demo.weight) == ("galbraith", (7, 9, 0), 2.0)
+    assert (demo.map, demo.targets, demo.weight, demo.episodes) == ("galbraith", (7, 9, 0), 2.0, 20)
+    assert all((t.start, t.max_time) == ("between", 600.0) for t in rubric.tests)
+    assert all(t.episodes == 10 for t in rubric.tests[1:])
     assert all(t.targets == RandomTargets(3) for t in rubric.tests[1:])
     assert {t.map for t in rubric.tests[1:]} == set(bundled_maps())
 

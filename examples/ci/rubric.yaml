@@ -7,6 +7,7 @@ tests:
     map: galbraith
     targets: [7, 9, 0]
     start: between
+    max_time: 600
     weight: 2
     criteria:
       success: 0.9
@@ -15,6 +16,7 @@ tests:
     map: galbraith
     targets: random:3
     start: between
+    max_time: 600
     criteria:
       success: 0.8
       median_time: 400

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from mailsim.cli.common import JsonOption, cli_message, err, print_json, sigterm_as_interrupt
-from mailsim.errors import UsageError, param
+from mailsim.errors import OutputError, UsageError, param
 
 if TYPE_CHECKING:
     from mailsim.grade import GradeResult
@@ -125,6 +125,8 @@ def grade(
                                  (out, (".csv",), "--out")):  # fmt: skip
         if path is not None:
             check_output(path, suffixes, flag)
+    if summary is not None and not summary.parent.is_dir():  # any name: $GITHUB_STEP_SUMMARY has no suffix
+        raise OutputError(f"--summary {summary}: no such folder {str(summary.parent)!r}")
     if table is None and out is not None:
         table = out.with_name(out.stem + ".episodes.csv")
     from mailsim.cli.sweep import _ProgressBar
@@ -192,8 +194,11 @@ def _write(
     if out is not None:
         text(out, report.grades_csv(result), "--out")
     if summary is not None:  # appended, as $GITHUB_STEP_SUMMARY is written
-        with summary.open("a", encoding="utf-8") as f:
-            f.write(report.markdown(result))
+        try:
+            with summary.open("a", encoding="utf-8") as f:
+                f.write(report.markdown(result))
+        except OSError as exc:
+            raise OutputError(f"--summary {summary}: cannot write it: {exc.strerror or exc}") from None
 
 
 def register(app: typer.Typer) -> None:

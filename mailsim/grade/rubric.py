@@ -386,14 +386,17 @@ def _pct(x: float) -> str:
 
 
 DEFAULT_TEXT = """\
-# mailsim's default rubric: the report's demo, and three random targets on every bundled map.
+# mailsim's default rubric: the report's demo, and three random targets on every bundled map, each episode started
+# on the line between two offices and given 600 simulated seconds (of 40 three-target episodes from random starts on
+# each map, the seed controller's slowest took 402 s, on l-building).
 seed: 0
-episodes: 20
 tests:
   - name: demo
     map: galbraith
     targets: [7, 9, 0]
     start: between
+    max_time: 600
+    episodes: 20
     weight: 2
     criteria:
       success: 0.9
@@ -409,7 +412,7 @@ def default_rubric() -> Rubric:
     for name in bundled_maps():
         text += (
             f"  - name: {name} random\n    map: {name}\n    targets: random:3\n    start: between\n"
-            "    criteria:\n      success: 0.8\n"
+            "    max_time: 600\n    episodes: 10\n    criteria:\n      success: 0.8\n"
         )
     rubric = parse_rubric(text, "the default rubric")
     return Rubric(rubric.seed, rubric.tests, "the default rubric")

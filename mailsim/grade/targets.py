@@ -59,6 +59,11 @@ def resolve_target(text: str) -> Target:
         ControllerError: a ROS target that ``mailsim ros`` would refuse, with its message.
     """
     path = Path(text)
+    if text.startswith("ros:") and not path.exists():  # node files run together, as --controller takes them
+        from mailsim.ros.bridge import parse_node_spec
+
+        files, args = parse_node_spec(text.removeprefix("ros:"))
+        return _ros(text, files, Path(files[0]).parent if files else None, args)
     if path.is_dir() and not _is_package(path):
         return _folder(text, path)
     if _is_package(path) or _package_exe(text):
@@ -77,11 +82,6 @@ def resolve_target(text: str) -> Target:
     if text.endswith(".py") and not path.exists():
         raise UsageError(f"{text}: no such file")
     spec = ControllerSpec.parse(text)
-    if spec.kind == "scheme" and spec.module == "ros":
-        from mailsim.ros.bridge import parse_node_spec
-
-        files, args = parse_node_spec(spec.attr)
-        return _ros(text, files, Path(files[0]).parent if files else None, args)
     if spec.kind == "file":
         if not Path(spec.module).is_file():
             raise UsageError(f"{text}: no such file {spec.module!r}")

@@ -4,6 +4,7 @@ tests:
     map: lab-2022
     targets: random:2
     start: between
+    max_time: 600
     episodes: 10
     weight: 2
     criteria:

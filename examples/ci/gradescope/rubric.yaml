@@ -7,6 +7,7 @@ tests:
     map: galbraith
     targets: [7, 9, 0]
     start: between
+    max_time: 600
     weight: 4
     criteria:
       success: 0.9
@@ -15,6 +16,7 @@ tests:
     map: galbraith
     targets: random:3
     start: between
+    max_time: 600
     weight: 4
     criteria:
       success: {at_least: 0.8, rule: plausible}
