@@ -131,7 +131,7 @@ def grade(
         table = out.with_name(out.stem + ".episodes.csv")
     from mailsim.cli.sweep import _ProgressBar
 
-    bar = _ProgressBar(table or Path("the grade"), enabled=not quiet)
+    bar = _ProgressBar(table or Path("the grade"), enabled=not quiet, label="grade")
     try:
         quiet_stdout = redirect_stdout(sys.stderr) if json_out else nullcontext()
         with sigterm_as_interrupt() as stopped_by, quiet_stdout:

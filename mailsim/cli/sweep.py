@@ -223,8 +223,8 @@ def _secs(x: float | None) -> str:
 class _ProgressBar:
     """The sweep's progress callback: a rich bar on stderr with rate and ETA."""
 
-    def __init__(self, out: Path, *, enabled: bool) -> None:
-        self.out, self.enabled = out, enabled
+    def __init__(self, out: Path, *, enabled: bool, label: str = "sweep") -> None:
+        self.out, self.enabled, self.label = out, enabled, label
         self._progress: Any = None  # a rich Progress, once the sweep has begun
         self._task: Any = None
         self._started = False
@@ -241,7 +241,7 @@ class _ProgressBar:
             if p.resumed:
                 err(f"mailsim: resuming {self.out}: {p.resumed} of {p.total} episodes already done")
             if self.enabled:
-                self._progress = _progress()
+                self._progress = _progress(self.label)
                 self._progress.start()
                 self._task = self._progress.add_task("sweep", total=p.total, completed=p.done, errors=p.errors)
             return
@@ -266,7 +266,7 @@ class _ProgressBar:
         self._say_seed()
 
 
-def _progress() -> Any:
+def _progress(label: str = "sweep") -> Any:
     """The rich progress bar on stderr, with rate and ETA (rich is imported only when a bar is shown)."""
     from rich.console import Console
     from rich.progress import (
@@ -289,7 +289,7 @@ def _progress() -> Any:
             return Text("- ep/s" if speed is None else f"{speed:.1f} ep/s", style="progress.data.speed")
 
     return Progress(
-        TextColumn("sweep"),
+        TextColumn(label),
         BarColumn(),
         MofNCompleteColumn(),
         RateColumn(),
