@@ -31,7 +31,7 @@ LAYERS: list[set[str]] = [
     {"plan"},
     {"control"},
     {"task", "ros"},
-    {"episode"},
+    {"episode", "record"},
     {"render", "sweep"},
     {"grade"},
     {"cli", "gym", "pytest_plugin"},

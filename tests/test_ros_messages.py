@@ -17,11 +17,12 @@ from pathlib import Path
 from types import ModuleType
 
 import pytest
-from support import ROOT
 
+import mailsim.ros.sim
 from mailsim.ros import msggen
 
-SIM = ROOT / "mailsim" / "ros" / "sim"
+SIM = mailsim.ros.sim.PATH
+"""the simulated ROS of the installed mailsim"""
 ROS2_PACKAGES = (
     "std_msgs", "geometry_msgs", "builtin_interfaces", "nav_msgs", "sensor_msgs", "rosgraph_msgs", "rcl_interfaces",
     "visualization_msgs", "tf2_msgs",

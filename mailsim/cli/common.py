@@ -6,6 +6,7 @@ import gc
 import signal
 import sys
 import threading
+import warnings
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -15,7 +16,7 @@ from typing import Annotated, Any, TextIO
 import typer
 
 from mailsim.cli.complete import complete_map, complete_noise, complete_planner, complete_setting
-from mailsim.errors import MailsimError
+from mailsim.errors import MailsimError, MailsimWarning
 
 MapOption = Annotated[
     Path,
@@ -75,6 +76,15 @@ SpeedupOption = Annotated[
         "--speedup", min=0.1, help="Simulated seconds per second of a replay (default 20).", show_default=False
     ),
 ]
+RecordOption = Annotated[
+    Path | None,
+    typer.Option(
+        "--record",
+        metavar="OUT.mcap|OUT.bag",
+        help="Also record the episode as a ROS bag (the record extra): .mcap a ROS 2 bag (the folder OUT/), "
+        ".bag a ROS 1 bag.",
+    ),
+]
 QuietOption = Annotated[bool, typer.Option("--quiet", "-q", help="No log lines on stderr.")]
 DeliverOption = Annotated[
     list[str],
@@ -125,6 +135,8 @@ FLAGS = {
     "batch": "--batch",
     "seed": "--seed",
     "render": "--render",
+    "record": "--record",
+    "record_failures": "--record-failures",
     "planner": "--planner",
     "offices": "--offices",
     "colours": "--colours",
@@ -218,6 +230,23 @@ def counted(n: int, noun: str) -> str:
 def err(line: str) -> None:
     """One line on stderr."""
     print(line, file=sys.stderr, flush=True)
+
+
+@contextmanager
+def warnings_as_lines() -> Iterator[None]:
+    """mailsim's own warnings (:class:`~mailsim.errors.MailsimWarning`) shown as the command line's own are,
+    one line ``mailsim: warning: ...`` on stderr; any other warning as Python shows it."""
+    with warnings.catch_warnings():
+        python_s = warnings.showwarning
+
+        def show(message: Warning | str, category: type[Warning], *where: Any, **more: Any) -> None:
+            if issubclass(category, MailsimWarning):
+                err(f"mailsim: warning: {message}")
+            else:
+                python_s(message, category, *where, **more)
+
+        warnings.showwarning = show
+        yield
 
 
 def warn_unread_planner(controller: object, name: str) -> None:

@@ -169,9 +169,9 @@ def dask(job: Job, workers: int, address: str | None) -> Iterator[Runner]:
                     n_workers=workers,
                     threads_per_worker=1,
                     processes=True,
-                    # a free port: the scheduler's HTTP server takes 8787 even with no dashboard, and two sweeps
-                    # (or a user's own cluster) at once would collide there
-                    dashboard_address=":0",
+                    # The scheduler serves HTTP whatever this says: None takes Dask's 8787, and warns when another
+                    # cluster on the machine holds it. A free port of the loopback takes none from anyone.
+                    dashboard_address="127.0.0.1:0",
                     silence_logs=logging.WARNING,
                 )
             stack.callback(cluster.close)
