@@ -11,8 +11,8 @@
         mailsim.grade("src/my_node.py", rubric="rubric.yaml").assert_passes()
 
 Options: ``--mailsim-episodes N`` (every grade's tests run N episodes), ``--mailsim-seed N`` (the seed of a run
-given none, and every grade's root seed) and ``--mailsim-record-failures DIR`` (each failed run's result, and each
-failed grade's report, written there as JSON). A failure reads as ``mailsim grade``'s: what was expected, what
+given none, and every grade's root seed) and ``--mailsim-record-failures DIR`` (each failed run's result as JSON
+and its recording as a ROS 2 bag, with the ``record`` extra; each failed grade's report as JSON). A failure reads as ``mailsim grade``'s: what was expected, what
 happened, and the command that replays it.
 
 Registered through the ``pytest11`` entry point, the module imports nothing of mailsim's simulator until a test
@@ -32,6 +32,7 @@ import pytest
 if TYPE_CHECKING:
     from mailsim.episode import EpisodeResult
     from mailsim.grade import GradeResult
+    from mailsim.record import Recording
 
 __all__ = ["Grade", "Mailsim", "Run"]
 
@@ -44,7 +45,7 @@ def pytest_addoption(parser: pytest.Parser) -> None:
     group.addoption("--mailsim-episodes", type=int, metavar="N", help="Every mailsim grade's tests run N episodes.")
     group.addoption("--mailsim-seed", type=int, metavar="N", help="The seed of runs given none; every grade's root.")
     group.addoption(
-        "--mailsim-record-failures", metavar="DIR", help="Write each failed mailsim run and grade there, as JSON."
+        "--mailsim-record-failures", metavar="DIR", help="Keep each failed mailsim run (JSON, a bag) and grade (JSON)."
     )
 
 
@@ -103,9 +104,15 @@ class Mailsim:
         episode_seed = seed if seed is not None else self._option("mailsim_seed")
         episode_seed = RUN_SEED if episode_seed is None else episode_seed
         controller = ControllerSpec.parse(resolved.controller).make()
+        config = world.config(layers)
+        recording = None
+        if self._option("mailsim_record_failures") is not None:
+            from mailsim.record import Recording, recorder_available
+
+            recording = Recording(world, config) if recorder_available() else None
         result = run_episode(
-            world, world.config(layers), chosen, episode_seed, controller,
-            controller_name=resolved.controller, record_trajectory=False,
+            world, config, chosen, episode_seed, controller,
+            controller_name=resolved.controller, record_trajectory=False, observer=recording,
         )  # fmt: skip
         from mailsim.grade.plan import replay
         from mailsim.sweep.grid import json_value
@@ -114,7 +121,7 @@ class Mailsim:
             resolved, map=str(map), targets=chosen, seed=episode_seed, noise=noise,
             settings=[(s.key, json_value(s.value)) for s in own], start=start, max_time=max_time,
         )  # fmt: skip
-        return Run(result, command, self)
+        return Run(result, command, self, recording)
 
     def grade(self, *targets: str, rubric: str | Path | None = None, episodes: int | None = None) -> Grade:
         """Grade ``targets`` (default: the seed controller) by ``rubric`` (default: mailsim's default rubric), in this
@@ -132,12 +139,18 @@ class Mailsim:
 class Run:
     """A finished episode and its assertions; :attr:`result` is the :class:`~mailsim.episode.EpisodeResult`."""
 
-    def __init__(self, result: EpisodeResult, replay: str, owner: Mailsim) -> None:
-        self.result, self.replay, self._owner = result, replay, owner
+    def __init__(self, result: EpisodeResult, replay: str, owner: Mailsim, recording: Recording | None = None) -> None:
+        self.result, self.replay, self._owner, self._recording = result, replay, owner, recording
 
     def _fail(self, expected: str, got: str) -> None:
         recorded = self._owner._record(f"seed{self.result.seed}", self.result.to_json())
         kept = f"\n  result: {recorded}" if recorded is not None else ""
+        if recorded is not None and self._recording is not None:
+            from mailsim.record import write_record
+
+            bag = recorded.with_suffix(".mcap")
+            write_record(self._recording, bag)
+            kept += f"\n  recording: {bag.with_suffix('')}/"
         pytest.fail(f"mailsim: expected {expected}; {got}\n  replay: {self.replay}{kept}", pytrace=False)
 
     def _why(self) -> str:

@@ -66,7 +66,8 @@ def test_the_team_s_workflow_grades_reports_and_keeps_what_it_uploads(team: Path
     (upload,) = [s for s in workflow if str(s.get("uses", "")).startswith("actions/upload-artifact@")]
     assert upload["if"] == "failure()"
     kept = str(upload["with"]["path"]).split()  # type: ignore[index]
-    assert all((team / name).is_file() for name in kept), kept
+    assert all((team / name).exists() for name in kept), kept
+    assert list((team / "failures").iterdir()) == []  # (a team whose every episode succeeded)
 
 
 def test_classroom_s_command_graders_run_each_rubric_test_for_its_weight(team: Path) -> None:

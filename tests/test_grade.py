@@ -84,9 +84,15 @@ def test_every_report_of_one_grade(rubric: Path, tmp_path: Path) -> None:
     assert one["criteria"][0]["figures"]["successes"] == 4
     failures = one["criteria"][2]["failures"]
     assert len(failures) == 4  # every episode takes longer than 1 s
-    for failure in failures:  # each replays on its own: the same seed gives the same finish
+    for failure in failures:
         assert failure["replay"].startswith("mailsim run --map galbraith --deliver 7 ")
-        assert f"--seed {failure['seed']}" in failure["replay"]
+        assert failure["replay"].endswith(f"--seed {failure['seed']} --record seed{failure['seed']}.mcap")
+    # a replay is the episode again, to the simulated second, and records it
+    command = shlex.split(failures[0]["replay"])
+    replayed = mailsim(*command[1:], "--json", "-q", cwd=tmp_path)
+    assert replayed.returncode == 0, replayed.stderr
+    assert f"finished at {json.loads(replayed.stdout)['finish_time_s']:.1f} s" == failures[0]["reason"]
+    assert (tmp_path / f"seed{failures[0]['seed']}" / "metadata.yaml").is_file()
     assert bang["criteria"][0]["passed"] is False
     assert bang["criteria"][0]["figures"]["pairs"] == 3
     assert doc["seed"] == 3

@@ -65,7 +65,7 @@ def test_a_team_s_tests_pass_and_fail_as_mailsim_would_say(project: pytest.Pytes
     result.stdout.fnmatch_lines(
         [
             "*mailsim: expected every target delivered (7 9 0); seed 1 timed out with 3 targets not delivered",
-            "*  replay: mailsim run --map galbraith --deliver 7 9 0 --max-time 60 --seed 1",
+            "*  replay: mailsim run --map galbraith --deliver 7 9 0 --max-time 60 --seed 1 --record seed1.mcap",
             "*mailsim: expected finished within 10 s; seed 1 finished at *",
             "*mailsim grade failed:",
             "*FAIL  median time to finish <= 5 s: median time to finish * over 2 episodes, needs <= 5 s",
@@ -85,9 +85,12 @@ def test_the_options_set_the_seed_and_keep_the_failures(project: pytest.Pytester
     files = sorted(p.name for p in kept.iterdir())
     assert files == [
         "test_robot.py_test_a_rubric_too_strict-grade.json",
+        "test_robot.py_test_too_little_time-seed7",  # the run's recording: a ROS 2 bag
         "test_robot.py_test_too_little_time-seed7.json",
     ]
-    episode = json.loads((kept / files[1]).read_text())
+    bag = kept / files[1]
+    assert sorted(p.name for p in bag.iterdir()) == ["metadata.yaml", f"{files[1]}.mcap"]
+    episode = json.loads((kept / files[2]).read_text())
     assert (episode["seed"], episode["success"], episode["outcome"]) == (7, False, "timeout")
     report = json.loads((kept / files[0]).read_text())
     assert report["passed"] is False

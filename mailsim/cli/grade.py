@@ -92,6 +92,14 @@ def grade(
             help="Run ROS nodes under this interpreter (ros.python): e.g. a wrapper starting Python as another user.",
         ),
     ] = None,
+    record_failures: Annotated[
+        Path | None,
+        typer.Option(
+            "--record-failures",
+            metavar="DIR",
+            help="Record each episode that does not succeed as a ROS 2 bag, DIR/cellC-seedS/ (the record extra).",
+        ),
+    ] = None,
     workers: Annotated[
         int | None,
         typer.Option("--workers", min=1, metavar="N", help="Worker processes (default: the CPU count)."),
@@ -112,6 +120,7 @@ def grade(
     Exit 0 when every criterion passes, 1 when one fails, 2 for a bad rubric or target, 3 when the grader itself
     crashed; 130 on Ctrl-C and 143 on SIGTERM (then --resume finishes it, given --out or --table).
     """
+    from mailsim.cli.logs import event_line
     from mailsim.files import check_output
     from mailsim.grade import grade as run_grade
     from mailsim.sweep import SweepInterrupted, WorkerDied
@@ -149,6 +158,8 @@ def grade(
                 workers=workers,
                 address=address,
                 python=python,
+                record_failures=record_failures,
+                log_line=event_line if record_failures is not None else None,
                 progress=bar,
             )
     except SweepInterrupted as stop:
@@ -172,6 +183,8 @@ def grade(
 
         print("\n".join(terminal_lines(result)))
     kept = f"; the episodes are in {result.table}" if result.table is not None else ""
+    if record_failures is not None:
+        kept += f"; each episode run now that did not succeed is recorded in {record_failures}/cellC-seedS/"
     err(f"mailsim: graded {result.episodes} episodes in {result.wall_time_s:.1f} s{kept}")
     return 0 if result.passed else 1
 

@@ -23,6 +23,7 @@ from typing import Any
 
 from mailsim.errors import ConfigError, MailsimError, UsageError, did_you_mean, param
 from mailsim.frozen import frozen
+from mailsim.messages import Event
 from mailsim.grade.plan import GradePlan, PreparedTest, plan_grade, replay_command
 from mailsim.grade.rubric import Rubric, TestSpec, default_rubric, load_rubric
 from mailsim.grade.targets import Target, check_distinct, resolve_target
@@ -144,6 +145,8 @@ def grade(
     address: str | None = None,
     isolated: bool = True,
     python: str | None = None,
+    record_failures: str | Path | None = None,
+    log_line: Callable[[Event], str | None] | None = None,
     progress: Callable[[SweepProgress], None] | None = None,
 ) -> GradeResult:
     """Grade each of ``targets`` by ``rubric`` (default: :func:`~mailsim.grade.rubric.default_rubric`).
@@ -164,6 +167,9 @@ def grade(
             node's parent process then holds nothing of the grader's command).
         python: the interpreter ROS nodes run under (``ros.python``), e.g. a wrapper that starts Python as another
             user; not part of any replay command, as it changes no episode.
+        record_failures: a folder where each episode run now that did not succeed is recorded as a ROS 2 bag,
+            ``cellC-seedS/`` (C the table's ``cell``), as a sweep's are (the ``record`` extra).
+        log_line: the text of an event's line in a recording's ``/rosout``.
         progress: called as the sweep's progress callback.
 
     Raises:
@@ -192,6 +198,8 @@ def grade(
         seed_secret=seed_file is not None,
         isolated=isolated,
         python=python,
+        record_failures=record_failures,
+        log_line=log_line,
     )
     try:
         done = run_plan(planned.plan, seed=root, progress=progress)

@@ -13,7 +13,7 @@ import hashlib
 import os
 import shlex
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +27,7 @@ from mailsim.frozen import frozen
 from mailsim.grade.rubric import Rubric, TestSpec
 from mailsim.grade.targets import Target
 from mailsim.layers import layered_settings
+from mailsim.messages import Event
 from mailsim.sim import World
 from mailsim.source import read_text
 from mailsim.sweep.backends import BACKENDS, check_dask
@@ -102,6 +103,8 @@ def plan_grade(
     isolated: bool = True,
     batch: int = BATCH_DEFAULT,
     python: str | None = None,
+    record_failures: str | Path | None = None,
+    log_line: Callable[[Event], str | None] | None = None,
 ) -> GradePlan:
     """Check every test of ``rubric`` (its map, targets and settings, with the rubric's lines) and build the plan;
     writes nothing."""
@@ -114,6 +117,11 @@ def plan_grade(
         raise UsageError(f"{param('workers')} {workers}: expected at least 1")
     if backend == "dask":
         check_dask()
+    folder = None if record_failures is None else Path(record_failures)
+    if folder is not None:
+        from mailsim.record import check_record_folder
+
+        check_record_folder(folder, param("record_failures"))
     if python is not None and os.sep in python:  # the workers run elsewhere
         python = os.path.abspath(python)
     tests = tuple(_prepare(test, i, python) for i, test in enumerate(rubric.tests))
@@ -158,6 +166,8 @@ def plan_grade(
         keep_going=True,
         targets_column=True,
         bare_folder=isolated,
+        record_failures=None if folder is None else str(folder.resolve()),
+        log_line=log_line,
     )
     spec_base = {
         "version": __version__,
@@ -258,7 +268,8 @@ def replay(
     start: float | str | None = None,
     max_time: float | None = None,
 ) -> str:
-    """``mailsim ros ...`` or ``mailsim run ...``: the command that replays one episode of ``target``."""
+    """``mailsim ros ...`` or ``mailsim run ...``: the command that replays one episode of ``target``, recording it
+    as ``seedN.mcap``."""
     deliver = [str(targets)] if isinstance(targets, RandomTargets) else [str(t) for t in targets]
     args = ["--map", map, "--deliver", *deliver]
     if noise:
@@ -270,6 +281,7 @@ def replay(
     if max_time is not None:
         args += ["--max-time", format_value(max_time)]
     args += ["--seed", str(seed)]
+    args += ["--record", f"seed{seed}.mcap"]  # the replay recorded, for a viewer (docs/recording.md)
     if target.ros is not None:
         files, node_args = target.ros
         tail = ["--", *node_args] if node_args else []

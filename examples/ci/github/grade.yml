@@ -1,5 +1,6 @@
 # A team's GitHub Actions workflow: grade the node on every push and pull request, show the grade in the run's
-# summary, report each criterion as a JUnit test, and keep the failing episodes' table and reports.
+# summary, report each criterion as a JUnit test, and keep the failing episodes: their recordings (ROS 2 bags, for
+# Foxglove), the episodes' table and the reports.
 # Copy it to .github/workflows/grade.yml and rubric.yaml to the repository's root; "mailsim grade ." grades the
 # repository's own launch file, package, node file or controller (docs/grading.md says which it picks).
 name: grade
@@ -13,10 +14,12 @@ jobs:
         with:
           python-version: "3.12"
       - name: Install mailsim
-        # the course's copy of mailsim, e.g. "mailsim @ git+https://github.com/COURSE/mailsim"
-        run: python -m pip install "${MAILSIM_PACKAGE:-mailsim}"
+        # (or the course's copy: "mailsim[record] @ git+https://github.com/COURSE/mailsim")
+        run: python -m pip install "mailsim[record]"
       - name: Grade
-        run: mailsim grade . --rubric rubric.yaml --junit grade.xml --summary "$GITHUB_STEP_SUMMARY" --out grades.csv
+        run: >-
+          mailsim grade . --rubric rubric.yaml --junit grade.xml --summary "$GITHUB_STEP_SUMMARY"
+          --out grades.csv --record-failures failures
       - name: Keep the failing episodes
         if: failure()
         uses: actions/upload-artifact@v4
@@ -26,3 +29,4 @@ jobs:
             grade.xml
             grades.csv
             grades.episodes.csv
+            failures/
