@@ -33,7 +33,8 @@ LAYERS: list[set[str]] = [
     {"task", "ros"},
     {"episode", "record"},
     {"render", "sweep"},
-    {"cli", "gym"},
+    {"grade"},
+    {"cli", "gym", "pytest_plugin"},
     {"__main__"},
 ]
 """Bottom up; units in one layer do not import each other."""

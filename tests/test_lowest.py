@@ -54,6 +54,7 @@ CORE = (
     "tests/test_rclpy.py",
     "tests/test_record.py",
     "tests/test_examples.py",
+    "tests/test_grade.py::test_every_report_of_one_grade",
 )
 """what runs against the lowest versions: every module that touches a dependency, without the slow sweeps
 and acceptance runs, which exercise nothing of a dependency that these do not"""
