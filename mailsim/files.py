@@ -10,6 +10,7 @@ import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from mailsim import stops
 from mailsim.errors import OutputError
 
 __all__ = ["check_output", "save_atomic"]
@@ -43,12 +44,16 @@ def _probe(folder: Path, path: Path, name: str) -> None:
     do not tell for root, nor for a read-only file system."""
     import tempfile  # here, not at the top: most runs write no file
 
+    probe = None
     try:
-        fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", dir=folder)
+        with stops.held():  # a stop cannot fall between making the file and knowing its name
+            fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", dir=folder)
+            os.close(fd)
     except OSError as exc:
         raise OutputError(f"{name}: folder {str(folder)!r} is not writable ({exc.strerror or exc})") from None
-    os.close(fd)
-    os.unlink(probe)
+    finally:
+        if probe is not None:
+            os.unlink(probe)
 
 
 def save_atomic(path: Path, write: Callable[[Path], object], what: str = "") -> None:
@@ -61,13 +66,12 @@ def save_atomic(path: Path, write: Callable[[Path], object], what: str = "") -> 
     import tempfile  # here, not at the top: most runs write no file
 
     folder = path.parent if str(path.parent) else Path(".")
+    tmp = None
     try:
-        fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
-    except OSError as exc:
-        raise OutputError(f"{_name(path, what)}: cannot write: {exc.strerror or exc}") from None
-    os.close(fd)
-    tmp = Path(name)
-    try:
+        with stops.held():  # a stop cannot fall between making the file and knowing its name
+            fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
+            os.close(fd)
+            tmp = Path(name)
         write(tmp)
         with tmp.open("rb") as f:
             os.fsync(f.fileno())
@@ -77,7 +81,8 @@ def save_atomic(path: Path, write: Callable[[Path], object], what: str = "") -> 
     except OSError as exc:
         raise OutputError(f"{_name(path, what)}: cannot write: {exc.strerror or exc}") from None
     finally:
-        tmp.unlink(missing_ok=True)
+        if tmp is not None:
+            tmp.unlink(missing_ok=True)
 
 
 def _umask() -> int:

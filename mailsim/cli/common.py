@@ -15,6 +15,7 @@ from typing import Annotated, Any, TextIO
 
 import typer
 
+from mailsim import stops
 from mailsim.cli.complete import complete_map, complete_noise, complete_planner, complete_setting
 from mailsim.errors import MailsimError, MailsimWarning
 
@@ -143,6 +144,11 @@ FLAGS = {
     "shape": "--shape",
     "doors": "--doors",
     "size": "--size",
+    "table": "--table",
+    "seed_file": "--seed-file",
+    "gradescope": "--gradescope",
+    "python": "--python",
+    "only": "--test",
 }
 """The command line's flag for each library parameter an error can name (see :class:`MailsimError`)."""
 
@@ -185,22 +191,32 @@ class Terminated(KeyboardInterrupt):
 def sigterm_as_interrupt() -> Iterator[list[int]]:
     """While a command runs, SIGTERM (``timeout``, a CI runner, a batch scheduler) stops it as Ctrl-C does:
     every ``finally`` runs, so no temporary file and no child process (a node, ffmpeg) outlives mailsim.
-    Yields the list of SIGTERMs received, for the command to exit 143. Only the main thread may set
-    handlers: elsewhere this does nothing."""
+    Yields the list of SIGTERMs received, for the command to exit 143. Either stop waits for the end of a
+    :func:`mailsim.stops.held` step. Only the main thread may set handlers: elsewhere this does nothing."""
     received: list[int] = []
     if threading.current_thread() is not threading.main_thread():
         yield received
         return
 
-    def stop(signum: int, frame: FrameType | None) -> None:
+    def terminate(signum: int, frame: FrameType | None) -> None:
         received.append(signum)
-        raise Terminated
+        stops.stop(Terminated())
 
-    previous = signal.signal(signal.SIGTERM, stop)
+    def interrupt(signum: int, frame: FrameType | None) -> None:
+        stops.stop(KeyboardInterrupt())
+
+    previous = signal.signal(signal.SIGTERM, terminate)
+    previous_int = (
+        signal.signal(signal.SIGINT, interrupt)
+        if signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        else None
+    )
     try:
         yield received
     finally:
         signal.signal(signal.SIGTERM, previous)
+        if previous_int is not None:
+            signal.signal(signal.SIGINT, previous_int)
 
 
 def cli_message(error: MailsimError) -> str:
