@@ -113,6 +113,11 @@ def test_proven_and_plausible_judge_the_interval() -> None:
 def test_wrong_deliveries_and_median_time() -> None:
     assert judge(WrongDeliveries(1), rows("sswss")).passed
     assert not judge(WrongDeliveries(1), rows("swwss")).passed
+    assert judge(WrongDeliveries(0), rows("eeees")).passed  # a crash delivers at no wrong office
+    none_ended = judge(WrongDeliveries(0), rows("eeee"))  # but a target that never ran shows no right ones either
+    assert not none_ended.passed
+    assert none_ended.summary == "no episode of 4 ran to its end (each ended in an error), needs <= 0"
+    assert [f.episode for f in none_ended.failures] == [0, 1, 2, 3]
     timed = rows("ssstt", [100.0, 300.0, 200.0, 0.0, 0.0])
     assert judge(MedianTime(300), timed).figures["median_s"] == 300.0  # 100, 200, 300, never, never
     assert judge(MedianTime(300), timed).passed

@@ -145,11 +145,15 @@ def judge(criterion: Criterion, rows: Sequence[Row], baseline: Sequence[Row] | N
         return CriterionResult(criterion, ok, summary, fails, figures)
     if isinstance(criterion, WrongDeliveries):
         wrong = sum(int(r["wrong"] or 0) for r in rows)
-        ok = wrong <= criterion.at_most
         hit = [r for r in rows if r["wrong"]]
         summary = f"{wrong} wrong deliveries in {len(hit)} of {n} episodes, needs <= {criterion.at_most}"
         fails = tuple(_failure(r, f"{r['wrong']} delivered at a wrong office") for r in hit)
-        return CriterionResult(criterion, ok, summary, fails, {"wrong": wrong, "episodes": n})
+        ended = sum(1 for r in rows if r["outcome"] != "error")
+        if not ended:  # no episode shows where the target delivers: no wrong delivery is not shown, but assumed
+            summary = f"no episode of {n} ran to its end (each ended in an error), needs <= {criterion.at_most}"
+            fails = tuple(_failure(r) for r in rows)
+        ok = wrong <= criterion.at_most and ended > 0
+        return CriterionResult(criterion, ok, summary, fails, {"wrong": wrong, "episodes": n, "ended": ended})
     if isinstance(criterion, MedianTime):
         times = [_time(r) for r in rows]
         mid = median(times) if times else math.inf
