@@ -10,8 +10,8 @@ import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from mailsim import stops
 from mailsim.errors import OutputError
+from mailsim.stops import held
 
 __all__ = ["check_output", "save_atomic"]
 
@@ -46,7 +46,7 @@ def _probe(folder: Path, path: Path, name: str) -> None:
 
     probe = None
     try:
-        with stops.held():  # a stop cannot fall between making the file and knowing its name
+        with held():  # a stop cannot fall between making the file and knowing its name
             fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", dir=folder)
             os.close(fd)
     except OSError as exc:
@@ -68,7 +68,7 @@ def save_atomic(path: Path, write: Callable[[Path], object], what: str = "") -> 
     folder = path.parent if str(path.parent) else Path(".")
     tmp = None
     try:
-        with stops.held():  # a stop cannot fall between making the file and knowing its name
+        with held():  # a stop cannot fall between making the file and knowing its name
             fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=folder)
             os.close(fd)
             tmp = Path(name)

@@ -18,7 +18,7 @@ from support import ROOT
 PACKAGE = ROOT / "mailsim"
 
 LAYERS: list[set[str]] = [
-    {"_version", "frozen"},
+    {"_version", "frozen", "stops"},
     {"errors", "messages"},
     {"source"},
     {"config"},

@@ -15,9 +15,9 @@ from typing import Annotated, Any, TextIO
 
 import typer
 
-from mailsim import stops
 from mailsim.cli.complete import complete_map, complete_noise, complete_planner, complete_setting
 from mailsim.errors import MailsimError, MailsimWarning
+from mailsim.stops import stop
 
 MapOption = Annotated[
     Path,
@@ -200,10 +200,10 @@ def sigterm_as_interrupt() -> Iterator[list[int]]:
 
     def terminate(signum: int, frame: FrameType | None) -> None:
         received.append(signum)
-        stops.stop(Terminated())
+        stop(Terminated())
 
     def interrupt(signum: int, frame: FrameType | None) -> None:
-        stops.stop(KeyboardInterrupt())
+        stop(KeyboardInterrupt())
 
     previous = signal.signal(signal.SIGTERM, terminate)
     previous_int = (
