@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import enum
 import gc
 import signal
 import sys
@@ -116,6 +117,29 @@ MaxTimeOption = Annotated[
     float | None, typer.Option("--max-time", metavar="S", help="Give up an episode after this many simulated seconds.")
 ]
 JsonOption = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout; logs go to stderr.")]
+
+
+class Backend(enum.StrEnum):
+    local = "local"
+    dask = "dask"
+
+
+BackendOption = Annotated[Backend, typer.Option("--backend", help="Where episodes run.")]
+AddressOption = Annotated[
+    str | None,
+    typer.Option(
+        "--address", metavar="URL", help="Dask scheduler, e.g. tcp://host:8786 (default: start a local cluster)."
+    ),
+]
+ProgressOption = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")]
+RecordFailuresOption = Annotated[
+    Path | None,
+    typer.Option(
+        "--record-failures",
+        metavar="DIR",
+        help="Record each episode that does not succeed as a ROS 2 bag, DIR/cellC-seedS/ (the record extra).",
+    ),
+]
 
 
 FLAGS = {

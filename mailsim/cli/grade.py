@@ -7,7 +7,18 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from mailsim.cli.common import JsonOption, cli_message, err, print_json, sigterm_as_interrupt
+from mailsim.cli.common import (
+    AddressOption,
+    Backend,
+    BackendOption,
+    JsonOption,
+    ProgressOption,
+    RecordFailuresOption,
+    cli_message,
+    err,
+    print_json,
+    sigterm_as_interrupt,
+)
 from mailsim.errors import OutputError, UsageError, param
 
 if TYPE_CHECKING:
@@ -92,14 +103,7 @@ def grade(
             help="Run ROS nodes under this interpreter (ros.python): e.g. a wrapper starting Python as another user.",
         ),
     ] = None,
-    record_failures: Annotated[
-        Path | None,
-        typer.Option(
-            "--record-failures",
-            metavar="DIR",
-            help="Record each episode that does not succeed as a ROS 2 bag, DIR/cellC-seedS/ (the record extra).",
-        ),
-    ] = None,
+    record_failures: RecordFailuresOption = None,
     workers: Annotated[
         int | None,
         typer.Option("--workers", min=1, metavar="N", help="Worker processes (default: the CPU count)."),
@@ -107,9 +111,9 @@ def grade(
     resume: Annotated[
         bool, typer.Option("--resume", help="Continue an interrupted grade: run only missing episodes.")
     ] = False,
-    backend: Annotated[str, typer.Option("--backend", metavar="local|dask", help="Where episodes run.")] = "local",
-    address: Annotated[str | None, typer.Option("--address", metavar="URL", help="A Dask scheduler.")] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    backend: BackendOption = Backend.local,
+    address: AddressOption = None,
+    quiet: ProgressOption = False,
 ) -> int:
     """Grade controllers or ROS nodes by a rubric: seeded episodes on the sweep engine, each criterion judged with
     its confidence interval, the same verdict on any machine.
@@ -154,7 +158,7 @@ def grade(
                 only=test or (),
                 table=table,
                 resume=resume,
-                backend=backend,
+                backend=backend.value,
                 workers=workers,
                 address=address,
                 python=python,

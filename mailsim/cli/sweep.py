@@ -1,6 +1,5 @@
 """``mailsim sweep``: many seeded episodes over a grid of settings, as a table, a summary and a plot."""
 
-import enum
 import sys
 from contextlib import nullcontext, redirect_stdout
 from pathlib import Path
@@ -9,6 +8,9 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from mailsim.cli.common import (
+    AddressOption,
+    Backend,
+    BackendOption,
     ControllerOption,
     DeliverOption,
     JsonOption,
@@ -16,6 +18,8 @@ from mailsim.cli.common import (
     MaxTimeOption,
     NoiseOption,
     PlannerOption,
+    ProgressOption,
+    RecordFailuresOption,
     SetOption,
     cli_message,
     counted,
@@ -31,11 +35,6 @@ from mailsim.task import parse_targets
 
 if TYPE_CHECKING:  # the sweep (numpy, the simulator) and its progress bar (rich) load when a sweep runs
     from mailsim.sweep import SweepProgress, SweepResult
-
-
-class Backend(enum.StrEnum):
-    local = "local"
-    dask = "dask"
 
 
 def sweep(
@@ -77,13 +76,8 @@ def sweep(
     resume: Annotated[
         bool, typer.Option("--resume", help="Continue an interrupted sweep in --out: run only missing episodes.")
     ] = False,
-    backend: Annotated[Backend, typer.Option("--backend", help="Where episodes run.")] = Backend.local,
-    address: Annotated[
-        str | None,
-        typer.Option(
-            "--address", metavar="URL", help="Dask scheduler, e.g. tcp://host:8786 (default: start a local cluster)."
-        ),
-    ] = None,
+    backend: BackendOption = Backend.local,
+    address: AddressOption = None,
     noise: NoiseOption = None,
     sets: SetOption = None,
     json_out: JsonOption = False,
@@ -98,15 +92,8 @@ def sweep(
     max_time: MaxTimeOption = None,
     controller: ControllerOption = "seed",
     planner: PlannerOption = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
-    record_failures: Annotated[
-        Path | None,
-        typer.Option(
-            "--record-failures",
-            metavar="DIR",
-            help="Record each episode that does not succeed as a ROS 2 bag, DIR/cellC-seedS/ (the record extra).",
-        ),
-    ] = None,
+    quiet: ProgressOption = False,
+    record_failures: RecordFailuresOption = None,
     batch: Annotated[
         int | None,
         typer.Option(

@@ -30,7 +30,7 @@ from mailsim.layers import layered_settings
 from mailsim.messages import Event
 from mailsim.sim import World
 from mailsim.source import read_text
-from mailsim.sweep.backends import BACKENDS, check_dask
+from mailsim.sweep.backends import check_dask, check_runners
 from mailsim.sweep.grid import Grid, format_value, json_value
 from mailsim.sweep.plan import BATCH_DEFAULT, Plan
 from mailsim.sweep.table import SUFFIXES, TableFile
@@ -108,13 +108,7 @@ def plan_grade(
 ) -> GradePlan:
     """Check every test of ``rubric`` (its map, targets and settings, with the rubric's lines) and build the plan;
     writes nothing."""
-    if backend not in BACKENDS:
-        raise UsageError(f"{param('backend')} {backend}: expected one of {', '.join(BACKENDS)}")
-    if address is not None and backend != "dask":
-        raise UsageError(f"{param('address')} {address}: only used with {param('backend')} dask")
-    n_workers = (os.cpu_count() or 1) if workers is None else workers
-    if n_workers < 1:
-        raise UsageError(f"{param('workers')} {workers}: expected at least 1")
+    n_workers = check_runners(backend, address, workers)
     if backend == "dask":
         check_dask()
     folder = None if record_failures is None else Path(record_failures)

@@ -19,6 +19,7 @@ import importlib.util
 import itertools
 import logging
 import multiprocessing
+import os
 import signal
 import threading
 from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
@@ -32,7 +33,7 @@ from mailsim.errors import MailsimError, UsageError, param
 from mailsim.sweep import worker
 from mailsim.sweep.worker import Job, Row, Task
 
-__all__ = ["BACKENDS", "Runner", "SweepError", "WorkerDied", "check_dask", "dask", "inprocess", "pool"]
+__all__ = ["BACKENDS", "Runner", "SweepError", "WorkerDied", "check_dask", "check_runners", "dask", "inprocess", "pool"]
 
 BACKENDS = ("local", "dask")
 
@@ -144,6 +145,19 @@ def _terminate(executor: ProcessPoolExecutor) -> None:
 
 def _describe(chunk: Chunk) -> str:
     return ", ".join(f"(cell {cell}, episode {episode})" for cell, episode, _ in chunk)
+
+
+def check_runners(backend: str, address: str | None, workers: int | None) -> int:
+    """Refuse a backend, an address or a number of workers that cannot run; the number of workers (default: the
+    CPU count)."""
+    if backend not in BACKENDS:
+        raise UsageError(f"{param('backend')} {backend}: expected one of {', '.join(BACKENDS)}")
+    if address is not None and backend != "dask":
+        raise UsageError(f"{param('address')} {address}: only used with {param('backend')} dask")
+    n_workers = (os.cpu_count() or 1) if workers is None else workers
+    if n_workers < 1:
+        raise UsageError(f"{param('workers')} {workers}: expected at least 1")
+    return n_workers
 
 
 def check_dask() -> None:

@@ -13,7 +13,6 @@ Each cell's config is layered as ``mailsim run`` layers one: the defaults and th
 from __future__ import annotations
 
 import hashlib
-import os
 import shlex
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -32,7 +31,7 @@ from mailsim.presets import NOISE_KEYS
 from mailsim.record import check_record_folder
 from mailsim.sim import World
 from mailsim.source import read_text
-from mailsim.sweep.backends import BACKENDS, check_dask
+from mailsim.sweep.backends import check_dask, check_runners
 from mailsim.sweep.grid import Grid, format_value, json_value, parse_vary
 from mailsim.sweep.plot import check_plot
 from mailsim.sweep.table import SUFFIXES, TableFile, pyarrow_available
@@ -167,13 +166,7 @@ def prepare(
     """Check every input of a sweep and build its :class:`Plan`; writes nothing."""
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise UsageError(f"{param('episodes')} {episodes}: expected at least 1 episode per cell")
-    if backend not in BACKENDS:
-        raise UsageError(f"{param('backend')} {backend}: expected one of {', '.join(BACKENDS)}")
-    if address is not None and backend != "dask":
-        raise UsageError(f"{param('address')} {address}: only used with {param('backend')} dask")
-    n_workers = (os.cpu_count() or 1) if workers is None else workers
-    if n_workers < 1:
-        raise UsageError(f"{param('workers')} {workers}: expected at least 1")
+    n_workers = check_runners(backend, address, workers)
     if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
         raise UsageError(f"{param('batch')} {batch}: expected at least 1 episode per batch")
 
