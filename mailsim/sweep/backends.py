@@ -141,6 +141,12 @@ def _terminate(executor: ProcessPoolExecutor) -> None:
     for process in processes:
         with suppress(Exception):
             process.join(timeout=5)
+    # The executor's manager thread sees the pool broken and closes its wake-up pipe. Waited for here, it does not
+    # do so while the interpreter's exit wakes it (concurrent.futures' atexit hook), which then writes to a pipe
+    # being closed and prints "Bad file descriptor" with a traceback after the sweep's last line.
+    manager = getattr(executor, "_executor_manager_thread", None)
+    if manager is not None:
+        manager.join(timeout=5)
 
 
 def _describe(chunk: Chunk) -> str:
