@@ -3,9 +3,10 @@
 A :class:`Recording` observes an :class:`~mailsim.episode.Episode` (its ``observer``): it keeps the frames,
 events and messages as they happen (:mod:`~mailsim.record.observe`) and changes nothing. Once the episode is
 over, :func:`write_record` turns what it kept into standard ROS messages (:mod:`~mailsim.record.topics`,
-:mod:`~mailsim.record.markers`) with rosbags' typestores (:mod:`~mailsim.record.store`) and writes them
-(:mod:`~mailsim.record.bag`): ``NAME.mcap`` a ROS 2 bag directory ``NAME/``, ``NAME.bag`` a ROS 1 bag.
-Writing needs the ``record`` extra (rosbags); :func:`check_record` refuses a path before any episode runs.
+:mod:`~mailsim.record.markers`) with rosbags' typestores (:mod:`~mailsim.record.store`), the frame topics'
+packed straight into their bytes (:mod:`~mailsim.record.wire`), and writes them (:mod:`~mailsim.record.bag`):
+``NAME.mcap`` a ROS 2 bag directory ``NAME/``, ``NAME.bag`` a ROS 1 bag. Writing needs the ``record`` extra
+(rosbags); :func:`check_record` refuses a path before any episode runs.
 
 >>> from mailsim import SeedController, World
 >>> from mailsim.episode import run_episode

@@ -122,9 +122,9 @@ def _write_ros2(path: Path, store: Store, topics: list[Topic], stream: list[Any]
             )
             for t in topics
         }
-        for message in stream:
-            connection, type_name = connections[message.topic]
-            writer.write(connection, message.t_ns, store.serialize(type_name, message.message))
+        for t_ns, topic, message in stream:
+            connection, type_name = connections[topic]
+            writer.write(connection, t_ns, message if type(message) is bytes else store.serialize(type_name, message))
 
 
 def _write_ros1(path: Path, store: Store, topics: list[Topic], stream: list[Any]) -> None:
@@ -140,9 +140,9 @@ def _write_ros1(path: Path, store: Store, topics: list[Topic], stream: list[Any]
             )
             for t in topics
         }
-        for message in stream:
-            connection, type_name = connections[message.topic]
-            writer.write(connection, message.t_ns, store.serialize(type_name, message.message))
+        for t_ns, topic, message in stream:
+            connection, type_name = connections[topic]
+            writer.write(connection, t_ns, message if type(message) is bytes else store.serialize(type_name, message))
 
 
 def _replace(made: Path, final: Path) -> None:

@@ -12,7 +12,6 @@ type, the first time it is met.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable
 from typing import Any
 
@@ -64,24 +63,6 @@ class Store:
         if build is None:
             build = self._builder(name)
         return build(value)
-
-    def template(self, type_name: str, value: dict[str, Any]) -> Callable[..., object]:
-        """A maker of messages of type ``type_name`` like the one ``value`` gives, but for the fields it is called
-        with (messages of the values given, as :meth:`build`'s: ``header=make.header(...)``); for the many
-        messages of a topic that differ in a few fields."""
-        first = self.build(type_name, value)
-        cls: Any = type(first)
-        names = [f.name for f in dataclasses.fields(cls) if not f.name.startswith("__")]
-        values = [getattr(first, name) for name in names]
-        index = {name: k for k, name in enumerate(names)}
-
-        def make(**changes: Any) -> object:
-            fields = values.copy()
-            for name, field in changes.items():
-                fields[index[name]] = field
-            return cls(*fields)
-
-        return make
 
     def serialize(self, type_name: str, message: object) -> memoryview:
         """``message`` as this ROS puts it in a bag: CDR (little-endian, as on every machine) or ROS 1's."""

@@ -7,7 +7,8 @@ agree). The frames are ``map`` (the map's), ``odom`` (where the robot started, a
 camera's footprint). The steps kept at the camera's frames (:mod:`mailsim.record.observe`) give ``/clock``,
 ``/tf``, ``/odom``, the ground truth, the camera's view and, for a controller that speaks no ROS (every built-in
 one), the camera topics in the course's current types and ``/cmd_vel``; a ROS node's own messages stand for
-those. Events give ``/mailsim/events``, the belief, the state, ``/rosout`` and the delivery flags.
+those; these messages, thousands alike, are packed straight into their bytes (:mod:`~mailsim.record.wire`).
+Events give ``/mailsim/events``, the belief, the state, ``/rosout`` and the delivery flags.
 """
 
 from __future__ import annotations
@@ -15,14 +16,14 @@ from __future__ import annotations
 import json
 import math
 import re
+import struct
 from typing import Any, NamedTuple
-
-import numpy as np
 
 from mailsim.messages import EventKind, Pose
 from mailsim.record import markers
 from mailsim.record.observe import Frame, Recording
 from mailsim.record.store import Store, ros2_name
+from mailsim.record.wire import Packer, Sequence
 from mailsim.ros.process import WALL_EPOCH
 
 __all__ = ["EPOCH_NS", "Message", "Topic", "messages", "stamp_ns"]
@@ -56,6 +57,7 @@ class Message(NamedTuple):
     """bag time, nanoseconds since the epoch"""
     topic: str
     message: object
+    """the message, or its bytes in the bag already (a frame topic's, :class:`_FramePackers`)"""
 
 
 def stamp_ns(t: float) -> int:
@@ -188,59 +190,103 @@ def _frames(recording: Recording, make: _Make, add: Any) -> None:
     cmd_vel = Topic("/cmd_vel", "geometry_msgs/msg/TwistStamped" if ros2 else "geometry_msgs/msg/Twist")
     rgb_topic = Topic("/mean_img_rgb", "std_msgs/msg/Float64MultiArray")
     line_topic = Topic("/line_idx", "std_msgs/msg/UInt32")
-    types: dict[str, Any] = make.types
-    Clock, Odometry, PoseStamped = (
-        types["rosgraph_msgs/msg/Clock"],
-        types["nav_msgs/msg/Odometry"],
-        types["geometry_msgs/msg/PoseStamped"],
-    )
-    PoseCov, TwistCov = types["geometry_msgs/msg/PoseWithCovariance"], types["geometry_msgs/msg/TwistWithCovariance"]
-    TwistStamped, UInt32 = types["geometry_msgs/msg/TwistStamped"], types["std_msgs/msg/UInt32"]
-    MarkerArray, ColorRGBA, Point = (
-        types["visualization_msgs/msg/MarkerArray"],
-        types["std_msgs/msg/ColorRGBA"],
-        types["geometry_msgs/msg/Point"],
-    )
-    store, zero = make.store, make.header_dict(0, CAMERA)
-    view_marker = store.template(
-        "visualization_msgs/msg/Marker", markers.camera_view(zero, camera.length, camera.width, (0, 0, 0))[0]
-    )
-    trail_marker = store.template("visualization_msgs/msg/Marker", markers.trail(zero, [])[0])
+    pack = _FramePackers(make, camera)
     trail: list[Pose] = []
-    points: list[Any] = []
+    points = bytearray()
+    point = pack.point
     next_trail = 0.0
-    Float64MultiArray = types["std_msgs/msg/Float64MultiArray"]
-    no_layout = store.build("std_msgs/msg/MultiArrayLayout", {})
     frames = recording.kept_frames()
     start = frames[0].pose if frames else Pose(0.0, 0.0, 0.0)
     cos0, sin0 = math.cos(start.theta), math.sin(start.theta)
+    sin, cos = math.sin, math.cos
     for frame in frames:
         t, p = frame.t, frame.pose
         ns = stamp_ns(t)
+        stamp = divmod(ns, 1_000_000_000)
         v, w = _driven(frame, dt)
         dx, dy = p.x - start.x, p.y - start.y  # the wheels' odometry: the pose from where the robot started
-        odometry = Pose(cos0 * dx + sin0 * dy, cos0 * dy - sin0 * dx, math.remainder(p.theta - start.theta, math.tau))
-        in_odom, in_map = make.header(ns, ODOM), make.header(ns, MAP)  # shared by this frame's messages
-        add(ns, clock, Clock(in_odom.stamp))
-        add(ns, tf, make.tf(make.transform(in_odom, BASE, *odometry)))
-        twist = TwistCov(make.twist(v, w), make.zeros)
-        add(ns, odom, Odometry(in_odom, BASE, PoseCov(make.pose(odometry), make.zeros), twist))
-        add(ns, truth, PoseStamped(in_map, make.pose(p)))
+        x, y = cos0 * dx + sin0 * dy, cos0 * dy - sin0 * dx
+        h = math.remainder(p.theta - start.theta, math.tau) / 2
+        in_odom = (x, y, 0.0, 0.0, 0.0, sin(h), cos(h))
+        add(ns, clock, pack.clock.pack(stamp))
+        add(ns, tf, pack.tf.pack(stamp, in_odom))
+        add(ns, odom, pack.odom.pack(stamp, in_odom, (v, 0.0, 0.0, 0.0, 0.0, w)))
+        h = p.theta / 2
+        add(ns, truth, pack.truth.pack(stamp, (p.x, p.y, 0.0, 0.0, 0.0, sin(h), cos(h))))
         rgb = frame.reading.rgb
-        tint = ColorRGBA(*(min(max(c / 255.0, 0.0), 1.0) for c in rgb), markers.VIEW_ALPHA)
-        add(ns, view, MarkerArray([view_marker(header=make.header(ns, CAMERA), color=tint)]))
+        tint = (*(min(max(c / 255.0, 0.0), 1.0) for c in rgb), markers.VIEW_ALPHA)
+        add(ns, view, pack.view.pack(stamp, tint))
         if own:
-            command = make.twist(*(frame.action[:2] if frame.action is not None else (0.0, 0.0)))
-            add(ns, cmd_vel, TwistStamped(make.header(ns, BASE), command) if ros2 else command)
-            add(ns, rgb_topic, Float64MultiArray(no_layout, np.array(rgb, dtype=np.float64)))
-            add(ns, line_topic, UInt32(int(frame.reading.line_idx)))
+            cv, cw = frame.action[:2] if frame.action is not None else (0.0, 0.0)
+            linear, angular = (cv, 0.0, 0.0), (0.0, 0.0, cw)
+            command = pack.cmd_vel.pack(stamp, linear + angular) if ros2 else pack.cmd_vel.pack(linear, angular)
+            add(ns, cmd_vel, command)
+            add(ns, rgb_topic, pack.rgb.pack(pack.rgb_item.pack(*rgb)))
+            add(ns, line_topic, pack.line.pack((int(frame.reading.line_idx),)))
         if not trail or math.hypot(p.x - trail[-1].x, p.y - trail[-1].y) >= markers.TRAIL_SPACING:
             trail.append(p)
-            points.append(Point(p.x, p.y, markers.TRAIL_HEIGHT))
+            points += point.pack(p.x, p.y, markers.TRAIL_HEIGHT)
         if t >= next_trail - 1e-9 and len(trail) > 1:
-            now = points if trail[-1] is p else [*points, Point(p.x, p.y, markers.TRAIL_HEIGHT)]
-            add(ns, trail_topic, MarkerArray([trail_marker(header=in_map, points=list(now))]))
+            now = points if trail[-1] is p else points + point.pack(p.x, p.y, markers.TRAIL_HEIGHT)
+            add(ns, trail_topic, pack.trail.pack(stamp, now))
             next_trail = t + TRAIL_PERIOD
+
+
+class _FramePackers:
+    """The frame topics' messages, packed into their bytes (:mod:`~mailsim.record.wire`) from samples made as
+    the other messages are; each varying field's values in its message's order (a pose: position, then
+    orientation)."""
+
+    def __init__(self, make: _Make, camera: Any) -> None:
+        store, ros2 = make.store, make.ros2
+        types: dict[str, Any] = make.types
+        zero, origin, still = make.header(0, ODOM), Pose(0.0, 0.0, 0.0), make.twist(0.0, 0.0)
+        self.clock = Packer(store, "rosgraph_msgs/msg/Clock", types["rosgraph_msgs/msg/Clock"](zero.stamp), ["clock"])
+        self.tf = Packer(
+            store,
+            "tf2_msgs/msg/TFMessage",
+            make.tf(make.transform(zero, BASE, 0.0, 0.0, 0.0)),
+            ["transforms.0.header.stamp", "transforms.0.transform"],
+        )
+        PoseCov, TwistCov = (
+            types["geometry_msgs/msg/PoseWithCovariance"],
+            types["geometry_msgs/msg/TwistWithCovariance"],
+        )
+        odometry = types["nav_msgs/msg/Odometry"](
+            zero, BASE, PoseCov(make.pose(origin), make.zeros), TwistCov(still, make.zeros)
+        )
+        self.odom = Packer(store, "nav_msgs/msg/Odometry", odometry, ["header.stamp", "pose.pose", "twist.twist"])
+        truth = types["geometry_msgs/msg/PoseStamped"](make.header(0, MAP), make.pose(origin))
+        self.truth = Packer(store, "geometry_msgs/msg/PoseStamped", truth, ["header.stamp", "pose"])
+        in_camera, in_map = make.header_dict(0, CAMERA), make.header_dict(0, MAP)
+        view = markers.camera_view(in_camera, camera.length, camera.width, (0, 0, 0))
+        self.view = Packer(
+            store,
+            "visualization_msgs/msg/MarkerArray",
+            make.markers(view),
+            ["markers.0.header.stamp", "markers.0.color"],
+        )
+        trail = markers.trail(in_map, [origin])
+        self.trail = Packer(
+            store,
+            "visualization_msgs/msg/MarkerArray",
+            make.markers(trail),
+            ["markers.0.header.stamp", "markers.0.points"],
+        )
+        points = self.trail.fields[1]
+        assert isinstance(points, Sequence)
+        self.point = points.item
+        """a trail's point: x, y, z"""
+        if ros2:
+            command = types["geometry_msgs/msg/TwistStamped"](make.header(0, BASE), still)
+            self.cmd_vel = Packer(store, "geometry_msgs/msg/TwistStamped", command, ["header.stamp", "twist"])
+        else:
+            self.cmd_vel = Packer(store, "geometry_msgs/msg/Twist", still, ["linear", "angular"])
+        rgb = make.store.build("std_msgs/msg/Float64MultiArray", {"data": [0.0, 0.0, 0.0]})
+        self.rgb = Packer(store, "std_msgs/msg/Float64MultiArray", rgb, ["data"])
+        self.rgb_item = struct.Struct("<3d")
+        """the mean colour's three items at once"""
+        self.line = Packer(store, "std_msgs/msg/UInt32", types["std_msgs/msg/UInt32"](0), ["data"])
 
 
 def _driven(frame: Frame, dt: float) -> tuple[float, float]:
