@@ -82,19 +82,38 @@ class Packer:
         self.fields: list[struct.Struct | Sequence] = []
         self._message(type_name, sample, "")
         self.runs.append(bytes(self._run))
-        self._packs = [(field.pack, isinstance(field, struct.Struct)) for field in self.fields]
         if self._varying - self._found:
             raise ValueError(f"{type_name} has no field {', '.join(sorted(self._varying - self._found))}")
-
-    def pack(self, *values: Any) -> bytes:
-        """The message's bytes, with ``values`` for the varying fields in the message's order: a tuple of
+        self._packs = [(field.pack, isinstance(field, struct.Struct)) for field in self.fields]
+        self.pack: Callable[..., bytes] = self._fast() or self._joined
+        """The message's bytes, with the values of the varying fields in the message's order: a tuple of
         primitives for a message or a primitive, the items' bytes for a sequence."""
+
+    def _joined(self, *values: Any) -> bytes:
         runs = self.runs
         parts = [runs[0]]
         for k, ((pack, spread), value) in enumerate(zip(self._packs, values, strict=True), 1):
             parts.append(pack(*value) if spread else pack(value))
             parts.append(runs[k])
         return b"".join(parts)
+
+    def _fast(self) -> Callable[..., bytes] | None:
+        """For up to three varying fields and no sequence (every frame topic but two), one struct for the whole
+        message, the runs as its strings: a message is one call."""
+        fields = [field for field in self.fields if isinstance(field, struct.Struct)]
+        if len(fields) != len(self.fields) or not 1 <= len(fields) <= 3:
+            return None
+        runs = self.runs
+        codes = "".join(f"{len(run)}s{field.format.lstrip('<')}" for run, field in zip(runs[:-1], fields, strict=True))
+        whole = struct.Struct(f"<{codes}{len(runs[-1])}s").pack
+        if len(fields) == 1:
+            r0, r1 = runs
+            return lambda a: whole(r0, *a, r1)
+        if len(fields) == 2:
+            r0, r1, r2 = runs
+            return lambda a, b: whole(r0, *a, r1, *b, r2)
+        r0, r1, r2, r3 = runs
+        return lambda a, b, c: whole(r0, *a, r1, *b, r2, *c, r3)
 
     # --- the walk ------------------------------------------------------------------------------
 
