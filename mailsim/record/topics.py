@@ -127,21 +127,27 @@ class _Make:
         return self.store.build("rosgraph_msgs/msg/Log", {**fields, "file": file})
 
 
+class _Stream:
+    """The recording's messages as they are made, and their topics in the order of their first messages."""
+
+    def __init__(self) -> None:
+        self.topics: dict[str, Topic] = {}
+        self.messages: list[Message] = []
+
+    def add(self, ns: int, topic: Topic, message: object) -> None:
+        if topic.name not in self.topics:
+            self.topics[topic.name] = topic
+        self.messages.append(Message(ns, topic.name, message))
+
+
 def messages(recording: Recording, store: Store) -> tuple[list[Topic], list[Message], list[str]]:
     """The recording's topics, its messages in time order, and what was left out (one line each: a message
     type this ROS lacks, a second type on one topic)."""
-    make = _Make(store)
-    out: list[Message] = []
-    topics: dict[str, Topic] = {}
+    make, stream = _Make(store), _Stream()
     left_out: list[str] = []
-
-    def add(ns: int, topic: Topic, message: object) -> None:
-        if topic.name not in topics:
-            topics[topic.name] = topic
-        out.append(Message(ns, topic.name, message))
-
+    add, topics = stream.add, stream.topics
     _static(recording, make, add)
-    _frames(recording, make, add)
+    _frames(recording, make, stream)
     _events(recording, make, add)
     for t, name, type_name, msg in recording.messages:
         kept = topics.get(name)
@@ -154,6 +160,7 @@ def messages(recording: Recording, store: Store) -> tuple[list[Topic], list[Mess
             continue
         if note not in left_out:
             left_out.append(note)
+    out = stream.messages
     out.sort(key=lambda m: m.t_ns)  # stable: at one time, in the order made
     return list(topics.values()), out, left_out
 
@@ -178,27 +185,33 @@ def _static(recording: Recording, make: _Make, add: Any) -> None:
     )
 
 
-def _frames(recording: Recording, make: _Make, add: Any) -> None:
+def _frames(recording: Recording, make: _Make, stream: _Stream) -> None:
     ros2, own = make.ros2, not recording.speaks_ros
     camera, dt = recording.config.camera, recording.dt
+    frames = recording.kept_frames()
+    if not frames:
+        return
     clock = Topic("/clock", "rosgraph_msgs/msg/Clock")
     tf = Topic("/tf", "tf2_msgs/msg/TFMessage")
     odom = Topic("/odom", "nav_msgs/msg/Odometry")
     truth = Topic("/mailsim/ground_truth", "geometry_msgs/msg/PoseStamped")
     view = Topic("/mailsim/camera_view", "visualization_msgs/msg/MarkerArray")
-    trail_topic = Topic("/mailsim/trail", "visualization_msgs/msg/MarkerArray")
     cmd_vel = Topic("/cmd_vel", "geometry_msgs/msg/TwistStamped" if ros2 else "geometry_msgs/msg/Twist")
     rgb_topic = Topic("/mean_img_rgb", "std_msgs/msg/Float64MultiArray")
     line_topic = Topic("/line_idx", "std_msgs/msg/UInt32")
+    for topic in [clock, tf, odom, truth, view, *([cmd_vel, rgb_topic, line_topic] if own else [])]:
+        stream.topics.setdefault(topic.name, topic)  # as their messages at the first frame would add them
+    trail_topic = Topic("/mailsim/trail", "visualization_msgs/msg/MarkerArray")
     pack = _FramePackers(make, camera)
+    put, M = stream.messages.extend, Message
     trail: list[Pose] = []
     points = bytearray()
     point = pack.point
     next_trail = 0.0
-    frames = recording.kept_frames()
-    start = frames[0].pose if frames else Pose(0.0, 0.0, 0.0)
+    start = frames[0].pose
     cos0, sin0 = math.cos(start.theta), math.sin(start.theta)
     sin, cos = math.sin, math.cos
+    alpha = markers.VIEW_ALPHA
     for frame in frames:
         t, p = frame.t, frame.pose
         ns = stamp_ns(t)
@@ -208,27 +221,32 @@ def _frames(recording: Recording, make: _Make, add: Any) -> None:
         x, y = cos0 * dx + sin0 * dy, cos0 * dy - sin0 * dx
         h = math.remainder(p.theta - start.theta, math.tau) / 2
         in_odom = (x, y, 0.0, 0.0, 0.0, sin(h), cos(h))
-        add(ns, clock, pack.clock.pack(stamp))
-        add(ns, tf, pack.tf.pack(stamp, in_odom))
-        add(ns, odom, pack.odom.pack(stamp, in_odom, (v, 0.0, 0.0, 0.0, 0.0, w)))
         h = p.theta / 2
-        add(ns, truth, pack.truth.pack(stamp, (p.x, p.y, 0.0, 0.0, 0.0, sin(h), cos(h))))
         rgb = frame.reading.rgb
-        tint = (*(min(max(c / 255.0, 0.0), 1.0) for c in rgb), markers.VIEW_ALPHA)
-        add(ns, view, pack.view.pack(stamp, tint))
+        r, g, b = rgb
+        tint = (min(max(r / 255.0, 0.0), 1.0), min(max(g / 255.0, 0.0), 1.0), min(max(b / 255.0, 0.0), 1.0), alpha)
+        put((
+            M(ns, clock.name, pack.clock.pack(stamp)),
+            M(ns, tf.name, pack.tf.pack(stamp, in_odom)),
+            M(ns, odom.name, pack.odom.pack(stamp, in_odom, (v, 0.0, 0.0, 0.0, 0.0, w))),
+            M(ns, truth.name, pack.truth.pack(stamp, (p.x, p.y, 0.0, 0.0, 0.0, sin(h), cos(h)))),
+            M(ns, view.name, pack.view.pack(stamp, tint)),
+        ))  # fmt: skip
         if own:
             cv, cw = frame.action[:2] if frame.action is not None else (0.0, 0.0)
             linear, angular = (cv, 0.0, 0.0), (0.0, 0.0, cw)
             command = pack.cmd_vel.pack(stamp, linear + angular) if ros2 else pack.cmd_vel.pack(linear, angular)
-            add(ns, cmd_vel, command)
-            add(ns, rgb_topic, pack.rgb.pack(pack.rgb_item.pack(*rgb)))
-            add(ns, line_topic, pack.line.pack((int(frame.reading.line_idx),)))
+            put((
+                M(ns, cmd_vel.name, command),
+                M(ns, rgb_topic.name, pack.rgb.pack(pack.rgb_item.pack(r, g, b))),
+                M(ns, line_topic.name, pack.line.pack((int(frame.reading.line_idx),))),
+            ))  # fmt: skip
         if not trail or math.hypot(p.x - trail[-1].x, p.y - trail[-1].y) >= markers.TRAIL_SPACING:
             trail.append(p)
             points += point.pack(p.x, p.y, markers.TRAIL_HEIGHT)
         if t >= next_trail - 1e-9 and len(trail) > 1:
             now = points if trail[-1] is p else points + point.pack(p.x, p.y, markers.TRAIL_HEIGHT)
-            add(ns, trail_topic, pack.trail.pack(stamp, now))
+            stream.add(ns, trail_topic, pack.trail.pack(stamp, now))
             next_trail = t + TRAIL_PERIOD
 
 
