@@ -2,7 +2,8 @@
 dependency, and every extra's packages, at the lowest version allowed (tests/requirements/lowest.txt) passes
 the core of this suite there: the golden episodes, the command line, the episode and its parts, the map
 cache, the pictures and replays, the sweep's tables and plot, a Dask cluster, the Gymnasium environments,
-the ROS nodes (rospy and rclpy, with the robot's packages and the message definitions), the recordings and the examples.
+the ROS nodes (rospy and rclpy, with the robot's packages and the message definitions), the recordings (their
+packed messages against rosbags' own serialisers too) and the examples.
 
     python -m pytest -n0 tests/test_lowest.py
 
@@ -53,6 +54,7 @@ CORE = (
     "tests/test_ros_messages.py",
     "tests/test_rclpy.py",
     "tests/test_record.py",
+    "tests/test_record_wire.py",
     "tests/test_examples.py",
 )
 """what runs against the lowest versions: every module that touches a dependency, without the slow sweeps
