@@ -84,11 +84,11 @@ class NodeProcess:
         clock = clock or {"wall": WALL_EPOCH, "gazebo": 0.0, "mode": "robot"}
         start = {"guard": guard, "poll_step": poll_step, "seed": seed, "args": list(run.argv), "clock": clock,
                  "targets": [int(t) for t in targets]}  # fmt: skip
-        self.channel.write({"op": Op.START, **start})
+        self.channel.write({"op": Op.START.value, **start})
 
     def send(self, op: Op, **fields: Any) -> Reply:
         """Send one command and wait for the answer (a :class:`Reply` with state ``busy`` if none comes)."""
-        if not self.channel.write({"op": op, **fields}):
+        if not self.channel.write({"op": op.value, **fields}):
             return self._gone()
         return self.receive()
 
@@ -139,7 +139,7 @@ class NodeProcess:
         """Tell the process to go, end it if it does not, and release its pipes and terminal."""
         if self.proc.poll() is None:
             with contextlib.suppress(OSError):
-                self.channel.write({"op": Op.QUIT})
+                self.channel.write({"op": Op.QUIT.value})
             try:
                 self.proc.wait(timeout=2.0)
             except subprocess.TimeoutExpired:

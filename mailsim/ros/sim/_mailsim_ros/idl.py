@@ -38,6 +38,7 @@ from types import FunctionType
 
 from .lazy import message_module
 from .msgdefs_ros2 import DEFINITIONS
+from .protocol import as_json
 
 TYPES = {}
 """Every message class made so far by its ROS 2 type name, e.g. ``std_msgs/msg/String``."""
@@ -719,7 +720,7 @@ def _plain(value):
         return list(value)
     if hasattr(value, "tolist"):
         return value.tolist()
-    return value
+    return as_json(value)
 
 
 def to_wire(msg):

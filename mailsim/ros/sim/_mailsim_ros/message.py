@@ -13,6 +13,7 @@ from sys import intern
 
 from .lazy import message_module
 from .msgdefs_ros1 import DEFINITIONS
+from .protocol import as_json
 from .rostime import Duration, Time
 
 TYPES = {}
@@ -261,7 +262,7 @@ def to_wire(value):
         return list(value)
     if hasattr(value, "tolist"):  # a numpy value or array a node put in a field
         return value.tolist()
-    return value
+    return as_json(value)
 
 
 _CONTAINERS = frozenset({dict, list})

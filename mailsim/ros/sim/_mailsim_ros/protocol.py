@@ -1,7 +1,7 @@
 """What mailsim and a node's process say to each other, on both sides of the pipe.
 
-mailsim starts each node's process (``python -m _mailsim_ros``) and talks to it over two pipes, one JSON
-value a line (:class:`Channel`, used by both ends). mailsim sends a command (:class:`Op`); the process lets
+mailsim starts each node's process (``python -m _mailsim_ros``) and talks to it over two pipes, one value a
+frame (:class:`Channel`, used by both ends). mailsim sends a command (:class:`Op`); the process lets
 its node's threads run until every one of them waits, then answers with one reply (:class:`Reply`): its
 clock, its next wake-up, what its nodes did meanwhile, and how it is (:class:`State`).
 
@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import enum
 import json
+import marshal
 import os
 import select
 import time
@@ -40,6 +41,7 @@ __all__ = [
     "State",
     "Subscribe",
     "Unsubscribe",
+    "as_json",
     "record",
     "records",
 ]
@@ -259,11 +261,35 @@ _select = select.select
 _encode = json.JSONEncoder(separators=(",", ":"), check_circular=False).encode
 """``json.dumps(obj, separators=(",", ":"))`` without making an encoder at every call."""
 _decode = json.JSONDecoder().raw_decode
-"""``json.loads`` of a line known to be one JSON value, without guessing its encoding."""
+"""``json.loads`` of a text known to be one JSON value, without guessing its encoding."""
+
+
+def as_json(value: Any) -> Any:
+    """``value`` as JSON brings it: tuples become lists, dict keys strings, a subclass of ``str``, ``int`` or
+    ``float`` its plain value; TypeError for what JSON cannot take (a set, bytes). For a message field's value of
+    no message type, which a frame could otherwise carry as it is."""
+    return _decode(_encode(value))[0]
+
+
+MARSHAL_VERSION = 2
+"""marshal's format 2, which every Python 3 writes alike for the types a frame holds (dict, list, str, float, int,
+bool, None) and reads (tests/test_ros_wire.py runs both ends under each interpreter it finds): floats as their 8
+bytes (no decimal digits to print or parse), no references between objects (a value shared twice arrives as two,
+as JSON's do)."""
+_MARSHAL, _JSON = 0x6D, 0x6A
+"""The first byte of a frame's payload, ``m`` or ``j``: how the rest is encoded."""
 
 
 class Channel:
-    """One JSON value a line, read from ``fd_in`` and written to ``fd_out`` (raw file descriptors)."""
+    """One value a frame, read from ``fd_in`` and written to ``fd_out`` (raw file descriptors).
+
+    A frame is its payload's length (4 bytes, little-endian) and the payload: ``m`` and the value in marshal's
+    format 2, or ``j`` and its JSON, for a value marshal does not take exactly (a subclass of ``str``, ``int`` or
+    ``float``: a string enum, numpy's ``float64``). A value arrives as JSON would bring it: the wire forms hold
+    lists, never tuples, and dicts with string keys (a message field's value of no message type is made so by
+    :func:`as_json`), except that a NaN keeps its sign and payload, as ROS's 8 bytes of a float do. marshal is
+    the cheaper of the two: a reply with a velocity written and read in 38k instructions to JSON's 94k.
+    """
 
     def __init__(self, fd_in: int, fd_out: int) -> None:
         self.fd_in, self.fd_out = fd_in, fd_out
@@ -271,7 +297,11 @@ class Channel:
 
     def write(self, obj: Any) -> bool:
         """Send ``obj``; False if the other end has gone."""
-        data = (_encode(obj) + "\n").encode()
+        try:
+            data = b"m" + marshal.dumps(obj, MARSHAL_VERSION)
+        except ValueError:  # an object marshal does not take as it is: JSON makes it plain
+            data = b"j" + _encode(obj).encode()
+        data = len(data).to_bytes(4, "little") + data
         try:
             while data:
                 data = data[os.write(self.fd_out, data) :]
@@ -283,14 +313,20 @@ class Channel:
         """The next value; :class:`TimeoutError` if none came within ``timeout`` seconds (None: wait as long as
         it takes), :class:`EOFError` if the other end has gone."""
         deadline = None if timeout is None else _monotonic() + timeout
-        while b"\n" not in self._pending:
+        pending = self._pending
+        while len(pending) < 4 or len(pending) < 4 + int.from_bytes(pending[:4], "little"):
             if deadline is not None:
                 left = deadline - _monotonic()
                 if left <= 0 or not _select([self.fd_in], [], [], left)[0]:
+                    self._pending = pending
                     raise TimeoutError
             chunk = os.read(self.fd_in, 1 << 16)
             if not chunk:
+                self._pending = pending
                 raise EOFError
-            self._pending += chunk
-        line, self._pending = self._pending.split(b"\n", 1)
-        return _decode(line.decode())[0]
+            pending += chunk
+        end = 4 + int.from_bytes(pending[:4], "little")
+        payload, self._pending = pending[4:end], pending[end:]
+        if payload[0] == _MARSHAL:
+            return marshal.loads(payload[1:])
+        return _decode(payload[1:].decode())[0]
