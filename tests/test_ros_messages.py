@@ -100,7 +100,7 @@ def test_a_default_the_table_adds_is_of_a_field_the_typestore_has() -> None:
 
 ROS1_EVERY_CLASS = """
 import json
-from _mailsim_ros.message import from_wire, get, to_wire, wrong_field
+from _mailsim_ros.message import checked_wire, from_wire, get, to_wire, wrong_field
 from _mailsim_ros.msgdefs_ros1 import DEFINITIONS
 problems = []
 for name in DEFINITIONS:
@@ -113,6 +113,8 @@ for name in DEFINITIONS:
     back = from_wire(json.loads(json.dumps(to_wire(msg))))
     if type(back) is not cls or back != msg or wrong_field(msg) is not None:
         problems.append(f"{name}: {back!r} came back for {msg!r}, {wrong_field(msg)}")
+    if checked_wire(msg) != to_wire(msg):
+        problems.append(f"{name}: checked {checked_wire(msg)!r}")
     if cls(*[getattr(msg, slot) for slot in cls.__slots__]) != msg:
         problems.append(f"{name}: positional fields")
 print(json.dumps(problems))
@@ -159,6 +161,31 @@ def test_ros1_classes_are_genpy_s() -> None:
         0,
         8,
     ]
+
+
+def test_ros1_a_publish_s_check_and_wire_form_in_one_pass_are_the_two_apart() -> None:
+    got = _run(
+        "ros1",
+        """
+        import json
+        import numpy as np
+        from std_msgs.msg import Float64MultiArray, Header, String, UInt8
+        from geometry_msgs.msg import PoseWithCovariance, Twist, TwistStamped, Vector3
+        from _mailsim_ros.message import checked_wire, to_wire, wrong_field
+        class Mine(Vector3):  # a subclass of the field's class: the field checked as any other
+            pass
+        cases = [
+            Twist(), Twist(Vector3(0.1, 0, 0), Vector3(0, 0, np.float64(0.2))), Twist(Mine(1.0, 2, 3), Vector3()),
+            TwistStamped(), UInt8(255), UInt8(True), String(b"x"), Float64MultiArray(data=(1.0, 2)),
+            Twist(linear=0.1), Twist(Vector3("a", 0, 0), Vector3()), UInt8(256), String(1),
+            Float64MultiArray(data="ab"), PoseWithCovariance(covariance=[0.0] * 35), Header(stamp=1),
+        ]
+        same = [checked_wire(m) == (None if wrong_field(m) else to_wire(m)) for m in cases]
+        print(json.dumps([[wrong_field(m), ok] for m, ok in zip(cases, same)]))
+        """,
+    )
+    assert [same for _, same in got] == [True] * 15
+    assert [problem is None for problem, _ in got] == [True] * 8 + [False] * 7
 
 
 def test_ros1_packages_make_their_classes_when_first_used_and_list_them_all() -> None:

@@ -190,6 +190,34 @@ def wrong_field(msg, path=""):
     return None
 
 
+def checked_wire(msg):
+    """``to_wire(msg)`` when ``wrong_field(msg)`` is None, else None: both in one pass over the fields, the common
+    ones (a float or an int where a float goes, a str where a string goes, a message of the field's own class)
+    without building the path of each field's name that a problem would be reported with."""
+    wire = {"_t": msg._type}
+    for name, slot_type in zip(msg.__slots__, msg._slot_types):
+        value = getattr(msg, name)
+        kind = type(value)
+        if kind is float or kind is int:
+            if slot_type in FLOAT:
+                wire[name] = value
+                continue
+        elif kind is str:
+            if slot_type == "string":
+                wire[name] = value
+                continue
+        elif kind is TYPES.get(slot_type):
+            value = checked_wire(value)
+            if value is None:
+                return None
+            wire[name] = value
+            continue
+        if _wrong(value, slot_type, name) is not None:
+            return None
+        wire[name] = value if kind in _PLAIN else to_wire(value)
+    return wire
+
+
 def _wrong(value, slot_type, where):
     kind = type(value)  # the common cases first, without the calls below: a float or an int where one goes
     if (kind is float and slot_type in FLOAT) or (kind is int and slot_type in FLOAT):

@@ -15,6 +15,8 @@ from _mailsim_ros.graph import GRAPH as _GRAPH
 from _mailsim_ros.graph import caller as _caller
 from _mailsim_ros.graph import format_exc
 from _mailsim_ros.message import Message as _Message
+from _mailsim_ros.message import checked_wire as _checked_wire
+from _mailsim_ros.message import to_wire as _to_wire
 from _mailsim_ros.message import wrong_field as _wrong_field
 from _mailsim_ros.rostime import Duration as _Duration
 from _mailsim_ros.rostime import Time as _Time
@@ -467,10 +469,10 @@ class Publisher:
         # rospy serialises a message for the topic's subscribers, and so fails on one genpy cannot serialise:
         # mailsim's (cmd_vel) and the node's own; a topic nothing reads is not serialised at all
         connected = self.resolved_name == "/cmd_vel" or NODE.subs.get(self.resolved_name)
-        problem = _wrong_field(msg) if connected else None
-        if problem is not None:
-            raise ROSSerializationException(f"{self.type} on {self.resolved_name}: {problem}")
-        NODE.publish(self.resolved_name, self.data_class, msg, self.latch)
+        wire = _checked_wire(msg) if connected else _to_wire(msg)
+        if wire is None:
+            raise ROSSerializationException(f"{self.type} on {self.resolved_name}: {_wrong_field(msg)}")
+        NODE.publish(self.resolved_name, self.data_class, wire, self.latch)
 
     def get_num_connections(self):
         return 1

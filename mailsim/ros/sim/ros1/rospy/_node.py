@@ -12,7 +12,7 @@ import sys
 
 from _mailsim_ros import faults
 from _mailsim_ros.graph import GRAPH, Inbox, describe, format_exc
-from _mailsim_ros.message import from_wire, to_wire
+from _mailsim_ros.message import from_wire
 from _mailsim_ros.protocol import State
 from _mailsim_ros.sched import SCHED
 from _mailsim_ros.unsupported import Unsupported
@@ -134,8 +134,9 @@ class RosNode:
     def advertise(self, topic, data_class, latch, where):
         self._when_initialized(lambda: GRAPH.advertise(NODE_NUMBER, topic, data_class._type, latch, where))
 
-    def publish(self, topic, data_class, msg, latch):
-        GRAPH.publish(NODE_NUMBER, topic, data_class._type, to_wire(msg), latch)
+    def publish(self, topic, data_class, wire, latch):
+        """``wire``: the message's :func:`to_wire` form."""
+        GRAPH.publish(NODE_NUMBER, topic, data_class._type, wire, latch)
 
     def subscribe(self, topic, data_class, callback, callback_args, queue_size, where):
         sub = Subscription(self, topic, data_class, callback, callback_args, queue_size)
