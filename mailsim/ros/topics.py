@@ -75,8 +75,14 @@ def base_type(type_name: str) -> str:
     >>> base_type("geometry_msgs/msg/TwistStamped"), base_type("std_msgs/String")
     ('geometry_msgs/TwistStamped', 'std_msgs/String')
     """
-    package, _, name = type_name.rpartition("/")
-    return f"{package.removesuffix('/msg')}/{name}"
+    base = _BASES.get(type_name)
+    if base is None:  # a name seen first: the few a run has are kept, so that each frame's messages look theirs up
+        package, _, name = type_name.rpartition("/")
+        base = _BASES[type_name] = f"{package.removesuffix('/msg')}/{name}"
+    return base
+
+
+_BASES: dict[str, str] = {}
 
 
 def _layout(type_name: str) -> dict[str, Any]:
@@ -104,7 +110,7 @@ def camera_message(topic: str, type_name: str, reading: CameraReading) -> dict[s
         if base in FLOAT_SCALARS:
             return {"_t": type_name, "data": float(idx)}
         return None
-    r, g, b = (float(c) for c in reading.rgb)
+    r, g, b = map(float, reading.rgb)
     if base == STRING:
         return {"_t": type_name, "data": f"r:{r}, g:{g}, b:{b}"}
     if base in FLOAT_ARRAYS:

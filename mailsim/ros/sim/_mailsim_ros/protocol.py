@@ -248,11 +248,14 @@ class Reply(NamedTuple):
             data["t"],
             data["next"],
             records(data["out"]),
-            State(data["state"]),
+            _STATES[data["state"]],
             None if failure is None else Failure(*failure),
             data["code"],
         )
 
+
+_STATES = {state.value: state for state in State}
+"""Each state by its wire form: what ``State(value)`` gives, without the enum's call."""
 
 _monotonic = time.monotonic
 _select = select.select
