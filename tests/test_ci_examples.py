@@ -118,11 +118,15 @@ def _nobody_can_run_nodes() -> bool:
     """Whether nodes can run here as the user nobody: root, with mailsim's Python and files readable by others."""
     if os.geteuid() != 0 or shutil.which("setpriv") is None:
         return False
-    from mailsim.ros.sim import PATH
-
+    # The simulated client libraries of the mailsim that run_autograder runs: the installed one, which need not be
+    # the checkout the tests import (a non-editable install in a folder only root may enter).
+    where = "from mailsim.ros.sim import PATH; print(PATH)"
+    sim_path = subprocess.run(
+        [sys.executable, "-c", where], cwd="/", capture_output=True, text=True, check=True
+    ).stdout.strip()
     probe = subprocess.run(
         ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", sys.executable, "-c", "import _mailsim_ros"],
-        env={**os.environ, "PYTHONPATH": str(PATH)}, capture_output=True, check=False,
+        env={**os.environ, "PYTHONPATH": sim_path}, capture_output=True, check=False,
     )  # fmt: skip
     return probe.returncode == 0
 
