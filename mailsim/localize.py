@@ -53,8 +53,15 @@ def update(belief: np.ndarray, weights: np.ndarray) -> np.ndarray:
     total = math.fsum(post.tolist())  # correctly rounded: the same on every machine
     if total <= 0.0:
         return np.full(len(belief), 1.0 / len(belief))
+    if total < _SMALLEST_NORMAL:  # all but ruled out: some numpy divide by the reciprocal, which overflows here
+        post = post * _TWO_TO_THE_1000  # exact, as is the sum: the quotients are those of the unscaled values
+        total = math.fsum(post.tolist())
     normalised: np.ndarray = post / total
     return normalised
+
+
+_SMALLEST_NORMAL = 2.0**-1022
+_TWO_TO_THE_1000 = 2.0**1000
 
 
 def most_likely(belief: Sequence[float] | np.ndarray) -> tuple[int, float]:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -76,8 +78,17 @@ def test_update_is_a_normalised_product(values: list[float], colour: int, p_corr
     post = update(p, weights)
     assert post.sum() == pytest.approx(1.0)
     assert np.all(post >= 0)
-    if post.sum() > 0 and (p * weights).sum() > 0:
-        np.testing.assert_allclose(post, p * weights / (p * weights).sum())
+    product = [float(x) for x in p * weights]
+    if sum(product) > 0:
+        np.testing.assert_allclose(post, [x / math.fsum(product) for x in product])
+
+
+def test_update_of_a_belief_all_but_ruled_out_is_its_normalised_product() -> None:
+    # the office the measurement leaves holds a subnormal share: 1 / total overflows a double
+    belief = np.array([0.0, 0.0, 1.0, 5e-323, 0.0, 0.0, 0.0, 0.0, 0.0])
+    weights = np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0])
+    assert update(belief, weights).tolist() == [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    assert update(belief, weights * 0.5).tolist() == [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 
 
 def test_likelihood_is_the_seeds_measurement_model() -> None:
