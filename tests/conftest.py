@@ -8,12 +8,19 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 from support import GALBRAITH, SMALL_MAP, CliResult
 
 from mailsim.cli import main
 from mailsim.sim import World
 
 __all__ = ["GALBRAITH", "SMALL_MAP", "CliResult"]
+
+# The property tests draw the same examples at every run, as the rest of the suite runs the same seeds: a change is
+# judged by what it changed, not by a draw. MAILSIM_HYPOTHESIS=explore draws afresh, to look for new failures.
+settings.register_profile("repeatable", derandomize=True, database=None)
+settings.register_profile("explore")
+settings.load_profile("explore" if os.environ.get("MAILSIM_HYPOTHESIS") == "explore" else "repeatable")
 
 
 @pytest.fixture(scope="session", autouse=True)
