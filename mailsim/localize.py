@@ -53,7 +53,7 @@ def update(belief: np.ndarray, weights: np.ndarray) -> np.ndarray:
     total = math.fsum(post.tolist())  # correctly rounded: the same on every machine
     if total <= 0.0:
         return np.full(len(belief), 1.0 / len(belief))
-    if total < _SMALLEST_NORMAL:  # all but ruled out: some numpy divide by the reciprocal, which overflows here
+    if total < _SMALLEST_NORMAL:  # all but ruled out: numpy 1.26 overflows dividing by a subnormal total
         post = post * _TWO_TO_THE_1000  # exact, as is the sum: the quotients are those of the unscaled values
         total = math.fsum(post.tolist())
     normalised: np.ndarray = post / total
