@@ -12,6 +12,7 @@ from enum import IntEnum
 from _mailsim_ros.sched import EPS, SCHED
 from _mailsim_ros.world import CLOCK
 
+from ._handle import OwnHandle
 from .clock_type import ClockType
 from .duration import Duration
 from .time import Time
@@ -59,7 +60,7 @@ def offset_ns(clock_type, sim_time=False):
     return round(CLOCK.wall0 * 1e9)
 
 
-class Clock:
+class Clock(OwnHandle):
     """A clock of one type (``SYSTEM_TIME`` unless told otherwise)."""
 
     def __new__(cls, *, clock_type=ClockType.SYSTEM_TIME):
@@ -74,16 +75,6 @@ class Clock:
     @property
     def clock_type(self):
         return self._clock_type
-
-    @property
-    def handle(self):
-        return self
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return None
 
     def __repr__(self):
         return f"Clock(clock_type={self.clock_type.name})"

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 from _mailsim_ros.sched import Waiters
 
+from ._handle import OwnHandle
 
-class GuardCondition:
+
+class GuardCondition(OwnHandle):
     def __init__(self, callback, callback_group, context=None):
         self.callback, self.callback_group = callback, callback_group
         self._executor_event = False
@@ -16,16 +18,6 @@ class GuardCondition:
     def trigger(self):
         self._triggered = True
         self._waiters.notify("guard")
-
-    @property
-    def handle(self):
-        return self
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return None
 
     def destroy(self):
         pass

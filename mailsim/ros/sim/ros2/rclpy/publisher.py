@@ -4,11 +4,12 @@ from __future__ import annotations
 
 from _mailsim_ros.graph import GRAPH
 
+from ._handle import OwnHandle
 from ._wire import to_wire
 from .exceptions import InvalidHandle, RCLError
 
 
-class Publisher:
+class Publisher(OwnHandle):
     """Publishes ``msg_type`` messages on ``topic``: call :meth:`Node.create_publisher`, not this."""
 
     def __init__(self, node, msg_type, type_name, topic, qos_profile, where):
@@ -35,16 +36,6 @@ class Publisher:
     @property
     def topic_name(self):
         return self.topic
-
-    @property
-    def handle(self):
-        return self
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return None
 
     def destroy(self):
         self._destroyed = True

@@ -7,10 +7,11 @@ from enum import Enum
 
 from _mailsim_ros.graph import GRAPH, Inbox
 
+from ._handle import OwnHandle
 from ._wire import from_wire
 
 
-class Subscription:
+class Subscription(OwnHandle):
     """Takes ``msg_type`` messages on ``topic``: call :meth:`Node.create_subscription`, not this."""
 
     class CallbackType(Enum):
@@ -77,16 +78,6 @@ class Subscription:
 
     def get_publisher_count(self):
         return 1
-
-    @property
-    def handle(self):
-        return self
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        return None
 
     @property
     def topic_name(self):

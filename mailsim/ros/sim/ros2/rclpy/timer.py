@@ -14,6 +14,7 @@ from _mailsim_ros.graph import GRAPH, caller
 from _mailsim_ros.protocol import State
 from _mailsim_ros.sched import EPS, SCHED, Stopped, Waiters
 
+from ._handle import OwnHandle
 from .exceptions import InvalidHandle, ROSInterruptException
 
 
@@ -21,7 +22,7 @@ def _now_ns():
     return round(SCHED.now * 1e9)
 
 
-class Timer:
+class Timer(OwnHandle):
     """Calls ``callback`` every ``timer_period_ns`` of ``clock``: call :meth:`Node.create_timer`, not this."""
 
     def __init__(self, callback, callback_group, timer_period_ns, clock, *, context=None, autostart=True, node=None):
@@ -34,17 +35,10 @@ class Timer:
         self._destroyed = False
         self._executor_event = False
 
-    @property
-    def handle(self):
-        return self
-
     def __enter__(self):
         if self._destroyed:
             raise InvalidHandle("cannot use Destroyable because destruction was requested")
         return self
-
-    def __exit__(self, *exc):
-        return None
 
     def destroy(self):
         self._destroyed = True
