@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import subprocess
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -201,3 +202,32 @@ def test_a_forked_child_forgets_the_processes_started_ahead_and_leaves_them_to_t
     spare = process._SPARES.take(launch)  # still the parent's, and alive
     assert spare is not None
     process._discard(spare)
+
+
+READERS = """
+import sys
+if sys.argv[1] == "no-yaml":
+    sys.modules["yaml"] = None  # as under an interpreter without PyYAML
+sys.path[:0] = sys.argv[2:]
+import rospy
+from launch.utilities import yaml_value as launch_value
+from rclpy.parameter import yaml_value as rclpy_value
+texts = ["1", "-2", "0.5", "true", " False ", "x", "[1, 2]"]
+print(repr([[read(t) for t in texts] for read in (rospy._param_value, rclpy_value, launch_value)]))
+"""
+
+
+@pytest.mark.parametrize(
+    ("yaml", "values"),
+    [
+        ("yaml", [1, -2, 0.5, True, False, "x", [1, 2]]),
+        ("no-yaml", [1, -2, 0.5, True, False, "x", "[1, 2]"]),  # numbers and true/false alone; the rest as text
+    ],
+)
+def test_rospy_rclpy_and_launch_read_a_command_line_s_values_alike(yaml: str, values: list[object]) -> None:
+    from mailsim.ros.sim import CLIENTS, PATH
+
+    paths = [str(PATH), str(CLIENTS["rospy"]), str(CLIENTS["rclpy"])]
+    done = subprocess.run([sys.executable, "-c", READERS, yaml, *paths], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == repr([values] * 3)

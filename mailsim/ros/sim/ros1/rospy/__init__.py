@@ -18,6 +18,7 @@ from _mailsim_ros.message import Message as _Message
 from _mailsim_ros.message import checked_wire as _checked_wire
 from _mailsim_ros.message import to_wire as _to_wire
 from _mailsim_ros.message import wrong_field as _wrong_field
+from _mailsim_ros.plain import plain_value as _plain_value
 from _mailsim_ros.rostime import Duration as _Duration
 from _mailsim_ros.rostime import Time as _Time
 from _mailsim_ros.sched import EPS, SCHED
@@ -198,15 +199,7 @@ def _param_value(text):
             return yaml.safe_load(text)
         except yaml.YAMLError:
             raise ROSInitException(f"invalid command-line parameters: {text!r} is not YAML") from None
-    lowered = text.lower()
-    if lowered in ("true", "false"):
-        return lowered == "true"
-    for kind in (int, float):
-        try:
-            return kind(text)
-        except ValueError:
-            pass
-    return text
+    return _plain_value(text)
 
 
 def get_name():

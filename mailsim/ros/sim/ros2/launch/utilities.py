@@ -1,5 +1,7 @@
 """launch.utilities: substitutions normalised and performed, as launch's own actions do it."""
 
+from _mailsim_ros.plain import plain_value
+
 from . import Substitution
 
 
@@ -42,15 +44,7 @@ def yaml_value(text):
     try:
         import yaml
     except ImportError:
-        lowered = text.strip().lower()
-        if lowered in ("true", "false"):
-            return lowered == "true"
-        for kind in (int, float):
-            try:
-                return kind(text)
-            except ValueError:
-                pass
-        return text
+        return plain_value(text)
     return yaml.safe_load(text)
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import array
 from enum import Enum
 
+from _mailsim_ros.plain import plain_value
+
 PARAMETER_SEPARATOR_STRING = "."
 
 
@@ -142,15 +144,7 @@ def yaml_value(text):
     try:
         import yaml
     except ImportError:
-        lowered = text.lower()
-        if lowered in ("true", "false"):
-            return lowered == "true"
-        for kind in (int, float):
-            try:
-                return kind(text)
-            except ValueError:
-                pass
-        return text
+        return plain_value(text)
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError:
