@@ -13,14 +13,17 @@ from mailsim.files import check_output, save_atomic
 
 
 def sigterm_as_the_file_is_made(monkeypatch: pytest.MonkeyPatch) -> None:
-    """SIGTERM arrives just after mkstemp made the temporary file, before its name is known to anyone but mkstemp."""
-    close = os.close
+    """SIGTERM arrives the moment mkstemp's ``os.open`` has made the file, inside mkstemp: before its name is known to
+    anyone but mkstemp."""
+    real_open = os.open
 
-    def close_and_signal(fd: int) -> None:
-        os.kill(os.getpid(), signal.SIGTERM)
-        close(fd)
+    def open_and_signal(path: str, flags: int, *args: int, **kwargs: int) -> int:
+        fd = real_open(path, flags, *args, **kwargs)
+        if flags & os.O_EXCL:  # mkstemp's, not another open's
+            os.kill(os.getpid(), signal.SIGTERM)
+        return fd
 
-    monkeypatch.setattr(os, "close", close_and_signal)
+    monkeypatch.setattr(os, "open", open_and_signal)
 
 
 def test_sigterm_while_the_folder_is_probed_leaves_no_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
